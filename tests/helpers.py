@@ -18,8 +18,12 @@ from paastar_cli.search.state import FALLING, GROUNDED, JUMPING, State
 
 H = 3.5
 D = 6.5
+# What every CLI test sees (the `cli` fixture of conftest.py, and the tests that run the
+# console script as a subprocess): 200 columns, no colour, no terminal.
+CLI_ENV = {"COLUMNS": "200", "LINES": "50", "NO_COLOR": "1", "TERM": "dumb"}
 
 __all__ = [
+    "CLI_ENV",
     "D",
     "FALLING",
     "GROUNDED",

@@ -15,7 +15,6 @@ from pathlib import Path
 import pytest
 from helpers import problem_for
 from PIL import Image
-from typer.testing import CliRunner
 
 from paastar_cli.analysis.bench import (
     PAPER_MAPS,
@@ -26,7 +25,6 @@ from paastar_cli.analysis.bench import (
     ledges,
 )
 from paastar_cli.analysis.levelcheck import check_level
-from paastar_cli.cli import app
 from paastar_cli.commands.bench import csv_header
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_OK
 from paastar_cli.levels import load_level
@@ -36,8 +34,6 @@ from paastar_cli.search.problem import Problem
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 PAPER = EXAMPLES / "paper"
-runner = CliRunner()
-ENV = {"COLUMNS": "200", "NO_COLOR": "1", "TERM": "dumb"}
 
 # Floating platforms, a step, and a pit whose walls (4 rows above the block in it) are too
 # high to climb: some A* paths validate, some do not, and some pairs are out of PAA*'s reach.
@@ -58,10 +54,6 @@ TINY = """\
 QUARTILE_KEYS = ("min", "q1", "median", "q3", "max")
 
 
-def invoke(*args):
-    return runner.invoke(app, ["bench", *(str(a) for a in args)], env=ENV)
-
-
 def ordered(q: dict) -> bool:
     vals = [q[k] for k in QUARTILE_KEYS]
     return all(a <= b for a, b in itertools.pairwise(vals))
@@ -77,8 +69,8 @@ def tiny(tmp_path: Path) -> Path:
 # Output formats ---------------------------------------------------------------------------
 
 
-def test_json_has_both_algorithms_with_ordered_quartiles(tiny: Path) -> None:
-    r = invoke(tiny, "--factor", "1", "--factor", "2", "--format", "json", "--max-pairs", "12")
+def test_json_has_both_algorithms_with_ordered_quartiles(cli, tiny: Path) -> None:
+    r = cli("bench", tiny, "--factor", "1", "--factor", "2", "--format", "json", "--max-pairs", "12")
     assert r.exit_code == EXIT_OK, r.output
     doc = json.loads(r.stdout)
     assert isinstance(doc, list) and [c["factor"] for c in doc] == [1, 2]
@@ -125,9 +117,9 @@ def test_counts_equal_a_direct_count_through_problem() -> None:
     assert result.astar.memory_mb is None and result.paastar.memory_mb is None
 
 
-def test_csv_has_the_header_and_one_row_per_configuration(tiny: Path, tmp_path: Path) -> None:
+def test_csv_has_the_header_and_one_row_per_configuration(cli, tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "bench.csv"
-    r = invoke(tiny, "--factor", "1", "--factor", "2", "--csv", out, "--format", "json", "--max-pairs", "8")
+    r = cli("bench", tiny, "--factor", "1", "--factor", "2", "--csv", out, "--format", "json", "--max-pairs", "8")
     assert r.exit_code == EXIT_OK, r.output
     rows = list(csv.reader(io.StringIO(out.read_text())))
     assert rows[0] == csv_header()
@@ -140,15 +132,15 @@ def test_csv_has_the_header_and_one_row_per_configuration(tiny: Path, tmp_path: 
         assert int(rec["paastar_found"]) == conf["paastar"]["found"]
         assert float(rec["paastar_time_s_median"]) == pytest.approx(conf["paastar"]["time_s"]["median"])
     # --format csv prints the same table on stdout
-    r2 = invoke(tiny, "--format", "csv", "--no-memory", "--max-pairs", "4")
+    r2 = cli("bench", tiny, "--format", "csv", "--no-memory", "--max-pairs", "4")
     assert r2.exit_code == EXIT_OK, r2.output
     lines = r2.stdout.splitlines()
     assert lines[0].split(",") == csv_header() and len(lines) == 2
 
 
-def test_plot_writes_a_png(tiny: Path, tmp_path: Path) -> None:
+def test_plot_writes_a_png(cli, tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "box.png"
-    r = invoke(tiny, "--plot", out, "--max-pairs", "10")
+    r = cli("bench", tiny, "--plot", out, "--max-pairs", "10")
     assert r.exit_code == EXIT_OK, r.output
     with Image.open(out) as im:
         assert im.format == "PNG"
@@ -158,24 +150,24 @@ def test_plot_writes_a_png(tiny: Path, tmp_path: Path) -> None:
     assert (200, 50, 50) in colours and (30, 150, 60) in colours  # an A* and a PAA* box
 
 
-def test_table_output_names_both_tables(tiny: Path) -> None:
-    r = invoke(tiny, "--max-pairs", "5", "--crossover")
+def test_table_output_names_both_tables(cli, tiny: Path) -> None:
+    r = cli("bench", tiny, "--max-pairs", "5", "--crossover")
     assert r.exit_code == EXIT_OK, r.output
     for text in ("Table 1", "Table 2", "PAA* / A* at the median", "Crossover", "5 of", "seeded sample"):
         assert text in r.stdout, r.stdout
 
 
-def test_bad_options_exit_2_with_one_line(tiny: Path) -> None:
-    r = invoke(tiny, "--format", "xml")
-    assert r.exit_code == EXIT_ERROR
-    r = invoke(tiny, "--plot", tiny)
+def test_bad_options_exit_2_with_one_line(cli, tiny: Path) -> None:
+    r = cli("bench", tiny, "--format", "xml")
+    assert r.exit_code == EXIT_ERROR, r.output
+    r = cli("bench", tiny, "--plot", tiny)
     assert r.exit_code == EXIT_ERROR and "refusing to overwrite" in r.output
 
 
 # Sampling ---------------------------------------------------------------------------------
 
 
-def test_sampling_is_deterministic_and_reported(tiny: Path) -> None:
+def test_sampling_is_deterministic_and_reported(cli, tiny: Path) -> None:
     problem = problem_for(TINY)
     all_pairs, total = ledge_pairs(problem)
     a, t1 = ledge_pairs(problem, 7, seed=3)
@@ -185,7 +177,7 @@ def test_sampling_is_deterministic_and_reported(tiny: Path) -> None:
     assert a == b and len(a) == 7 and set(a) <= set(all_pairs) and a != c
     # the same cells at another factor
     assert ledge_pairs(problem_for(TINY, factor=2), 7, seed=3)[0] == a
-    r = invoke(tiny, "--max-pairs", "7", "--seed", "3", "--format", "json", "--no-memory")
+    r = cli("bench", tiny, "--max-pairs", "7", "--seed", "3", "--format", "json", "--no-memory")
     conf = json.loads(r.stdout)[0]
     assert (conf["pairs"], conf["pairs_total"], conf["sampled"], conf["seed"]) == (7, total, True, 3)
     assert conf["astar"]["memory_mb"] is None
@@ -195,8 +187,8 @@ def test_sampling_is_deterministic_and_reported(tiny: Path) -> None:
 # Crossover --------------------------------------------------------------------------------
 
 
-def test_crossover_agrees_with_paastar_and_reports_n_star(tiny: Path) -> None:
-    r = invoke(tiny, "--crossover", "--format", "json", "--no-memory", "--build-repeats", "2", "--max-pairs", "20")
+def test_crossover_agrees_with_paastar_and_reports_n_star(cli, tiny: Path) -> None:
+    r = cli("bench", tiny, "--crossover", "--format", "json", "--no-memory", "--build-repeats", "2", "--max-pairs", "20")
     assert r.exit_code == EXIT_OK, r.output
     c = json.loads(r.stdout)[0]["crossover"]
     assert c["agree"] == c["queries"] > 0  # the graph answers every query as PAA* does
@@ -228,31 +220,29 @@ def test_quartiles_are_ordered_and_nan_when_empty() -> None:
 # Configuration and legends ---------------------------------------------------------------
 
 
-def test_configuration_is_read_and_flags_override_it(tiny: Path) -> None:
+def test_configuration_is_read_and_flags_override_it(cli, tiny: Path) -> None:
     (tiny.parent / "paastar.toml").write_text("[physics]\njump_height = 2.5\njump_distance = 5.0\nfactor = 2\n")
-    conf = json.loads(invoke(tiny, "--max-pairs", "3", "--no-memory", "--format", "json").stdout)[0]
+    conf = json.loads(cli("bench", tiny, "--max-pairs", "3", "--no-memory", "--format", "json").stdout)[0]
     assert (conf["physics"]["jump_height"], conf["physics"]["jump_distance"], conf["factor"]) == (
         pytest.approx(2.5), pytest.approx(5.0), 2)
-    r = invoke(tiny, "--max-pairs", "3", "--no-memory", "--format", "json", "--jump-height", "3", "--factor", "1")
+    r = cli("bench", tiny, "--max-pairs", "3", "--no-memory", "--format", "json", "--jump-height", "3", "--factor", "1")
     conf = json.loads(r.stdout)[0]
     assert (conf["physics"]["jump_height"], conf["physics"]["jump_distance"], conf["factor"]) == (
         pytest.approx(3.0), pytest.approx(5.0), 1)
-    conf = json.loads(invoke(tiny, "--max-pairs", "3", "--no-memory", "--format", "json", "--no-config").stdout)[0]
+    conf = json.loads(cli("bench", tiny, "--max-pairs", "3", "--no-memory", "--format", "json", "--no-config").stdout)[0]
     assert (conf["physics"]["jump_height"], conf["factor"]) == (pytest.approx(4.0), 1)
 
 
-def test_builtin_vglc_legend(tmp_path: Path) -> None:
+def test_builtin_vglc_legend(cli, tmp_path: Path) -> None:
     level = tmp_path / "mario.txt"  # VGLC SMB: 'S' is a brick, not a spawn
     level.write_text("----------\n----SS----\n----------\n--------X-\nXXXX--XXXX\nXXXX--XXXX\n")
-    r = invoke(level, "--legend", "vglc-smb", "--no-memory", "--format", "json")
+    r = cli("bench", level, "--legend", "vglc-smb", "--no-memory", "--format", "json")
     assert r.exit_code == EXIT_OK, r.output
     conf = json.loads(r.stdout)[0]
     assert conf["ledges"] >= 4 and conf["pairs"] == conf["pairs_total"] > 0
-    r = invoke(level, "--no-memory")  # the default legend has no 'S' brick: a second spawn
+    r = cli("bench", level, "--no-memory")  # the default legend has no 'S' brick: a second spawn
     assert r.exit_code == EXIT_ERROR and "second spawn" in r.output
-    assert invoke(level, "--legend", "no-such-legend").exit_code == EXIT_ERROR
-
-
+    cli.expect(EXIT_ERROR, "bench", level, "--legend", "no-such-legend")
 # The paper-shaped maps --------------------------------------------------------------------
 
 DIMENSIONS = {
@@ -313,9 +303,9 @@ def test_paper_map_jumps_are_at_the_limit(name: str) -> None:
         assert lost, f"{name}: the profile {weaker} reaches every pair that {(H, D)} does"
 
 
-def test_paper_profiles_option_uses_the_table() -> None:
+def test_paper_profiles_option_uses_the_table(cli) -> None:
     name = "sotn_stairs_like.txt"
-    r = invoke(PAPER / name, "--paper-profiles", "--max-pairs", "2", "--no-memory", "--format", "json",
+    r = cli("bench", PAPER / name, "--paper-profiles", "--max-pairs", "2", "--no-memory", "--format", "json",
                "--jump-height", "9")
     assert r.exit_code == EXIT_OK, r.output
     conf = json.loads(r.stdout)[0]

@@ -8,36 +8,28 @@ from pathlib import Path
 
 import pytest
 from PIL import Image
-from typer.testing import CliRunner
 
-from paastar_cli.cli import app
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-runner = CliRunner()
-ENV = {"COLUMNS": "200", "NO_COLOR": "1", "TERM": "dumb"}
 
 
-def invoke(*args: str):
-    return runner.invoke(app, [str(a) for a in args], env=ENV)
-
-
-def as_json(*args: str) -> dict:
-    r = invoke("check", *args, "--format", "json")
+def as_json(cli, *args: str) -> dict:
+    r = cli("check", *args, "--format", "json")
     doc = json.loads(r.stdout)
     doc["_exit"] = r.exit_code
     return doc
 
 
-def test_clean_level_passes_quietly() -> None:
-    r = invoke("check", EXAMPLES / "clean.txt")
+def test_clean_level_passes_quietly(cli) -> None:
+    r = cli("check", EXAMPLES / "clean.txt")
     assert r.exit_code == EXIT_OK, r.output
     assert "all 1 file(s) pass" in r.stdout
     assert "findings in" not in r.stdout
 
 
-def test_unreachable_platform_is_reported_with_the_numbers() -> None:
-    doc = as_json(EXAMPLES / "unreachable_platform.txt")
+def test_unreachable_platform_is_reported_with_the_numbers(cli) -> None:
+    doc = as_json(cli, EXAMPLES / "unreachable_platform.txt")
     assert doc["_exit"] == EXIT_OK  # default --fail-on is goal,softlock
     (f,) = doc["files"]
     assert f["goal_reachable"] is True
@@ -47,20 +39,20 @@ def test_unreachable_platform_is_reported_with_the_numbers() -> None:
     (jump,) = f["impossible_jumps"]
     assert jump["from"] == [3, 8] and jump["to"] == [3, 2]
     assert jump["miss"] == "needs 6.0 cells of height, a jump reaches 4.0"
-    assert as_json(EXAMPLES / "unreachable_platform.txt", "--fail-on", "unreachable")["_exit"] == EXIT_FAIL
+    assert as_json(cli, EXAMPLES / "unreachable_platform.txt", "--fail-on", "unreachable")["_exit"] == EXIT_FAIL
 
 
-def test_softlock_pit_fails_by_default_and_not_with_fail_on_goal() -> None:
-    doc = as_json(EXAMPLES / "softlock_pit.txt")
+def test_softlock_pit_fails_by_default_and_not_with_fail_on_goal(cli) -> None:
+    doc = as_json(cli, EXAMPLES / "softlock_pit.txt")
     assert doc["_exit"] == EXIT_FAIL
     (f,) = doc["files"]
     assert [(s["x0"], s["x1"], s["y"]) for s in f["softlocks"]] == [(7, 10, 11)]
-    assert as_json(EXAMPLES / "softlock_pit.txt", "--fail-on", "goal")["_exit"] == EXIT_OK
-    assert as_json(EXAMPLES / "softlock_pit.txt", "--fail-on", "none")["_exit"] == EXIT_OK
+    assert as_json(cli, EXAMPLES / "softlock_pit.txt", "--fail-on", "goal")["_exit"] == EXIT_OK
+    assert as_json(cli, EXAMPLES / "softlock_pit.txt", "--fail-on", "none")["_exit"] == EXIT_OK
 
 
-def test_too_high_goal_is_unreachable() -> None:
-    doc = as_json(EXAMPLES / "too_high.txt")
+def test_too_high_goal_is_unreachable(cli) -> None:
+    doc = as_json(cli, EXAMPLES / "too_high.txt")
     assert doc["_exit"] == EXIT_FAIL
     (f,) = doc["files"]
     assert f["goal_reachable"] is False and f["goal_status"] == "unreachable"
@@ -68,40 +60,40 @@ def test_too_high_goal_is_unreachable() -> None:
     # The wall is 5 cells: a jump whose apex is exactly 5 is level with the top only at one
     # instant and cannot step on (the exact trajectory mode); a little more height does it,
     # and the floor behind the wall can be left the same way, so nothing else fails.
-    doc5 = as_json(EXAMPLES / "too_high.txt", "--jump-height", "5")
+    doc5 = as_json(cli, EXAMPLES / "too_high.txt", "--jump-height", "5")
     assert doc5["files"][0]["goal_status"] == "unreachable"
-    doc55 = as_json(EXAMPLES / "too_high.txt", "--jump-height", "5.5")
+    doc55 = as_json(cli, EXAMPLES / "too_high.txt", "--jump-height", "5.5")
     assert doc55["files"][0]["goal_status"] == "reachable" and doc55["_exit"] == EXIT_OK
     # The paper's grid-line arcs are more generous at the apex and stricter at the corner.
-    paper = as_json(EXAMPLES / "too_high.txt", "--jump-height", "5", "--trajectory", "paper")
+    paper = as_json(cli, EXAMPLES / "too_high.txt", "--jump-height", "5", "--trajectory", "paper")
     assert paper["files"][0]["goal_status"] == "reachable"
     assert [s["x0"] for s in paper["files"][0]["softlocks"]] == [14]
 
 
-def test_all_pairs_lists_ordered_pairs_and_engines_agree() -> None:
-    fast = as_json(EXAMPLES / "detour.txt", "--all-pairs")
-    slow = as_json(EXAMPLES / "detour.txt", "--all-pairs", "--engine", "pairwise")
+def test_all_pairs_lists_ordered_pairs_and_engines_agree(cli) -> None:
+    fast = as_json(cli, EXAMPLES / "detour.txt", "--all-pairs")
+    slow = as_json(cli, EXAMPLES / "detour.txt", "--all-pairs", "--engine", "pairwise")
     (a,), (b,) = fast["files"], slow["files"]
     assert a["reachable_pairs"] and sorted(a["reachable_pairs"]) == sorted(b["reachable_pairs"])
     for pair in a["reachable_pairs"]:
         assert pair[0] != pair[1]
 
 
-def test_level_without_goal_uses_the_spawn_for_softlocks(tmp_path: Path) -> None:
+def test_level_without_goal_uses_the_spawn_for_softlocks(cli, tmp_path: Path) -> None:
     text = (EXAMPLES / "softlock_pit.txt").read_text().replace("G", ".")
     p = tmp_path / "nogoal.txt"
     p.write_text(text)
-    doc = as_json(p)
+    doc = as_json(cli, p)
     (f,) = doc["files"]
     assert f["goal_reachable"] is None and f["goal_status"] == "no-goal"
     assert [(s["x0"], s["y"]) for s in f["softlocks"]] == [(7, 11)]
 
 
-def test_a_broken_file_does_not_stop_the_others(tmp_path: Path) -> None:
+def test_a_broken_file_does_not_stop_the_others(cli, tmp_path: Path) -> None:
     bad = tmp_path / "bad.txt"
     bad.write_text("S.Q\n###\n")
-    r = invoke("check", EXAMPLES / "clean.txt", bad, EXAMPLES / "softlock_pit.txt", "--format", "json")
-    assert r.exit_code == EXIT_ERROR
+    r = cli("check", EXAMPLES / "clean.txt", bad, EXAMPLES / "softlock_pit.txt", "--format", "json")
+    assert r.exit_code == EXIT_ERROR, r.output
     doc = json.loads(r.stdout)
     assert [f["path"] for f in doc["files"]] == [str(EXAMPLES / "clean.txt"), str(bad), str(EXAMPLES / "softlock_pit.txt")]
     assert doc["files"][1]["ok"] is False and ":1:3: unknown character 'Q'" in doc["files"][1]["error"]
@@ -119,41 +111,42 @@ def test_a_broken_file_does_not_stop_the_others(tmp_path: Path) -> None:
         (["--spawn", "8,9"], "overlaps the solid cell"),
     ],
 )
-def test_usage_errors_exit_2(args: list[str], needle: str) -> None:
-    r = invoke("check", EXAMPLES / "clean.txt", *args)
+def test_usage_errors_exit_2(cli, args: list[str], needle: str) -> None:
+    r = cli("check", EXAMPLES / "clean.txt", *args)
     assert r.exit_code == EXIT_ERROR, r.output
     assert needle in r.stderr
 
 
-def test_png_examples_match_their_text_twins() -> None:
+def test_png_examples_match_their_text_twins(cli) -> None:
     for png in sorted(EXAMPLES.glob("*.png")):
         twin = png.with_suffix(".txt")
         assert twin.exists(), f"{png.name} has no text twin"
-        a, b = as_json(png), as_json(twin)
+        a, b = as_json(cli, png), as_json(cli, twin)
         fa, fb = a["files"][0], b["files"][0]
         for key in ("goal_status", "unreachable_ledges", "softlocks", "ledges"):
             assert fa[key] == fb[key], (png.name, key)
 
 
-def test_images_are_written_per_file(tmp_path: Path) -> None:
+def test_images_are_written_per_file(cli, tmp_path: Path) -> None:
     out = tmp_path / "pics"
     out.mkdir()
-    r = invoke("check", EXAMPLES / "clean.txt", EXAMPLES / "softlock_pit.txt", "--image-dir", out)
+    r = cli("check", EXAMPLES / "clean.txt", EXAMPLES / "softlock_pit.txt", "--image-dir", out)
     assert r.exit_code == EXIT_FAIL, r.output
     names = sorted(p.name for p in out.iterdir())
     assert names == ["clean.png", "softlock_pit.png"]
     with Image.open(out / "softlock_pit.png") as im:
         assert im.width >= 28 * 3
-    r = invoke("check", EXAMPLES / "clean.txt", EXAMPLES / "softlock_pit.txt", "--image", tmp_path / "x.png")
+    r = cli("check", EXAMPLES / "clean.txt", EXAMPLES / "softlock_pit.txt", "--image", tmp_path / "x.png")
     assert r.exit_code == EXIT_ERROR and "--image-dir" in r.stderr
 
 
-def test_input_is_never_overwritten(tmp_path: Path) -> None:
+def test_input_is_never_overwritten(cli, tmp_path: Path) -> None:
     lvl = tmp_path / "clean.txt"
     shutil.copy(EXAMPLES / "clean.txt", lvl)
     before = lvl.read_bytes()
-    r = invoke("check", lvl, "--image", lvl)
-    assert r.exit_code == EXIT_ERROR and lvl.read_bytes() == before
+    r = cli("check", lvl, "--image", lvl)
+    assert r.exit_code == EXIT_ERROR, r.output
+    assert lvl.read_bytes() == before
 
 
 def _without_times(doc: dict) -> dict:
@@ -163,17 +156,17 @@ def _without_times(doc: dict) -> dict:
     return doc
 
 
-def test_jobs_give_the_same_report_in_the_same_order(tmp_path: Path) -> None:
+def test_jobs_give_the_same_report_in_the_same_order(cli, tmp_path: Path) -> None:
     files = [EXAMPLES / n for n in ("softlock_pit.txt", "clean.txt", "too_high.png", "unreachable_platform.txt")]
     bad = tmp_path / "bad.txt"
     bad.write_text("S#Q\n")
-    one = as_json(*files, bad)
-    two = as_json(*files, bad, "--jobs", "2")
+    one = as_json(cli, *files, bad)
+    two = as_json(cli, *files, bad, "--jobs", "2")
     assert one["_exit"] == two["_exit"] == EXIT_ERROR
     assert _without_times(one) == _without_times(two)
     assert [f["path"] for f in two["files"]] == [str(f) for f in [*files, bad]]
 
 
-def test_a_directory_expands_to_its_levels() -> None:
-    doc = as_json(EXAMPLES / "tiled")
+def test_a_directory_expands_to_its_levels(cli) -> None:
+    doc = as_json(cli, EXAMPLES / "tiled")
     assert sorted(Path(f["path"]).name for f in doc["files"]) == ["level.tmj", "level.tmx"]

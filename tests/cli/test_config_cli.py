@@ -10,18 +10,10 @@ import tomllib
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from paastar_cli.cli import app
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-runner = CliRunner()
-ENV = {"COLUMNS": "200", "NO_COLOR": "1", "TERM": "dumb"}
-
-
-def invoke(*args: object):
-    return runner.invoke(app, [str(a) for a in args], env=ENV)
 
 
 def write(path: Path, text: str) -> Path:
@@ -67,8 +59,8 @@ def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
 # paastar config ----------------------------------------------------------------------------
 
 
-def test_config_text_shows_every_value_and_its_source(project: Path) -> None:
-    r = invoke("config", "levels/water/high.txt")
+def test_config_text_shows_every_value_and_its_source(cli, project: Path) -> None:
+    r = cli("config", "levels/water/high.txt")
     assert r.exit_code == EXIT_OK, r.output
     out = r.stdout
     assert "# configuration: paastar.toml" in out
@@ -89,8 +81,8 @@ def test_config_text_shows_every_value_and_its_source(project: Path) -> None:
     assert doc["physics"]["jump_height"] == 3.0 and doc["legend"]["png"]["spawn"] == "#00ff00"
 
 
-def test_config_json_and_command_line_provenance(project: Path) -> None:
-    r = invoke(
+def test_config_json_and_command_line_provenance(cli, project: Path) -> None:
+    r = cli(
         "config",
         "levels/high.txt",
         "--format",
@@ -120,13 +112,13 @@ def test_config_json_and_command_line_provenance(project: Path) -> None:
     assert doc["physics"]["jump_height"] == pytest.approx(20.0**2 / (2 * 49.4))
 
 
-def test_config_without_a_file_and_with_no_config(project: Path) -> None:
-    doc = json.loads(invoke("config", "levels/high.txt", "-f", "json", "--no-config").stdout)
+def test_config_without_a_file_and_with_no_config(cli, project: Path) -> None:
+    doc = json.loads(cli("config", "levels/high.txt", "-f", "json", "--no-config").stdout)
     assert doc["config"] is None
     assert {v["source"] for v in doc["settings"].values()} == {"default"}
     elsewhere = write(project / "other" / "mine.toml", "[physics]\njump_height = 2.5\n")
     doc = json.loads(
-        invoke("config", "levels/high.txt", "-f", "json", "--config", elsewhere).stdout
+        cli("config", "levels/high.txt", "-f", "json", "--config", elsewhere).stdout
     )
     assert (
         doc["config"] == "other/mine.toml"
@@ -134,13 +126,13 @@ def test_config_without_a_file_and_with_no_config(project: Path) -> None:
     )
 
 
-def test_config_for_a_level_in_pyproject(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_config_for_a_level_in_pyproject(cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     write(
         tmp_path / "pyproject.toml",
         "[tool.paastar]\nlegend = 'vglc-smb'\n[tool.paastar.physics]\npreset = 'smb-small-mario'\n",
     )
     monkeypatch.chdir(tmp_path)
-    doc = json.loads(invoke("config", "world/1-1.txt", "-f", "json").stdout)
+    doc = json.loads(cli("config", "world/1-1.txt", "-f", "json").stdout)
     assert doc["config"] == "pyproject.toml"
     assert doc["settings"]["legend"]["source"] == "pyproject.toml:[tool.paastar].legend"
     assert doc["settings"]["physics.bottom"] == {
@@ -149,24 +141,24 @@ def test_config_for_a_level_in_pyproject(tmp_path: Path, monkeypatch: pytest.Mon
     }
 
 
-def test_bad_config_is_exit_2_with_one_line(project: Path) -> None:
+def test_bad_config_is_exit_2_with_one_line(cli, project: Path) -> None:
     write(project / "paastar.toml", "[physics]\njump_height = 'x'\n")
-    r = invoke("config", "levels/high.txt")
-    assert r.exit_code == EXIT_ERROR
+    r = cli("config", "levels/high.txt")
+    assert r.exit_code == EXIT_ERROR, r.output
     assert (
         r.stderr
         == "error: paastar.toml: physics.jump_height: must be a positive number of cells, got 'x'\n"
     )
     write(project / "paastar.toml", "[physics]\njump_hieght = 3\n")
-    r = invoke("check", "levels/high.txt")
-    assert r.exit_code == EXIT_ERROR
+    r = cli("check", "levels/high.txt")
+    assert r.exit_code == EXIT_ERROR, r.output
     assert r.stderr.startswith(
         "error: paastar.toml: physics.jump_hieght: unknown key (known: preset, jump_height,"
     )
     assert "Traceback" not in r.output
 
 
-def test_config_rejects_bad_flags(project: Path) -> None:
+def test_config_rejects_bad_flags(cli, project: Path) -> None:
     for args, message in (
         (("--legend", "zelda"), "error: --legend: unknown built-in legend 'zelda'"),
         (
@@ -179,51 +171,51 @@ def test_config_rejects_bad_flags(project: Path) -> None:
         ),
         (("--format", "yaml"), "error: --format must be one of table, json"),
     ):
-        r = invoke("config", "levels/high.txt", *args)
+        r = cli("config", "levels/high.txt", *args)
         assert r.exit_code == EXIT_ERROR and r.stderr.startswith(message), (args, r.stderr)
 
 
 # check and path read it ------------------------------------------------------------------
 
 
-def check_json(*args: object) -> dict:
-    r = invoke("check", *args, "--format", "json")
+def check_json(cli, *args: object) -> dict:
+    r = cli("check", *args, "--format", "json")
     doc = json.loads(r.stdout)
     doc["_exit"] = r.exit_code
     doc["_stderr"] = r.stderr
     return doc
 
 
-def test_check_uses_the_nearest_config_and_flags_override_it(project: Path) -> None:
+def test_check_uses_the_nearest_config_and_flags_override_it(cli, project: Path) -> None:
     # The project's 6-cell jump reaches too_high.txt's goal; the water override's swim
     # profile (3 cells) does not.
-    doc = check_json("levels/high.txt", "levels/water/high.txt")
+    doc = check_json(cli, "levels/high.txt", "levels/water/high.txt")
     high, water = doc["files"]
     assert high["goal_status"] == "reachable" and water["goal_status"] == "unreachable"
     assert doc["_exit"] == EXIT_FAIL
     # The command line wins over the file and the override.
-    doc = check_json("levels/high.txt", "levels/water/high.txt", "--jump-height", "6")
+    doc = check_json(cli, "levels/high.txt", "levels/water/high.txt", "--jump-height", "6")
     assert [f["goal_status"] for f in doc["files"]] == ["reachable", "reachable"]
-    doc = check_json("levels/high.txt", "--profile", "swim")
+    doc = check_json(cli, "levels/high.txt", "--profile", "swim")
     assert doc["files"][0]["goal_status"] == "unreachable"
-    doc = check_json("levels/high.txt", "--no-config")
+    doc = check_json(cli, "levels/high.txt", "--no-config")
     assert doc["files"][0]["goal_status"] == "unreachable"  # the built-in 4-cell jump
 
 
-def test_check_fail_on_from_the_config(project: Path) -> None:
+def test_check_fail_on_from_the_config(cli, project: Path) -> None:
     write(
         project / "levels" / "water" / "paastar.toml",
         "fail-on = 'none'\n[physics]\njump_height = 3.0\n",
     )
-    doc = check_json("levels/water/high.txt")
+    doc = check_json(cli, "levels/water/high.txt")
     assert doc["files"][0]["goal_status"] == "unreachable" and doc["_exit"] == EXIT_OK
-    assert check_json("levels/water/high.txt", "--fail-on", "goal")["_exit"] == EXIT_FAIL
+    assert check_json(cli, "levels/water/high.txt", "--fail-on", "goal")["_exit"] == EXIT_FAIL
 
 
-def test_a_bad_config_for_one_level_does_not_stop_the_others(project: Path) -> None:
+def test_a_bad_config_for_one_level_does_not_stop_the_others(cli, project: Path) -> None:
     write(project / "broken" / "paastar.toml", "[physics]\nagent = 'big'\n")
     shutil.copy(EXAMPLES / "clean.txt", project / "broken" / "clean.txt")
-    doc = check_json("broken/clean.txt", "levels/high.txt")
+    doc = check_json(cli, "broken/clean.txt", "levels/high.txt")
     assert doc["_exit"] == EXIT_ERROR
     assert (
         doc["_stderr"]
@@ -234,15 +226,15 @@ def test_a_bad_config_for_one_level_does_not_stop_the_others(project: Path) -> N
     assert by_path["broken/clean.txt"]["ok"] is False
 
 
-def test_an_unknown_profile_is_that_files_error(project: Path) -> None:
+def test_an_unknown_profile_is_that_files_error(cli, project: Path) -> None:
     write(project / "solo" / "paastar.toml", "[physics]\njump_height = 6.0\n")
     shutil.copy(EXAMPLES / "too_high.txt", project / "solo" / "high.txt")
-    r = invoke("check", "levels/water/high.txt", "solo/high.txt", "--profile", "swim")
-    assert r.exit_code == EXIT_ERROR
+    r = cli("check", "levels/water/high.txt", "solo/high.txt", "--profile", "swim")
+    assert r.exit_code == EXIT_ERROR, r.output
     assert "error: --profile: no profile 'swim' in solo/paastar.toml or built in" in r.stderr
 
 
-def test_path_uses_the_config_and_the_text_legend(project: Path) -> None:
+def test_path_uses_the_config_and_the_text_legend(cli, project: Path) -> None:
     write(
         project / "odd" / "paastar.toml",
         "[legend]\nsolid = ['O']\nempty = ['_']\nspawn = 'a'\ngoal = 'b'\n[physics]\njump_height = 2.0\n",
@@ -258,16 +250,16 @@ def test_path_uses_the_config_and_the_text_legend(project: Path) -> None:
         OOOOOO
     """,
     )
-    r = invoke("path", "odd/step.txt", "--format", "json")
+    r = cli("path", "odd/step.txt", "--format", "json")
     assert r.exit_code == EXIT_FAIL, r.output  # a 2-cell jump cannot climb 3 cells
     assert json.loads(r.stdout)["found"] is False
-    r = invoke("path", "odd/step.txt", "--format", "json", "--jump-height", "3.5")
+    r = cli("path", "odd/step.txt", "--format", "json", "--jump-height", "3.5")
     assert r.exit_code == EXIT_OK, r.output
-    r = invoke("path", "odd/step.txt", "--legend", "default")
+    r = cli("path", "odd/step.txt", "--legend", "default")
     assert r.exit_code == EXIT_ERROR and "unknown character '_'" in r.stderr
 
 
-def test_vglc_legend_and_mario_profile_by_flag(tmp_path: Path) -> None:
+def test_vglc_legend_and_mario_profile_by_flag(cli, tmp_path: Path) -> None:
     level = write(
         tmp_path / "smb.txt",
         """
@@ -281,13 +273,13 @@ def test_vglc_legend_and_mario_profile_by_flag(tmp_path: Path) -> None:
         XXXXXXXXX-----XXXXX--XXX
     """,
     )
-    r = invoke(
+    r = cli(
         "check", level, "--legend", "vglc-smb", "--profile", "smb-small-mario", "--format", "json"
     )
     assert r.exit_code == EXIT_OK, r.output
     (f,) = json.loads(r.stdout)["files"]
     assert f["goal_reachable"] is True
-    r = invoke(
+    r = cli(
         "path",
         level,
         "--legend",
@@ -300,7 +292,7 @@ def test_vglc_legend_and_mario_profile_by_flag(tmp_path: Path) -> None:
     assert r.exit_code == EXIT_FAIL, r.output  # the 5-tile gap needs the preset's distance
 
 
-def test_png_colour_legend_through_check(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_png_colour_legend_through_check(cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     import numpy as np
     from PIL import Image
 
@@ -312,11 +304,11 @@ def test_png_colour_legend_through_check(tmp_path: Path, monkeypatch: pytest.Mon
     rows = [[W, W, W, W, W], [Y, W, W, W, M], [L, L, L, L, L]]
     Image.fromarray(np.asarray(rows, dtype=np.uint8)).save(tmp_path / "l.png")
     monkeypatch.chdir(tmp_path)
-    r = invoke("check", "l.png", "--format", "json")
+    r = cli("check", "l.png", "--format", "json")
     assert r.exit_code == EXIT_OK, r.output
     (f,) = json.loads(r.stdout)["files"]
     assert f["goal_reachable"] is True  # the light blue floor is solid only through the legend
-    r = invoke("check", "l.png", "--no-config", "--format", "json")
+    r = cli("check", "l.png", "--no-config", "--format", "json")
     (f,) = json.loads(r.stdout)["files"]
     assert (
         f["goal_reachable"] is None and f["goal_status"] == "no-goal"

@@ -8,18 +8,10 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from paastar_cli.cli import app
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-runner = CliRunner()
-ENV = {"COLUMNS": "200", "NO_COLOR": "1"}
-
-
-def invoke(*args):
-    return runner.invoke(app, [str(a) for a in args], env=ENV)
 
 
 def filled(text: str) -> str:
@@ -36,36 +28,34 @@ def versions(tmp_path: Path) -> tuple[Path, Path]:
     return broken, fixed
 
 
-def test_a_new_softlock_is_a_failing_regression(versions) -> None:
+def test_a_new_softlock_is_a_failing_regression(cli, versions) -> None:
     fixed, broken = versions[1], versions[0]
-    r = invoke("diff", fixed, broken, "--format", "json")
+    r = cli("diff", fixed, broken, "--format", "json")
     assert r.exit_code == EXIT_FAIL, r.output
     doc = json.loads(r.stdout)
     assert [c["rule"] for c in doc["regressions"]] == ["PAA002"]
     assert doc["failing"] is True
 
 
-def test_fixing_it_is_an_improvement_and_passes(versions) -> None:
-    r = invoke("diff", *versions)
+def test_fixing_it_is_an_improvement_and_passes(cli, versions) -> None:
+    r = cli("diff", *versions)
     assert r.exit_code == EXIT_OK, r.output
     assert "improvement" in r.stdout and "PAA002" in r.stdout
 
 
-def test_identical_versions(versions) -> None:
-    r = invoke("diff", versions[0], versions[0])
+def test_identical_versions(cli, versions) -> None:
+    r = cli("diff", versions[0], versions[0])
     assert r.exit_code == EXIT_OK and "no change in reachability" in r.stdout
 
 
-def test_fail_on_narrows_what_fails(versions) -> None:
-    assert invoke("diff", versions[1], versions[0], "--fail-on", "goal").exit_code == EXIT_OK
-
-
+def test_fail_on_narrows_what_fails(cli, versions) -> None:
+    cli.expect(EXIT_OK, "diff", versions[1], versions[0], "--fail-on", "goal")
 def git(*args: str, cwd: Path) -> None:
     subprocess.run(["git", *args], cwd=cwd, check=True, capture_output=True)
 
 
 @pytest.mark.skipif(shutil.which("git") is None, reason="needs git")
-def test_rev_compares_with_the_committed_version(tmp_path: Path) -> None:
+def test_rev_compares_with_the_committed_version(cli, tmp_path: Path) -> None:
     repo = tmp_path / "levels"
     repo.mkdir()
     git("init", "-q", cwd=repo)
@@ -76,7 +66,7 @@ def test_rev_compares_with_the_committed_version(tmp_path: Path) -> None:
     git("add", "pit.txt", cwd=repo)
     git("commit", "-qm", "fixed level", cwd=repo)
     level.write_text((EXAMPLES / "softlock_pit.txt").read_text())  # the edit digs the pit
-    r = invoke("diff", "--rev", "HEAD", level, "--format", "json")
+    r = cli("diff", "--rev", "HEAD", level, "--format", "json")
     assert r.exit_code == EXIT_FAIL, r.output
     doc = json.loads(r.stdout)
     assert doc["old"] == f"{level}@HEAD"
@@ -84,23 +74,23 @@ def test_rev_compares_with_the_committed_version(tmp_path: Path) -> None:
     # A level that did not exist at the revision: everything wrong with it is new.
     new = repo / "new.txt"
     new.write_text((EXAMPLES / "too_high.txt").read_text())
-    r = invoke("diff", "--rev", "HEAD", new, "--format", "json")
-    assert r.exit_code == EXIT_FAIL
+    r = cli("diff", "--rev", "HEAD", new, "--format", "json")
+    assert r.exit_code == EXIT_FAIL, r.output
     assert "PAA001" in [c["rule"] for c in json.loads(r.stdout)["regressions"]]
-    r = invoke("diff", "--rev", "no-such-rev", level)
+    r = cli("diff", "--rev", "no-such-rev", level)
     assert r.exit_code == EXIT_ERROR and "not a commit" in r.stderr
 
 
-def test_rev_outside_a_repository_is_a_usage_error(tmp_path: Path) -> None:
+def test_rev_outside_a_repository_is_a_usage_error(cli, tmp_path: Path) -> None:
     level = tmp_path / "x.txt"
     level.write_text("S..G\n####\n")
-    r = invoke("diff", "--rev", "HEAD", level)
-    assert r.exit_code == EXIT_ERROR
+    r = cli("diff", "--rev", "HEAD", level)
+    assert r.exit_code == EXIT_ERROR, r.output
     assert "git" in r.stderr and r.stderr.count("\n") == 1
 
 
-def test_usage_errors(versions) -> None:
-    r = invoke("diff", versions[0])
+def test_usage_errors(cli, versions) -> None:
+    r = cli("diff", versions[0])
     assert r.exit_code == EXIT_ERROR and "OLD and NEW" in r.stderr
-    r = invoke("diff", versions[0], versions[1], "--format", "sarif")
+    r = cli("diff", versions[0], versions[1], "--format", "sarif")
     assert r.exit_code == EXIT_ERROR and "no diff output" in r.stderr

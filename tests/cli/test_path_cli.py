@@ -9,10 +9,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers import CLI_ENV
 from PIL import Image
-from typer.testing import CliRunner
 
-from paastar_cli.cli import app
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -30,13 +29,6 @@ STEP = """\
 ##########
 """
 
-runner = CliRunner()
-ENV = {"COLUMNS": "160", "NO_COLOR": "1", "TERM": "dumb"}
-
-
-def invoke(*args: str):
-    return runner.invoke(app, list(args), env=ENV)
-
 
 @pytest.fixture
 def step_level(tmp_path: Path) -> Path:
@@ -45,23 +37,23 @@ def step_level(tmp_path: Path) -> Path:
     return p
 
 
-def test_reachable_step_prints_path_and_exits_0(step_level: Path) -> None:
-    r = invoke("path", str(step_level), "--jump-height", "3.5")
+def test_reachable_step_prints_path_and_exits_0(cli, step_level: Path) -> None:
+    r = cli("path", str(step_level), "--jump-height", "3.5")
     assert r.exit_code == EXIT_OK, r.output
     assert r.stdout.splitlines()[0].startswith("traversable")
     assert "PAA* path" in r.stdout and "jumping" in r.stdout
 
 
-def test_too_high_step_exits_1_and_names_the_numbers(step_level: Path) -> None:
-    r = invoke("path", str(step_level), "--jump-height", "2.5")
+def test_too_high_step_exits_1_and_names_the_numbers(cli, step_level: Path) -> None:
+    r = cli("path", str(step_level), "--jump-height", "2.5")
     assert r.exit_code == EXIT_FAIL, r.output
     assert r.stdout.startswith("not traversable")
     assert "jump-reachability" in r.stdout
     assert "needs 3.0 cells of height, a jump reaches 2.5" in r.stdout
 
 
-def test_json_has_the_documented_keys(step_level: Path) -> None:
-    r = invoke("path", str(step_level), "--jump-height", "2.5", "--format", "json")
+def test_json_has_the_documented_keys(cli, step_level: Path) -> None:
+    r = cli("path", str(step_level), "--jump-height", "2.5", "--format", "json")
     assert r.exit_code == EXIT_FAIL, r.output
     doc = json.loads(r.stdout)
     assert doc["found"] is False and doc["path"] == [] and doc["status"] == "unreachable"
@@ -74,8 +66,8 @@ def test_json_has_the_documented_keys(step_level: Path) -> None:
         assert key in doc["stats"]
 
 
-def test_json_path_states_and_cost(step_level: Path) -> None:
-    r = invoke("path", str(step_level), "--format", "json")
+def test_json_path_states_and_cost(cli, step_level: Path) -> None:
+    r = cli("path", str(step_level), "--format", "json")
     assert r.exit_code == EXIT_OK, r.output
     doc = json.loads(r.stdout)
     assert doc["found"] is True
@@ -85,18 +77,16 @@ def test_json_path_states_and_cost(step_level: Path) -> None:
     assert doc["cost"] >= len(doc["path"]) - 1
 
 
-def test_from_and_to_override_markers(step_level: Path) -> None:
-    r = invoke("path", str(step_level), "--from", "0,7", "--to", "9,7", "-f", "json")
+def test_from_and_to_override_markers(cli, step_level: Path) -> None:
+    r = cli("path", str(step_level), "--from", "0,7", "--to", "9,7", "-f", "json")
     assert r.exit_code == EXIT_OK, r.output
     doc = json.loads(r.stdout)
     assert doc["from"] == [0, 7] and doc["to"] == [9, 7]
 
 
-def test_factor_two_gives_the_same_verdicts(step_level: Path) -> None:
-    assert invoke("path", str(step_level), "--jump-height", "3.5", "--factor", "2").exit_code == EXIT_OK
-    assert invoke("path", str(step_level), "--jump-height", "2.5", "--factor", "2").exit_code == EXIT_FAIL
-
-
+def test_factor_two_gives_the_same_verdicts(cli, step_level: Path) -> None:
+    cli.expect(EXIT_OK, "path", str(step_level), "--jump-height", "3.5", "--factor", "2")
+    cli.expect(EXIT_FAIL, "path", str(step_level), "--jump-height", "2.5", "--factor", "2")
 @pytest.mark.parametrize(
     "args, needle",
     [
@@ -111,8 +101,8 @@ def test_factor_two_gives_the_same_verdicts(step_level: Path) -> None:
         (["--agent", "1x9"], "leaves the grid"),
     ],
 )
-def test_bad_usage_is_one_line_and_exit_2(step_level: Path, args: list[str], needle: str) -> None:
-    r = invoke("path", str(step_level), *args)
+def test_bad_usage_is_one_line_and_exit_2(cli, step_level: Path, args: list[str], needle: str) -> None:
+    r = cli("path", str(step_level), *args)
     assert r.exit_code == EXIT_ERROR, r.output
     lines = [line for line in r.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("error: "), r.stderr
@@ -120,59 +110,55 @@ def test_bad_usage_is_one_line_and_exit_2(step_level: Path, args: list[str], nee
     assert "Traceback" not in r.output
 
 
-def test_missing_file_and_unknown_character(tmp_path: Path) -> None:
-    r = invoke("path", str(tmp_path / "nope.txt"))
+def test_missing_file_and_unknown_character(cli, tmp_path: Path) -> None:
+    r = cli("path", str(tmp_path / "nope.txt"))
     assert r.exit_code == EXIT_ERROR and "no such file" in r.stderr
     bad = tmp_path / "bad.txt"
     bad.write_text("S..\n.Q.\n..G\n")
-    r = invoke("path", str(bad))
-    assert r.exit_code == EXIT_ERROR
+    r = cli("path", str(bad))
+    assert r.exit_code == EXIT_ERROR, r.output
     assert f"{bad}:2:2: unknown character 'Q'" in r.stderr
 
 
-def test_level_without_markers_needs_from_and_to(tmp_path: Path) -> None:
+def test_level_without_markers_needs_from_and_to(cli, tmp_path: Path) -> None:
     p = tmp_path / "plain.txt"
     p.write_text("....\n####\n")
-    r = invoke("path", str(p))
+    r = cli("path", str(p))
     assert r.exit_code == EXIT_ERROR and "no spawn" in r.stderr
-    assert invoke("path", str(p), "--from", "0,0", "--to", "3,0").exit_code == EXIT_OK
-
-
-def test_ragged_rows_warn_on_stderr(tmp_path: Path) -> None:
+    cli.expect(EXIT_OK, "path", str(p), "--from", "0,0", "--to", "3,0")
+def test_ragged_rows_warn_on_stderr(cli, tmp_path: Path) -> None:
     p = tmp_path / "ragged.txt"
     p.write_text("S...G\n####\n")
-    r = invoke("path", str(p), "--bottom", "floor")
+    r = cli("path", str(p), "--bottom", "floor")
     assert "warning:" in r.stderr and ":2:5:" in r.stderr
 
 
-def test_unusable_usage_is_exit_2(step_level: Path) -> None:
-    r = invoke("path", str(step_level), "--bogus")
-    assert r.exit_code == EXIT_ERROR
-
-
-def test_image_is_written_and_input_never_overwritten(step_level: Path, tmp_path: Path) -> None:
+def test_unusable_usage_is_exit_2(cli, step_level: Path) -> None:
+    r = cli("path", str(step_level), "--bogus")
+    assert r.exit_code == EXIT_ERROR, r.output
+def test_image_is_written_and_input_never_overwritten(cli, step_level: Path, tmp_path: Path) -> None:
     out = tmp_path / "route.png"
-    r = invoke("path", str(step_level), "--image", str(out))
+    r = cli("path", str(step_level), "--image", str(out))
     assert r.exit_code == EXIT_OK, r.output
     with Image.open(out) as im:
         assert im.width > 10 * 3 and im.height > 9 * 3
     before = step_level.read_bytes()
-    r = invoke("path", str(step_level), "--image", str(step_level))
+    r = cli("path", str(step_level), "--image", str(step_level))
     assert r.exit_code == EXIT_ERROR and "refusing to overwrite" in r.stderr
     assert step_level.read_bytes() == before
 
 
-def test_png_level_gives_the_same_answer(step_level: Path, tmp_path: Path) -> None:
+def test_png_level_gives_the_same_answer(cli, step_level: Path, tmp_path: Path) -> None:
     from paastar_cli.levels import load_text, save_png
 
     png = tmp_path / "step.png"
     save_png(load_text(step_level), png)
     for h, code in (("3.5", EXIT_OK), ("2.5", EXIT_FAIL)):
-        assert invoke("path", str(png), "--jump-height", h).exit_code == code
+        cli.expect(code, "path", str(png), "--jump-height", h)
 
 
-def test_version() -> None:
-    r = invoke("--version")
+def test_version(cli) -> None:
+    r = cli("--version")
     assert r.exit_code == 0 and r.stdout.startswith("paastar ")
 
 
@@ -181,7 +167,7 @@ def test_real_subprocess_on_shipped_example() -> None:
         [sys.executable, "-m", "paastar_cli", "path", str(EXAMPLES / "detour.txt"), "-f", "json"],
         capture_output=True,
         text=True,
-        env={**os.environ, **ENV},
+        env={**os.environ, **CLI_ENV},
         timeout=120,
     )
     assert proc.returncode == EXIT_OK, proc.stderr

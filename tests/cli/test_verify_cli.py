@@ -6,25 +6,17 @@ import json
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from paastar_cli.cli import app
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-runner = CliRunner()
-ENV = {"COLUMNS": "200", "NO_COLOR": "1"}
-
-
-def invoke(*args):
-    return runner.invoke(app, [str(a) for a in args], env=ENV)
 
 
 @pytest.mark.parametrize(
     "name", ["clean.txt", "detour.txt", "softlock_pit.txt", "unreachable_platform.txt", "tiled/level.tmx"]
 )
-def test_path_verify_executes_the_shipped_examples(name: str) -> None:
-    r = invoke("path", EXAMPLES / name, "--verify", "--format", "json")
+def test_path_verify_executes_the_shipped_examples(cli, name: str) -> None:
+    r = cli("path", EXAMPLES / name, "--verify", "--format", "json")
     assert r.exit_code == EXIT_OK, r.output
     v = json.loads(r.stdout)["verify"]
     assert v["executed"] is True
@@ -34,15 +26,15 @@ def test_path_verify_executes_the_shipped_examples(name: str) -> None:
             assert m["height"]["used"] <= m["height"]["limit"] + 1e-6
 
 
-def test_path_verify_without_a_path_says_so() -> None:
-    r = invoke("path", EXAMPLES / "too_high.txt", "--verify", "--format", "json")
-    assert r.exit_code == EXIT_FAIL
+def test_path_verify_without_a_path_says_so(cli) -> None:
+    r = cli("path", EXAMPLES / "too_high.txt", "--verify", "--format", "json")
+    assert r.exit_code == EXIT_FAIL, r.output
     v = json.loads(r.stdout)["verify"]
     assert v["executed"] is False and "no path" in v["reason"]
 
 
-def test_check_verify_replays_every_reachable_verdict() -> None:
-    r = invoke("check", EXAMPLES / "detour.txt", "--verify", "--format", "json")
+def test_check_verify_replays_every_reachable_verdict(cli) -> None:
+    r = cli("check", EXAMPLES / "detour.txt", "--verify", "--format", "json")
     assert r.exit_code == EXIT_OK, r.output
     (f,) = json.loads(r.stdout)["files"]
     reachable = sum(1 for p in f["platforms"] if p["reachable"])
@@ -50,40 +42,39 @@ def test_check_verify_replays_every_reachable_verdict() -> None:
     assert f["verify"]["executed"] == f["verify"]["paths"]
 
 
-def test_margin_requires_slack() -> None:
+def test_margin_requires_slack(cli) -> None:
     # The too_high goal is 5 rows up: a 6-cell jump makes it with 0.4 cells to spare, not 1.
-    assert invoke("check", EXAMPLES / "too_high.txt", "--jump-height", "6", "--fail-on", "goal").exit_code == EXIT_OK
-    assert invoke("check", EXAMPLES / "too_high.txt", "--jump-height", "6", "--margin", "0.4", "--fail-on", "goal").exit_code == EXIT_OK
-    r = invoke("check", EXAMPLES / "too_high.txt", "--jump-height", "6", "--margin", "1", "--fail-on", "goal")
+    cli.expect(EXIT_OK, "check", EXAMPLES / "too_high.txt", "--jump-height", "6", "--fail-on", "goal")
+    cli.expect(EXIT_OK, "check", EXAMPLES / "too_high.txt", "--jump-height", "6", "--margin", "0.4", "--fail-on", "goal")
+    r = cli("check", EXAMPLES / "too_high.txt", "--jump-height", "6", "--margin", "1", "--fail-on", "goal")
     assert r.exit_code == EXIT_FAIL, r.output
 
 
-def test_trajectory_modes_and_bad_values() -> None:
+def test_trajectory_modes_and_bad_values(cli) -> None:
     for mode in ("paper", "exact"):
-        assert invoke("check", EXAMPLES / "clean.txt", "--trajectory", mode).exit_code == EXIT_OK
-    r = invoke("check", EXAMPLES / "clean.txt", "--trajectory", "wobbly")
+        cli.expect(EXIT_OK, "check", EXAMPLES / "clean.txt", "--trajectory", mode)
+    r = cli("check", EXAMPLES / "clean.txt", "--trajectory", "wobbly")
     assert r.exit_code == EXIT_ERROR and "unknown trajectory mode" in r.stderr
-    r = invoke("path", EXAMPLES / "clean.txt", "--margin", "10")
+    r = cli("path", EXAMPLES / "clean.txt", "--margin", "10")
     assert r.exit_code == EXIT_ERROR and "leaves no jump" in r.stderr
 
 
-def test_paper_mode_path_on_the_tiled_example_does_not_fly() -> None:
+def test_paper_mode_path_on_the_tiled_example_does_not_fly(cli) -> None:
     # The paper's grid-line arcs accept a one-way climb the simulator bonks on: the kind of
     # false positive that made exact the default.
-    r = invoke("path", EXAMPLES / "tiled/level.tmx", "--trajectory", "paper", "--verify", "--format", "json")
+    r = cli("path", EXAMPLES / "tiled/level.tmx", "--trajectory", "paper", "--verify", "--format", "json")
     v = json.loads(r.stdout)["verify"]
     assert v["executed"] is False and v["divergence"]["reason"]
 
 
-def test_image_with_verify_draws_the_simulated_trajectory(tmp_path: Path) -> None:
+def test_image_with_verify_draws_the_simulated_trajectory(cli, tmp_path: Path) -> None:
     from PIL import Image
 
     from paastar_cli.reporting.image import SIMULATED_RGB
 
     plain, verified = tmp_path / "plain.png", tmp_path / "verified.png"
-    assert invoke("path", EXAMPLES / "detour.txt", "--image", plain).exit_code == EXIT_OK
-    assert invoke("path", EXAMPLES / "detour.txt", "--image", verified, "--verify").exit_code == EXIT_OK
-
+    cli.expect(EXIT_OK, "path", EXAMPLES / "detour.txt", "--image", plain)
+    cli.expect(EXIT_OK, "path", EXAMPLES / "detour.txt", "--image", verified, "--verify")
     import numpy as np
 
     def blue(p: Path) -> int:
@@ -93,7 +84,7 @@ def test_image_with_verify_draws_the_simulated_trajectory(tmp_path: Path) -> Non
     assert blue(plain) == 0 and blue(verified) > 20
 
 
-def test_the_miss_of_an_impossible_jump_uses_the_mode_that_judged_it(tmp_path: Path) -> None:
+def test_the_miss_of_an_impossible_jump_uses_the_mode_that_judged_it(cli, tmp_path: Path) -> None:
     # A ledge exactly H = 4 rows up beside the take-off: the paper's arcs accept it, the
     # exact sweep does not, and the explanation must say why in the exact mode's terms.
     level = tmp_path / "exact_h.txt"
@@ -107,8 +98,8 @@ def test_the_miss_of_an_impossible_jump_uses_the_mode_that_judged_it(tmp_path: P
         ".S.#####\n"
         "########\n"
     )
-    exact = json.loads(invoke("check", level, "--format", "json").stdout)["files"][0]
-    paper = json.loads(invoke("check", level, "--format", "json", "--trajectory", "paper").stdout)["files"][0]
+    exact = json.loads(cli("check", level, "--format", "json").stdout)["files"][0]
+    paper = json.loads(cli("check", level, "--format", "json", "--trajectory", "paper").stdout)["files"][0]
     assert paper["goal_status"] == "reachable"
     assert exact["goal_status"] == "unreachable"
     misses = [j["miss_filter"] for j in exact["impossible_jumps"]]

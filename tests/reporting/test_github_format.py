@@ -7,23 +7,15 @@ import shutil
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from paastar_cli.cli import app
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 from paastar_cli.reporting import github_format
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-runner = CliRunner()
-ENV = {"COLUMNS": "200"}
 
 
-def invoke(*args):
-    return runner.invoke(app, [str(a) for a in args], env=ENV)
-
-
-def findings_json(*files) -> list[tuple[str, dict]]:
-    doc = json.loads(invoke("check", *files, "--format", "json").stdout)
+def findings_json(cli, *files) -> list[tuple[str, dict]]:
+    doc = json.loads(cli("check", *files, "--format", "json").stdout)
     return [(f["path"], x) for f in doc["files"] for x in f.get("findings", [])]
 
 
@@ -49,11 +41,11 @@ def in_examples(monkeypatch):
     monkeypatch.chdir(EXAMPLES)
 
 
-def test_unreachable_platform_annotation_is_exact(in_examples) -> None:
-    r = invoke("check", "unreachable_platform.txt", "--format", "github")
-    assert r.exit_code == EXIT_OK  # PAA003 does not fail the run by default
+def test_unreachable_platform_annotation_is_exact(cli, in_examples) -> None:
+    r = cli("check", "unreachable_platform.txt", "--format", "github")
+    assert r.exit_code == EXIT_OK, r.output  # PAA003 does not fail the run by default
     lines = r.stdout.splitlines()
-    (paa003,) = [x for _, x in findings_json("unreachable_platform.txt") if x["rule"] == "PAA003"]
+    (paa003,) = [x for _, x in findings_json(cli, "unreachable_platform.txt") if x["rule"] == "PAA003"]
     assert paa003["cell"] == [3, 2]
     assert lines[0] == (
         "::warning file=unreachable_platform.txt,line=3,col=4,title=PAA003 unreachable-platform::"
@@ -64,11 +56,11 @@ def test_unreachable_platform_annotation_is_exact(in_examples) -> None:
     assert lines[1].startswith("::notice file=unreachable_platform.txt,line=9,col=4,title=PAA004 impossible-jump::")
 
 
-def test_one_line_per_finding_in_file_order_and_levels_map(in_examples) -> None:
+def test_one_line_per_finding_in_file_order_and_levels_map(cli, in_examples) -> None:
     files = ["softlock_pit.txt", "unreachable_platform.txt", "too_high.png", "clean.txt"]
-    r = invoke("check", *files, "--format", "github")
-    assert r.exit_code == EXIT_FAIL  # PAA001 and PAA002 fail the run by default
-    expected = findings_json(*files)
+    r = cli("check", *files, "--format", "github")
+    assert r.exit_code == EXIT_FAIL, r.output  # PAA001 and PAA002 fail the run by default
+    expected = findings_json(cli, *files)
     lines = r.stdout.splitlines()
     assert len(lines) == len(expected) and lines
     level_cmd = {"error": "error", "warning": "warning", "note": "notice"}
@@ -87,26 +79,26 @@ def test_one_line_per_finding_in_file_order_and_levels_map(in_examples) -> None:
 
 
 @pytest.mark.parametrize("level", ["clean.txt", "clean.png", "detour.txt"])
-def test_clean_level_prints_nothing(in_examples, level) -> None:
-    r = invoke("check", level, "--format", "github")
-    assert r.exit_code == EXIT_OK
+def test_clean_level_prints_nothing(cli, in_examples, level) -> None:
+    r = cli("check", level, "--format", "github")
+    assert r.exit_code == EXIT_OK, r.output
     assert r.stdout == ""
 
 
-def test_findings_that_do_not_fail_still_annotate_but_exit_zero(in_examples) -> None:
-    r = invoke("check", "softlock_pit.txt", "--format", "github", "--fail-on", "none")
-    assert r.exit_code == EXIT_OK
+def test_findings_that_do_not_fail_still_annotate_but_exit_zero(cli, in_examples) -> None:
+    r = cli("check", "softlock_pit.txt", "--format", "github", "--fail-on", "none")
+    assert r.exit_code == EXIT_OK, r.output
     assert r.stdout.startswith("::error file=softlock_pit.txt,line=12,col=8,")
 
 
-def test_load_errors_are_annotations_with_their_position(tmp_path, monkeypatch) -> None:
+def test_load_errors_are_annotations_with_their_position(cli, tmp_path, monkeypatch) -> None:
     shutil.copy(EXAMPLES / "clean.txt", tmp_path / "good.txt")
     shutil.copy(EXAMPLES / "softlock_pit.txt", tmp_path / "pit.txt")
     (tmp_path / "bad.txt").write_text("..S..\n##Z##\n")
     (tmp_path / "fake.png").write_text("not an image\n")
     monkeypatch.chdir(tmp_path)
-    r = invoke("check", "pit.txt", "bad.txt", "missing.txt", "fake.png", "good.txt", "--format", "github")
-    assert r.exit_code == EXIT_ERROR
+    r = cli("check", "pit.txt", "bad.txt", "missing.txt", "fake.png", "good.txt", "--format", "github")
+    assert r.exit_code == EXIT_ERROR, r.output
     lines = r.stdout.splitlines()
     assert lines[0].startswith("::error file=pit.txt,line=12,col=8,title=PAA002 softlock::")
     from paastar_cli.levels.text import DEFAULT_LEGEND
@@ -129,44 +121,44 @@ def test_properties_and_messages_are_escaped() -> None:
                            "50% done\r\nnext: x, y")
 
 
-def test_odd_file_names_round_trip(tmp_path, monkeypatch) -> None:
+def test_odd_file_names_round_trip(cli, tmp_path, monkeypatch) -> None:
     name = "world 1,a:b%c.txt"
     shutil.copy(EXAMPLES / "unreachable_platform.txt", tmp_path / name)
     monkeypatch.chdir(tmp_path)
-    r = invoke("check", name, "--format", "github")
-    assert r.exit_code == EXIT_OK
+    r = cli("check", name, "--format", "github")
+    assert r.exit_code == EXIT_OK, r.output
     first = r.stdout.splitlines()[0]
     assert first.startswith("::warning file=world 1%2Ca%3Ab%25c.txt,line=3,col=4,")
     assert parse(first)[1]["file"] == name
 
 
-def test_absolute_paths_under_the_working_directory_become_relative(monkeypatch) -> None:
+def test_absolute_paths_under_the_working_directory_become_relative(cli, monkeypatch) -> None:
     monkeypatch.chdir(EXAMPLES.parent)
-    r = invoke("check", EXAMPLES / "softlock_pit.txt", "--format", "github")
+    r = cli("check", EXAMPLES / "softlock_pit.txt", "--format", "github")
     assert r.stdout.startswith("::error file=examples/softlock_pit.txt,line=12,col=8,")
 
 
-def test_path_annotates_only_when_no_path_is_found(in_examples) -> None:
-    r = invoke("path", "too_high.txt", "--format", "github")
-    assert r.exit_code == EXIT_FAIL
+def test_path_annotates_only_when_no_path_is_found(cli, in_examples) -> None:
+    r = cli("path", "too_high.txt", "--format", "github")
+    assert r.exit_code == EXIT_FAIL, r.output
     (line,) = r.stdout.splitlines()
     cmd, props, message = parse(line)
     assert cmd == "error"
     assert props == {"file": "too_high.txt", "line": "3", "col": "15", "title": "PAA001 goal-unreachable"}
     assert message.startswith("not traversable: 14,2 cannot be reached from 1,7")
-    r = invoke("path", "detour.txt", "--format", "github")
+    r = cli("path", "detour.txt", "--format", "github")
     assert (r.exit_code, r.stdout) == (EXIT_OK, "")
 
 
-def test_path_search_limit_is_an_error_with_the_search_limit_rule(in_examples) -> None:
-    r = invoke("path", "detour.txt", "--format", "github", "--max-states", "3")
-    assert r.exit_code == EXIT_FAIL
+def test_path_search_limit_is_an_error_with_the_search_limit_rule(cli, in_examples) -> None:
+    r = cli("path", "detour.txt", "--format", "github", "--max-states", "3")
+    assert r.exit_code == EXIT_FAIL, r.output
     (line,) = r.stdout.splitlines()
     cmd, props, message = parse(line)
     assert cmd == "error" and props["title"] == "PAA005 search-limit"
     assert message.startswith("unknown:")
 
 
-def test_formats_are_listed_in_help() -> None:
-    r = invoke("check", "--help")
+def test_formats_are_listed_in_help(cli) -> None:
+    r = cli("check", "--help")
     assert "github" in r.stdout and "sarif" in r.stdout

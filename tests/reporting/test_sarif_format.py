@@ -8,26 +8,18 @@ from pathlib import Path
 from urllib.parse import unquote
 
 import pytest
-from typer.testing import CliRunner
 
 from paastar_cli import __version__
 from paastar_cli.analysis.rules import RULES
-from paastar_cli.cli import app
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 SCHEMA = ROOT.parent / "shared" / "schemas" / "sarif-schema-2.1.0.json"
-runner = CliRunner()
-ENV = {"COLUMNS": "200"}
 
 
-def invoke(*args):
-    return runner.invoke(app, [str(a) for a in args], env=ENV)
-
-
-def sarif(*args) -> tuple[dict, int]:
-    r = invoke(*args, "--format", "sarif")
+def sarif(cli, *args) -> tuple[dict, int]:
+    r = cli(*args, "--format", "sarif")
     return json.loads(r.stdout), r.exit_code
 
 
@@ -72,32 +64,32 @@ CHECK_RUNS = {
 
 
 @pytest.mark.parametrize("args", CHECK_RUNS.values(), ids=CHECK_RUNS.keys())
-def test_check_output_is_valid_sarif(validator, in_examples, args) -> None:
-    doc, _ = sarif("check", *args)
+def test_check_output_is_valid_sarif(cli, validator, in_examples, args) -> None:
+    doc, _ = sarif(cli, "check", *args)
     assert_valid(validator, doc)
 
 
-def test_load_errors_and_odd_names_are_valid_sarif(validator, odd_dir) -> None:
-    doc, code = sarif("check", "world 1#2%.txt", "bad.txt", "missing.txt", "pit.txt")
+def test_load_errors_and_odd_names_are_valid_sarif(cli, validator, odd_dir) -> None:
+    doc, code = sarif(cli, "check", "world 1#2%.txt", "bad.txt", "missing.txt", "pit.txt")
     assert code == EXIT_ERROR
     assert_valid(validator, doc)
 
 
 @pytest.mark.parametrize("level", ["too_high.txt", "detour.txt"])
-def test_path_output_is_valid_sarif(validator, in_examples, level) -> None:
-    doc, _ = sarif("path", level)
+def test_path_output_is_valid_sarif(cli, validator, in_examples, level) -> None:
+    doc, _ = sarif(cli, "path", level)
     assert_valid(validator, doc)
 
 
-def test_the_validator_really_checks_uris(validator) -> None:
+def test_the_validator_really_checks_uris(cli, validator) -> None:
     pytest.importorskip("rfc3986_validator")
-    doc, _ = sarif("check", EXAMPLES / "softlock_pit.txt")
+    doc, _ = sarif(cli, "check", EXAMPLES / "softlock_pit.txt")
     doc["runs"][0]["results"][0]["locations"][0]["physicalLocation"]["artifactLocation"]["uri"] = "a b#c#d"
     assert list(validator.iter_errors(doc)), "an invalid uri-reference passed: format checking is off"
 
 
-def test_driver_and_rules(in_examples) -> None:
-    doc, _ = sarif("check", "clean.txt")
+def test_driver_and_rules(cli, in_examples) -> None:
+    doc, _ = sarif(cli, "check", "clean.txt")
     assert doc["version"] == "2.1.0"
     (run,) = doc["runs"]
     driver = run["tool"]["driver"]
@@ -110,22 +102,22 @@ def test_driver_and_rules(in_examples) -> None:
         assert r["defaultConfiguration"]["level"] == rule.level
 
 
-def test_clean_run_has_no_results_and_succeeds(in_examples) -> None:
-    doc, code = sarif("check", "clean.txt", "clean.png")
+def test_clean_run_has_no_results_and_succeeds(cli, in_examples) -> None:
+    doc, code = sarif(cli, "check", "clean.txt", "clean.png")
     (run,) = doc["runs"]
     assert code == EXIT_OK
     assert run["results"] == []
     assert run["invocations"] == [{"executionSuccessful": True, "exitCode": EXIT_OK}]
 
 
-def test_results_match_findings_with_1_based_regions(in_examples) -> None:
+def test_results_match_findings_with_1_based_regions(cli, in_examples) -> None:
     files = ["unreachable_platform.txt", "softlock_pit.txt", "too_high.png"]
-    doc, code = sarif("check", *files)
+    doc, code = sarif(cli, "check", *files)
     assert code == EXIT_FAIL
     (run,) = doc["runs"]
     assert run["invocations"][0] == {"executionSuccessful": True, "exitCode": EXIT_FAIL}
     rules = run["tool"]["driver"]["rules"]
-    expected = [(f["path"], x) for f in json.loads(invoke("check", *files, "--format", "json").stdout)["files"]
+    expected = [(f["path"], x) for f in json.loads(cli("check", *files, "--format", "json").stdout)["files"]
                 for x in f["findings"]]
     results = run["results"]
     assert len(results) == len(expected) and results
@@ -145,8 +137,8 @@ def test_results_match_findings_with_1_based_regions(in_examples) -> None:
     assert {r["ruleId"] for r in results} >= {"PAA001", "PAA002", "PAA003", "PAA004"}
 
 
-def test_load_errors_are_tool_execution_notifications(odd_dir) -> None:
-    doc, code = sarif("check", "world 1#2%.txt", "bad.txt", "missing.txt", "pit.txt")
+def test_load_errors_are_tool_execution_notifications(cli, odd_dir) -> None:
+    doc, code = sarif(cli, "check", "world 1#2%.txt", "bad.txt", "missing.txt", "pit.txt")
     assert code == EXIT_ERROR
     (run,) = doc["runs"]
     (inv,) = run["invocations"]
@@ -165,18 +157,18 @@ def test_load_errors_are_tool_execution_notifications(odd_dir) -> None:
     assert not any(r["ruleId"] is None for r in run["results"])
 
 
-def test_absolute_paths_outside_the_working_directory_are_file_uris(tmp_path, monkeypatch) -> None:
+def test_absolute_paths_outside_the_working_directory_are_file_uris(cli, tmp_path, monkeypatch) -> None:
     level = tmp_path / "lv" / "my pit.txt"
     level.parent.mkdir()
     shutil.copy(EXAMPLES / "softlock_pit.txt", level)
     monkeypatch.chdir(EXAMPLES)
-    doc, _ = sarif("check", level)
+    doc, _ = sarif(cli, "check", level)
     uri = doc["runs"][0]["results"][0]["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
     assert uri == level.as_uri() and uri.startswith("file:///") and "%20" in uri
 
 
-def test_path_without_a_route_is_one_result_at_the_goal(in_examples) -> None:
-    doc, code = sarif("path", "too_high.txt")
+def test_path_without_a_route_is_one_result_at_the_goal(cli, in_examples) -> None:
+    doc, code = sarif(cli, "path", "too_high.txt")
     assert code == EXIT_FAIL
     (run,) = doc["runs"]
     assert run["invocations"][0]["exitCode"] == EXIT_FAIL
@@ -189,15 +181,15 @@ def test_path_without_a_route_is_one_result_at_the_goal(in_examples) -> None:
     assert res["message"]["text"].startswith("not traversable")
 
 
-def test_path_with_a_route_has_no_results(in_examples) -> None:
-    doc, code = sarif("path", "detour.txt")
+def test_path_with_a_route_has_no_results(cli, in_examples) -> None:
+    doc, code = sarif(cli, "path", "detour.txt")
     assert code == EXIT_OK
     assert doc["runs"][0]["results"] == []
     assert doc["runs"][0]["invocations"][0] == {"executionSuccessful": True, "exitCode": EXIT_OK}
 
 
-def test_path_search_limit_uses_the_search_limit_rule(in_examples) -> None:
-    doc, code = sarif("path", "detour.txt", "--max-states", "3")
+def test_path_search_limit_uses_the_search_limit_rule(cli, in_examples) -> None:
+    doc, code = sarif(cli, "path", "detour.txt", "--max-states", "3")
     assert code == EXIT_FAIL
     (res,) = doc["runs"][0]["results"]
     assert res["ruleId"] == "PAA005" and doc["runs"][0]["tool"]["driver"]["rules"][res["ruleIndex"]]["id"] == "PAA005"
