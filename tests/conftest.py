@@ -15,10 +15,9 @@ _TESTS = str(Path(__file__).resolve().parent)
 if _TESTS not in sys.path:
     sys.path.insert(0, _TESTS)
 
+from helpers import CLI_ENV  # noqa: E402
 from typer import rich_utils  # noqa: E402  (after the path set-up, as the helpers are)
 from typer.testing import CliRunner, Result  # noqa: E402
-
-from helpers import CLI_ENV  # noqa: E402
 
 from paastar_cli.cli import app  # noqa: E402
 

@@ -275,10 +275,13 @@ def test_paper_map_dimensions_and_profile(name: str) -> None:
     assert f"{H:g}" in (PAPER / "README.md").read_text() and f"{D:g}" in (PAPER / "README.md").read_text()
 
 
-def _reachable_pairs(level, H: float, D: float) -> set:
+def _check(level, H: float, D: float):
     problem = Problem(level, PhysicsProfile.from_jump(H, D))
-    report = check_level(problem, None, None, all_pairs=True, explain=False)
-    return set(report.reachable_pairs or [])
+    return check_level(problem, level.spawn, level.goal, all_pairs=True, explain=False)
+
+
+def _reachable_pairs(level, H: float, D: float) -> set:
+    return set(_check(level, H, D).reachable_pairs or [])
 
 
 @pytest.mark.parametrize("name", sorted(PAPER_MAPS))
@@ -288,8 +291,12 @@ def test_paper_map_jumps_are_at_the_limit(name: str) -> None:
     level = load_level(PAPER / name)
     H, D = PAPER_MAPS[name]
     problem = Problem(level, PhysicsProfile.from_jump(H, D))
-    reachable = _reachable_pairs(level, H, D)
-    assert (level.spawn, level.goal) and reachable
+    report = _check(level, H, D)
+    reachable = set(report.reachable_pairs or [])
+    # Each map can be finished with its profile, and most ledge pairs reach each other.
+    assert report.goal_status == "reachable", f"{name}: {report.goal_status}"
+    n = len(ledges(problem))
+    assert len(reachable) >= 0.8 * n * (n - 1), f"{name}: {len(reachable)} of {n * (n - 1)} ledge pairs"
     # the shortest reachable pairs first: their PAA* searches are the cheapest
     for a, b in sorted(reachable, key=lambda p: abs(p[0][0] - p[1][0]) + abs(p[0][1] - p[1][1])):
         plain = problem.plain_astar(a, b)

@@ -11,8 +11,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("pytiled_parser")
-
 from paastar_cli.errors import LevelError
 from paastar_cli.levels import Tile, load_level
 from paastar_cli.levels.tiled import load_tiled

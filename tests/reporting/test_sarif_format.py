@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import shutil
 from pathlib import Path
 from urllib.parse import unquote
 
+import jsonschema  # the test extra: validates --format sarif against the schema
 import pytest
 
 from paastar_cli import __version__
@@ -25,7 +27,6 @@ def sarif(cli, *args) -> tuple[dict, int]:
 
 @pytest.fixture(scope="module")
 def validator():
-    jsonschema = pytest.importorskip("jsonschema")
     if not SCHEMA.is_file():
         pytest.skip(f"{SCHEMA} is absent")
     schema = json.loads(SCHEMA.read_text(encoding="utf-8"))
@@ -82,7 +83,7 @@ def test_path_output_is_valid_sarif(cli, validator, in_examples, level) -> None:
 
 
 def test_the_validator_really_checks_uris(cli, validator) -> None:
-    pytest.importorskip("rfc3986_validator")
+    assert importlib.util.find_spec("rfc3986_validator"), "the test extra installs rfc3986-validator"
     doc, _ = sarif(cli, "check", EXAMPLES / "softlock_pit.txt")
     doc["runs"][0]["results"][0]["locations"][0]["physicalLocation"]["artifactLocation"]["uri"] = "a b#c#d"
     assert list(validator.iter_errors(doc)), "an invalid uri-reference passed: format checking is off"

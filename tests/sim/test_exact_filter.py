@@ -16,7 +16,7 @@ from paastar_cli.levels import load_level
 from paastar_cli.levels.generate import generate
 from paastar_cli.physics import PhysicsProfile, resolve_profile
 from paastar_cli.search import jumpgraph
-from paastar_cli.search.filters import PAPER_CHAINS, ChainSet, Reject, get
+from paastar_cli.search.filters import PAPER_CHAINS, TRAJECTORY_MODES, ChainSet, Reject, get
 from paastar_cli.search.filters.jump_trajectory_exact import (
     JumpTrajectoryExact,
     exact_chain_ids,
@@ -159,7 +159,7 @@ def test_check_and_batch_decide_alike(path):
 
 
 def test_registration_lines_work():
-    """What filters/__init__.py will do: the filter resolves and the chains build by id."""
+    """The exact filter and the chains of exact_chain_ids() build a working chain set by id."""
     exact = JumpTrajectoryExact()
     chains = exact_chain_ids()
     resolved = tuple(
@@ -175,14 +175,10 @@ def test_the_registered_exact_chains_are_exact_chain_ids():
     """``--trajectory exact`` must also sweep the move that starts an air time (grounded
     chain): without it a one-move hop onto a ledge under a low ceiling passes, and exact
     mode keeps the paper's 'one-move air time' false positives (69 on the fpfn suite)."""
-    filters = pytest.importorskip("paastar_cli.search.filters")
-    modes = getattr(filters, "TRAJECTORY_MODES", None)
-    if modes is None or "exact" not in modes:
-        pytest.skip("--trajectory exact is not registered yet")
     want = exact_chain_ids()
     got = {
         m: tuple(f.id for f in chain)
-        for m, chain in zip((GROUNDED, JUMPING, FALLING), modes["exact"].chains)
+        for m, chain in zip((GROUNDED, JUMPING, FALLING), TRAJECTORY_MODES["exact"].chains)
     }
     assert got == {m: tuple(want[m]) for m in (GROUNDED, JUMPING, FALLING)}
 
