@@ -97,7 +97,8 @@ def test_a_walk_off_needs_one_cell_less_of_air_travel(dx, dy, ok):
     # 4 down: t = sqrt(8 / 50) = 0.4 s covers 3.47; 5 down: 3.88; 6 down: 0.49 s covers 4.26.
     _, out = fall_to(dx, dy)
     need = dx - 1
-    covered = 8.685990362153792 * math.sqrt(2 * dy / 50.0)
+    physics = PhysicsProfile.from_jump(3.5, 6.5)  # the module's H and D
+    covered = physics.run_speed * math.sqrt(2 * dy / physics.gravity)
     assert ok == (need <= covered)
     assert (not isinstance(out, Reject)) == ok, getattr(out, "message", out)
 

@@ -13,6 +13,8 @@ import math
 import pytest
 from helpers import (
     FALLING,
+    D,
+    H,
     Reject,
     assert_reaches,
     candidate,
@@ -24,6 +26,7 @@ from helpers import (
     problem_for,
 )
 
+from paastar_cli.physics import PhysicsProfile
 from paastar_cli.search.filters import PAPER_CHAINS, ChainSet
 from paastar_cli.search.geometry import line_offsets
 
@@ -74,10 +77,17 @@ def test_ceiling_cuts_the_jump_short_of_the_far_ledge():
     # stops the rise at (2, 2), 1 cell up. Rising 1 cell takes
     # t1 = (18.708 - sqrt(350 - 100)) / 50 = 0.0580 s; falling from rest 5 rows to G takes
     # sqrt(2 * 5 / 50) = 0.4472 s; 8.686 * (0.0580 + 0.4472) = 4.39 < 5 cells needed.
+    # The numbers come from the profile the filter uses, not pasted from a run.
     assert line_offsets(2, -3) == ((0, 0), (1, -1), (1, -2), (2, -3))
-    t1 = (18.708286933869708 - math.sqrt(350.0 - 100.0)) / 50.0
-    covered = 8.685990362153792 * (t1 + math.sqrt(2 * 5 / 50.0))
-    assert covered == pytest.approx(4.388, abs=1e-3)
+    physics = PhysicsProfile.from_jump(H, D)
+    g, v0y, v0x = physics.gravity, physics.jump_speed, physics.run_speed
+    # The module docstring's figures: v0y = sqrt(2 g H), v0x = D / (2 v0y / g).
+    assert v0y == pytest.approx(math.sqrt(2 * g * H)) and v0x == pytest.approx(D * g / (2 * v0y))
+    rise, fall = 1.0, 5.0  # rows: take-off row 3 up to row 2, then down to row 7 (G's row)
+    t1 = (v0y - math.sqrt(v0y**2 - 2 * g * rise)) / g  # earliest time at 1 cell up
+    assert t1 == pytest.approx(physics.times_at_drop(-v0y, -rise)[0])
+    covered = v0x * (t1 + math.sqrt(2 * fall / g))
+    assert 4.35 < covered < 4.45  # "4.4 of the 5.0 cells" below
     _, out = landing(ROOF)
     assert isinstance(out, Reject)
     assert out.message == (
