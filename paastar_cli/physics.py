@@ -29,6 +29,16 @@ DEFAULT_GRAVITY = 50.0  # cells / s^2; sets the time scale only
 
 EPS = 1e-9  # slack for float comparisons of distances in cells
 
+# Bounds on what a profile derives (see derived_error and level_bound_error). The inputs are
+# checked finite and positive where they are read; what follows from them may still overflow
+# or underflow (--jump-speed 1e200 squares to inf, 5e-324 divides by zero), and a jump far
+# larger than the level sizes the search's padded grids and air-time tables by itself.
+MIN_JUMP = 1e-6  # cells: a smaller jump height or distance is rounding noise, not a jump
+MAX_SPEED = 1e12  # cells/s (and cells/s^2 for gravity): beyond it times lose their precision
+MIN_TIME = 1e-9  # s: the shortest air time; shorter ones divide by numbers that underflow
+JUMP_SPAN_LEVELS = 16  # a jump is at most 16 times the level's height tall (width long) ...
+JUMP_SPAN_SLACK = 256  # ... plus 256 cells, so that tiny levels accept any sensible profile
+
 
 @dataclass(frozen=True)
 class PhysicsProfile:
@@ -43,6 +53,9 @@ class PhysicsProfile:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number of cells/s, got {value!r}")
+        problem = derived_error(self.gravity, self.run_speed, self.jump_speed)
+        if problem is not None:
+            raise ValueError(problem)
 
     @classmethod
     def from_jump(
@@ -64,6 +77,8 @@ class PhysicsProfile:
             raise ValueError(f"gravity must be a positive number of cells/s^2, got {gravity!r}")
         jump_speed = math.sqrt(2.0 * gravity * jump_height)
         air_time = 2.0 * jump_speed / gravity
+        if not (math.isfinite(air_time) and air_time >= MIN_TIME):
+            raise ValueError(_air_time_error(air_time))
         return cls(gravity=gravity, run_speed=jump_distance / air_time, jump_speed=jump_speed)
 
     # Derived designer numbers -------------------------------------------------------------
@@ -109,7 +124,10 @@ class PhysicsProfile:
         """
         g = self.gravity
         disc = v0y * v0y + 2.0 * g * drop
-        if disc < -EPS:
+        # EPS is in cells (the slack of rise_limit's callers); in disc's units, speed^2, it is
+        # 2 g EPS. A fixed -EPS made a height within EPS of the apex "never reached" when g is
+        # large (--gravity 1000000 --factor 3 tripped jump-reachability's assertion).
+        if disc < -2.0 * g * EPS:
             return None
         root = math.sqrt(max(disc, 0.0))
         late = (-v0y + root) / g
@@ -163,5 +181,75 @@ def resolve_profile(
         d = DEFAULT_JUMP_DISTANCE if jump_distance is None else jump_distance
         if not (math.isfinite(d) and d > 0):
             raise ValueError(f"jump_distance must be a positive number of cells, got {d!r}")
-        run_speed = d / (2.0 * jump_speed / g)
+        air_time = 2.0 * jump_speed / g
+        if not (math.isfinite(air_time) and air_time >= MIN_TIME):
+            raise ValueError(_air_time_error(air_time))
+        run_speed = d / air_time
     return PhysicsProfile(gravity=g, run_speed=run_speed, jump_speed=jump_speed)
+
+
+def _air_time_error(air_time: float) -> str:
+    return (
+        f"the profile's air time 2 * jump_speed / gravity is {air_time:.3g} s; it must be "
+        f"finite and at least {MIN_TIME:g} s"
+    )
+
+
+def derived_error(gravity: float, run_speed: float, jump_speed: float) -> str | None:
+    """Why speeds that are each finite and positive still give no usable profile, or
+    ``None``: each speed at most :data:`MAX_SPEED`, the air time ``2 v0y / g`` at least
+    :data:`MIN_TIME` seconds, and the jump height ``v0y^2 / 2g`` and distance ``v0x T`` finite
+    and at least :data:`MIN_JUMP` cells. The message names the configuration keys.
+
+    >>> derived_error(50.0, 7.5, 20.0) is None
+    True
+    >>> derived_error(50.0, 7.5, 1e200)
+    'jump_speed is 1e+200 cells/s; paastar takes at most 1e+12'
+    >>> derived_error(50.0, 1e-300, 20.0)
+    'the jump distance run_speed * air time is 8e-301 cells; it must be at least 1e-06'
+    """
+    for name, value in (("gravity", gravity), ("run_speed", run_speed), ("jump_speed", jump_speed)):
+        if not value <= MAX_SPEED:
+            unit = "cells/s^2" if name == "gravity" else "cells/s"
+            return f"{name} is {value:.3g} {unit}; paastar takes at most {MAX_SPEED:.0e}"
+    air_time = 2.0 * jump_speed / gravity
+    if not (math.isfinite(air_time) and air_time >= MIN_TIME):
+        return _air_time_error(air_time)
+    height = jump_speed * jump_speed / (2.0 * gravity)
+    if not (math.isfinite(height) and height >= MIN_JUMP):
+        return (
+            f"the jump height jump_speed^2 / (2 gravity) is {height:.3g} cells; it must be at "
+            f"least {MIN_JUMP:g}"
+        )
+    distance = run_speed * air_time
+    if not (math.isfinite(distance) and distance >= MIN_JUMP):
+        return (
+            f"the jump distance run_speed * air time is {distance:.3g} cells; it must be at "
+            f"least {MIN_JUMP:g}"
+        )
+    return None
+
+
+def level_bound_error(physics: PhysicsProfile, rows: int, cols: int) -> str | None:
+    """Why ``physics`` is too large for a level of ``rows`` x ``cols`` cells (before
+    ``--factor``), or ``None``: its jump height at most ``JUMP_SPAN_LEVELS * rows +
+    JUMP_SPAN_SLACK`` cells and its jump distance at most ``JUMP_SPAN_LEVELS * cols +
+    JUMP_SPAN_SLACK``. A larger jump reaches nothing a bounded one does not in practice, and
+    the search would size its padded grids by it (``--jump-height 1e9``: 41 GiB).
+
+    >>> level_bound_error(PhysicsProfile.from_jump(4.0, 6.0), 6, 6) is None
+    True
+    >>> level_bound_error(PhysicsProfile.from_jump(1e9, 6.0), 6, 6)
+    'jump height 1e+09 cells is more than this 6-row level allows (16 x 6 + 256 = 352 cells)'
+    """
+    for what, value, size, dim in (
+        ("jump height", physics.jump_height, rows, "row"),
+        ("jump distance", physics.jump_distance, cols, "column"),
+    ):
+        bound = JUMP_SPAN_LEVELS * size + JUMP_SPAN_SLACK
+        if not value <= bound:
+            return (
+                f"{what} {value:.3g} cells is more than this {size}-{dim} level allows "
+                f"({JUMP_SPAN_LEVELS} x {size} + {JUMP_SPAN_SLACK} = {bound} cells)"
+            )
+    return None

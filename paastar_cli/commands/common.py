@@ -287,7 +287,30 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
         chains = chains_for(trajectory)
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
+    check_physics_fits(level, settings)
     return Problem(level, physics, settings.agent, settings.factor, settings.bottom, chains=chains)
+
+
+def check_physics_fits(level: Level, settings: Settings) -> None:
+    """The one place where what the profile derives is checked against the level (issue 17):
+    :func:`paastar_cli.physics.level_bound_error`, with the keys and flags that set the
+    profile named in the message."""
+    from ..physics import level_bound_error
+
+    problem = level_bound_error(settings.physics, level.height, level.width)
+    if problem is not None:
+        raise UsageError(f"{level.source or 'level'}: {problem} ({physics_sources(settings)})")
+
+
+def physics_sources(settings: Settings) -> str:
+    """``"set by jump_height = 1e+20 from command line (--jump-height)"``: the profile's
+    inputs that are not defaults, with where each came from."""
+    given = []
+    for key in ("jump_height", "jump_distance", "gravity", "run_speed", "jump_speed"):
+        s = settings.values.get(f"physics.{key}")
+        if s is not None and s.value is not None and s.source != "default":
+            given.append(f"{key} = {s.value:g} from {s.source}")
+    return "set by " + ", ".join(given) if given else "the default profile"
 
 
 def get_reporter(name: str):
