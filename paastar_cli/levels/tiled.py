@@ -39,13 +39,18 @@ layers.
 
 from __future__ import annotations
 
+import base64
+import binascii
 import bisect
 import contextlib
 import io
 import json
 import math
+import os
 import re
+import stat
 import xml.etree.ElementTree as ET
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -67,6 +72,16 @@ _GID_MASK = 0x0FFFFFFF
 _EMPTY, _ONE_WAY, _SOLID, _HAZARD = 0, 1, 2, 3
 _RANK_TILE = np.array([Tile.EMPTY, Tile.ONE_WAY, Tile.SOLID, Tile.HAZARD], dtype=np.uint8)
 
+# What a map may make us read (issue 17, "decompression before trust"): the map file and each
+# file it names (tilesets, object templates) at most these many bytes, and the tile data of
+# all its layers and chunks together at most MAX_LAYER_TILES tiles, each layer's compressed
+# data inflated only up to the size its header declares.
+MAX_MAP_BYTES = 64 * 1024 * 1024
+MAX_REFERENCED_BYTES = 16 * 1024 * 1024
+MAX_LAYER_TILES = 4 * MAX_CELLS
+# Pseudo-file systems whose entries may look like regular files (/proc/self/environ does).
+_PSEUDO_ROOTS = ("/proc", "/sys", "/dev")
+
 _PROPERTY_NAMES = {"solid": "solid", "one_way": "one_way", "one-way": "one_way", "hazard": "hazard"}
 _EPS = 1e-9  # in tiles: absorbs float noise in object coordinates at tile edges
 
@@ -78,28 +93,57 @@ def _one_line(text: str) -> str:
 # --- reading and syntax checks (before pytiled-parser sees the files) ----------------------
 
 
-def _where(source: str, path: Path, line: int | None = None, col: int | None = None) -> str:
+def _where(
+    source: str, path: Path, line: int | None = None, col: int | None = None, what: str = "tileset"
+) -> str:
     """Message prefix: the map's own ``path:line:col``, or for a file the map refers to, the
     map's path and then that file's ``path:line:col``."""
     here = located(str(path), line, col)
-    return here if str(path) == source else f"{source}: tileset {here}"
+    return here if str(path) == source else f"{source}: {what} {here}"
 
 
-def _read(path: Path, source: str) -> str:
+def _regular_file(path: Path, source: str, limit: int, what: str = "tileset") -> None:
+    """A file the map names must be a regular file (no device, FIFO, socket or /proc entry)
+    of at most ``limit`` bytes; checked before it is opened, so a FIFO never blocks us."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise LevelError(f"{_where(source, path, what=what)}: no such file") from None
+    except OSError as exc:
+        raise LevelError(f"{_where(source, path, what=what)}: cannot read ({exc.strerror or exc})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise LevelError(f"{_where(source, path, what=what)}: is a directory, not a file")
+    real = os.path.realpath(path)
+    if not stat.S_ISREG(st.st_mode) or any(
+        real == root or real.startswith(root + os.sep) for root in _PSEUDO_ROOTS
+    ):
+        raise LevelError(
+            f"{_where(source, path, what=what)}: not a regular file (a device, FIFO, socket or system "
+            "file); paastar reads only regular files"
+        )
+    if st.st_size > limit:
+        raise LevelError(
+            f"{_where(source, path, what=what)}: {st.st_size:,} bytes; paastar reads at most {limit:,} "
+            "bytes from a Tiled file"
+        )
+
+
+def _read(path: Path, source: str, what: str = "tileset") -> str:
+    _regular_file(path, source, MAX_MAP_BYTES if str(path) == source else MAX_REFERENCED_BYTES, what)
     try:
         raw = path.read_bytes()
     except FileNotFoundError:
-        raise LevelError(f"{_where(source, path)}: no such file") from None
+        raise LevelError(f"{_where(source, path, what=what)}: no such file") from None
     except IsADirectoryError:
-        raise LevelError(f"{_where(source, path)}: is a directory, not a file") from None
+        raise LevelError(f"{_where(source, path, what=what)}: is a directory, not a file") from None
     except OSError as exc:
-        raise LevelError(f"{_where(source, path)}: cannot read ({exc.strerror or exc})") from None
+        raise LevelError(f"{_where(source, path, what=what)}: cannot read ({exc.strerror or exc})") from None
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
-        raise LevelError(f"{_where(source, path, line, col)}: not UTF-8 text") from None
+        raise LevelError(f"{_where(source, path, line, col, what)}: not UTF-8 text") from None
 
 
 def _xml_error(exc: ET.ParseError) -> tuple[int | None, int | None, str]:
@@ -109,7 +153,7 @@ def _xml_error(exc: ET.ParseError) -> tuple[int | None, int | None, str]:
     return line, None if col is None else col + 1, _one_line(msg)
 
 
-def _parse_syntax(path: Path, text: str, is_xml: bool, source: str) -> Any:
+def _parse_syntax(path: Path, text: str, is_xml: bool, source: str, what: str = "tileset") -> Any:
     """``text`` parsed as XML (the root element) or JSON; syntax errors become LevelErrors
     located in ``path``."""
     if is_xml:
@@ -117,14 +161,14 @@ def _parse_syntax(path: Path, text: str, is_xml: bool, source: str) -> Any:
             return ET.fromstring(text)
         except ET.ParseError as exc:
             line, col, msg = _xml_error(exc)
-            raise LevelError(f"{_where(source, path, line, col)}: malformed XML ({msg})") from None
+            raise LevelError(f"{_where(source, path, line, col, what)}: malformed XML ({msg})") from None
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
-        where = _where(source, path, exc.lineno, exc.colno)
+        where = _where(source, path, exc.lineno, exc.colno, what)
         raise LevelError(f"{where}: malformed JSON ({exc.msg})") from None
     except RecursionError:
-        raise LevelError(f"{_where(source, path)}: malformed JSON (nested too deeply)") from None
+        raise LevelError(f"{_where(source, path, what=what)}: malformed JSON (nested too deeply)") from None
 
 
 def _looks_xml(text: str) -> bool:
@@ -212,27 +256,179 @@ def _external_tilesets(root: Any, is_xml: bool) -> list[str]:
     ]
 
 
-def _precheck(path: Path) -> _Header:
-    """Syntax of the map and of its external tilesets, and the map header."""
+def _templates(root: Any, is_xml: bool) -> list[str]:
+    """The object templates the map's objects name."""
+    if is_xml:
+        return sorted({o.attrib["template"] for o in root.iter("object") if o.attrib.get("template")})
+    out: set[str] = set()
+
+    def walk(layers: Any) -> None:
+        for layer in layers if isinstance(layers, list) else []:
+            if not isinstance(layer, dict):
+                continue
+            walk(layer.get("layers"))
+            for obj in layer.get("objects") or [] if isinstance(layer.get("objects"), list) else []:
+                if isinstance(obj, dict) and isinstance(obj.get("template"), str) and obj["template"]:
+                    out.add(obj["template"])
+
+    walk(root.get("layers"))
+    return sorted(out)
+
+
+def _referenced(path: Path, ref: str, source: str, what: str) -> Any:
+    """Check and parse a file the map names (``what``: tileset, template); its syntax errors
+    are located in it, and nothing of its content appears in a message."""
+    ref_path = path.parent / ref
+    if not os.path.lexists(ref_path):
+        raise LevelError(f"{source}: {what} {ref!r} not found (no such file {ref_path})")
+    text = _read(ref_path, source, what)
+    is_xml = _looks_xml(text)
+    return ref_path, _parse_syntax(ref_path, text, is_xml, source, what), is_xml
+
+
+def _precheck(path: Path) -> tuple[_Header, bool]:
+    """Syntax of the map and of the files it names (tilesets, templates, and the tilesets
+    the templates name), the map header, and each tile layer's declared size against its
+    data (decoded with a cap) — all before pytiled-parser reads anything."""
     source = str(path)
     text = _read(path, source)
     suffix = path.suffix.lower()
     is_xml = suffix == ".tmx" if suffix in SUFFIXES else _looks_xml(text)
     root = _parse_syntax(path, text, is_xml, source)
     header = _header(source, root, is_xml)
-    for ref in _external_tilesets(root, is_xml):
-        ts_path = path.parent / ref
-        if not ts_path.is_file() and not ts_path.is_dir():
-            raise LevelError(f"{source}: tileset {ref!r} not found (no such file {ts_path})")
-        ts_text = _read(ts_path, source)
-        _parse_syntax(ts_path, ts_text, _looks_xml(ts_text), source)
-    return header
+    tilesets, templates = _external_tilesets(root, is_xml), _templates(root, is_xml)
+    for ref in tilesets:
+        _referenced(path, ref, source, "tileset")
+    for ref in templates:
+        t_path, t_root, t_xml = _referenced(path, ref, source, "template")
+        if t_xml:
+            t_refs = [ts.attrib.get("source") for ts in t_root.findall("tileset")]
+        else:
+            ts = t_root.get("tileset") if isinstance(t_root, dict) else None
+            t_refs = [ts.get("source")] if isinstance(ts, dict) else []
+        for t_ref in t_refs:
+            if isinstance(t_ref, str) and t_ref:
+                _referenced(t_path, t_ref, source, "tileset")
+    _check_layer_data(source, root, is_xml, header)
+    return header, bool(tilesets or templates)
+
+
+# --- tile data, checked against the declared sizes before anything decodes it -------------
+
+
+def _tile_layers_raw(root: Any, is_xml: bool):
+    """``(name, width, height, encoding, compression, payload)`` for each tile layer's data
+    and each chunk of it, straight from the parsed file (``payload`` is the base64 text or
+    None for CSV / JSON arrays)."""
+    if is_xml:
+        for layer in root.iter("layer"):
+            name = layer.attrib.get("name", "")
+            data = layer.find("data")
+            if data is None:
+                continue
+            enc, comp = data.attrib.get("encoding", ""), data.attrib.get("compression", "")
+            chunks = data.findall("chunk")
+            if chunks:
+                for c in chunks:
+                    yield (f"{name}' chunk '{c.attrib.get('x')},{c.attrib.get('y')}",
+                           c.attrib.get("width"), c.attrib.get("height"), enc, comp, c.text or "")
+            else:
+                yield name, layer.attrib.get("width"), layer.attrib.get("height"), enc, comp, data.text or ""
+        return
+
+    def walk(layers: Any):
+        for layer in layers if isinstance(layers, list) else []:
+            if not isinstance(layer, dict):
+                continue
+            if layer.get("type") == "group":
+                yield from walk(layer.get("layers"))
+                continue
+            if layer.get("type") != "tilelayer":
+                continue
+            name = str(layer.get("name", ""))
+            enc, comp = layer.get("encoding", "") or "", layer.get("compression", "") or ""
+            chunks = layer.get("chunks")
+            if isinstance(chunks, list) and chunks:
+                for c in chunks:
+                    if isinstance(c, dict):
+                        yield (f"{name}' chunk '{c.get('x')},{c.get('y')}", c.get("width"),
+                               c.get("height"), enc, comp, c.get("data"))
+            else:
+                yield name, layer.get("width"), layer.get("height"), enc, comp, layer.get("data")
+
+    yield from walk(root.get("layers"))
+
+
+def _whole_attr(value: Any) -> int | None:
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, int):
+        return value
+    if isinstance(value, str) and value.strip().lstrip("-").isdigit():
+        return int(value.strip())
+    return None
+
+
+def _check_layer_data(source: str, root: Any, is_xml: bool, header: _Header) -> None:
+    """Each tile layer (and chunk) declares its size; its base64 data must decode to exactly
+    4 bytes a tile of it, inflated at most that far (a 30 x 12 layer whose zlib data inflates
+    to 400 MB is refused after 1,441 bytes), and all of them together hold at most
+    :data:`MAX_LAYER_TILES` tiles."""
+    total = 0
+    for name, w_raw, h_raw, enc, comp, payload in _tile_layers_raw(root, is_xml):
+        w = _whole_attr(w_raw) if w_raw is not None else header.width
+        h = _whole_attr(h_raw) if h_raw is not None else header.height
+        if w is None or h is None or w < 0 or h < 0:
+            raise LevelError(f"{source}: layer '{name}' has size {_kind_of(w_raw)} x {_kind_of(h_raw)}; "
+                             "it must be whole numbers of tiles")
+        _check_cells(source, w, h, f"layer '{name}'")
+        total += w * h
+        if total > MAX_LAYER_TILES:
+            raise LevelError(
+                f"{source}: the map's tile layers hold more than {MAX_LAYER_TILES:,} tiles "
+                "together; paastar reads at most that many"
+            )
+        if str(enc).strip() != "base64" or not isinstance(payload, str):
+            continue  # CSV text or a JSON array: no bigger than the file itself
+        try:
+            raw = base64.b64decode("".join(payload.split()), validate=True)
+        except (binascii.Error, ValueError):
+            raise LevelError(f"{source}: layer '{name}': its data is not valid base64") from None
+        need = 4 * w * h
+        comp = str(comp).strip()
+        if comp in ("zlib", "gzip"):
+            d = zlib.decompressobj(zlib.MAX_WBITS | (16 if comp == "gzip" else 0))
+            try:
+                out = d.decompress(raw, need + 1)
+            except zlib.error:
+                raise LevelError(f"{source}: layer '{name}': its {comp} data is corrupt") from None
+            if len(out) > need or d.unconsumed_tail:
+                raise LevelError(
+                    f"{source}: layer '{name}': its {comp} data inflates past the {w} x {h} "
+                    f"tiles ({need:,} bytes) the layer declares"
+                )
+        elif comp == "":
+            out = raw
+        else:
+            continue  # zstd and the like: pytiled-parser says what it cannot read
+        if len(out) != need:
+            raise LevelError(
+                f"{source}: layer '{name}' has {len(out) // 4:,} tiles of data; {w} x {h} "
+                f"needs {w * h:,}"
+            )
+
+
+def _kind_of(value: Any) -> str:
+    return "missing" if value is None else _kind(value)
 
 
 # --- pytiled-parser -------------------------------------------------------------------------
 
 
-def _describe(exc: BaseException) -> str:
+def _describe(exc: BaseException, names_files: bool = False) -> str:
+    """What went wrong inside pytiled-parser, in a line. When the map names other files
+    (tilesets, templates) an exception's own text may quote their content, so only its type
+    is shown then."""
     if isinstance(exc, KeyError):
         return f"missing attribute or key {exc.args[0]!r}" if exc.args else "missing attribute"
     if isinstance(exc, FileNotFoundError):
@@ -246,10 +442,12 @@ def _describe(exc: BaseException) -> str:
             f"{exc.colno}: {exc.msg}"
         )
     text = _one_line(str(exc))
-    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+    if names_files:
+        return f"{type(exc).__name__} in the map or a file it names"
+    return f"{type(exc).__name__}: {text[:200]}" if text else type(exc).__name__
 
 
-def _parse_map(path: Path) -> Any:
+def _parse_map(path: Path, names_files: bool = True) -> Any:
     try:
         import pytiled_parser
     except ImportError:  # pragma: no cover - depends on the environment
@@ -266,7 +464,7 @@ def _parse_map(path: Path) -> Any:
     except MemoryError:
         raise LevelError(f"{path}: out of memory reading the Tiled map") from None
     except Exception as exc:  # noqa: BLE001 - pytiled-parser signals bad data with many types
-        raise LevelError(f"{path}: cannot read the Tiled map ({_describe(exc)})") from None
+        raise LevelError(f"{path}: cannot read the Tiled map ({_describe(exc, names_files)})") from None
 
 
 # --- tiles ----------------------------------------------------------------------------------
@@ -297,6 +495,21 @@ class _Tiles:
 
     def __init__(self, source: str, tilesets: dict[int, Any]) -> None:
         self.source = source
+        for firstgid, ts in tilesets.items():
+            # Tiled writes firstgid as a whole number >= 1; a null, string or fraction would
+            # otherwise fail deep in the GID look-up (sorted/bisect on mixed types).
+            name = getattr(ts, "name", None)
+            if not _is_whole(firstgid) or firstgid < 1:
+                raise LevelError(
+                    f"{source}: tileset {name!r} has firstgid {firstgid!r}; Tiled's firstgid "
+                    "is a whole number >= 1"
+                )
+            count = getattr(ts, "tile_count", 0)
+            if not _is_whole(count) or count < 0:
+                raise LevelError(
+                    f"{source}: tileset {name!r} has tilecount {count!r}; it must be a whole "
+                    "number >= 0"
+                )
         self.tilesets = tilesets
         self.firstgids = sorted(tilesets)
         self.cache: dict[int, _Flags | None] = {}
@@ -450,17 +663,50 @@ def _classify(source: str, gids: np.ndarray, role: str, tiles: _Tiles, name: str
 # --- objects --------------------------------------------------------------------------------
 
 
-def _foot(obj: Any) -> tuple[float, float]:
+def _is_whole(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _kind(value: Any) -> str:
+    """What a JSON value is, for a message (the value itself only when it is short)."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (list, tuple)):
+        return "a list"
+    if isinstance(value, dict):
+        return "an object"
+    text = repr(value)
+    return text if len(text) <= 24 else f"a {type(value).__name__}"
+
+
+def _num(source: str, obj: Any, what: str, value: Any) -> float:
+    """A coordinate as a float; Tiled writes numbers, so null, strings, lists and objects
+    are errors (JSON maps reach us unchecked by pytiled-parser)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        name = str(getattr(obj, "name", "") or "").strip() or "an"
+        raise LevelError(
+            f"{source}: {name} object (id {getattr(obj, 'id', '?')}) has {what} "
+            f"{_kind(value)}, not a number"
+        )
+    return float(value)
+
+
+def _foot(obj: Any, source: str = "map") -> tuple[float, float]:
     """Bottom-left corner of the object's box, in pixels (see the module docstring)."""
     from pytiled_parser.tiled_object import Point, Polygon, Polyline
     from pytiled_parser.tiled_object import Tile as TileObject
 
-    x, y = float(obj.coordinates[0]), float(obj.coordinates[1])
+    x = _num(source, obj, "x", obj.coordinates[0])
+    y = _num(source, obj, "y", obj.coordinates[1])
     if isinstance(obj, (Point, TileObject)):
         return x, y
     if isinstance(obj, (Polygon, Polyline)) and obj.points:
-        return x + min(float(p[0]) for p in obj.points), y + max(float(p[1]) for p in obj.points)
-    height = float(obj.size[1]) if obj.size is not None else 0.0
+        xs = [_num(source, obj, "a point x", p[0]) for p in obj.points]
+        ys = [_num(source, obj, "a point y", p[1]) for p in obj.points]
+        return x + min(xs), y + max(ys)
+    height = _num(source, obj, "height", obj.size[1]) if obj.size is not None else 0.0
     return x, y + height
 
 
@@ -479,7 +725,7 @@ def _markers(
             name = str(obj.name or "").strip().lower()
             if name not in ("spawn", "goal"):
                 continue
-            fx, fy = _foot(obj)
+            fx, fy = _foot(obj, source)
             fx, fy = fx + ox, fy + oy
             if not (math.isfinite(fx) and math.isfinite(fy)):
                 raise LevelError(f"{source}: {name} object (id {obj.id}) has no finite position")
@@ -508,8 +754,8 @@ def load_tiled(path: str | Path, collision_layer: str | None = None) -> Level:
     """
     path = Path(path)
     source = str(path)
-    header = _precheck(path)
-    tiled_map = _parse_map(path)
+    header, names_files = _precheck(path)
+    tiled_map = _parse_map(path, names_files)
     warnings: list[str] = []
 
     leaves = list(_walk(tiled_map.layers))
