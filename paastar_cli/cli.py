@@ -3,13 +3,23 @@
 Each command lives in ``paastar_cli/commands/`` and only parses options, calls the core and
 picks a reporter. Domain exceptions (:class:`~paastar_cli.errors.PaastarError`) become a
 one-line ``error: ...`` on stderr and exit code 2 in the commands, and only there.
+
+Whatever else escapes a command is handled here, once, by :class:`PaastarGroup` (the way
+linters do: ruff and flake8 never show a user a traceback they did not ask for): a usage
+error from Click is one ``error: ...`` line with the valid range and exit code 2; any other
+exception is a bug and gives one ``internal error: ...`` line and exit code 3
+(``EXIT_INTERNAL``), never 1, which CI would read as "the level has problems". ``--debug``
+(anywhere on the command line) adds the traceback; Ctrl-C exits 130.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Optional
+import sys
+import traceback
+from typing import Annotated, Any, Optional
 
 import typer
+from typer.core import TyperGroup
 
 from . import __version__
 from .commands import bench as bench_cmd
@@ -17,16 +27,74 @@ from .commands import check as check_cmd
 from .commands import config as config_cmd
 from .commands import diff as diff_cmd
 from .commands import path as path_cmd
-from .exitcodes import EXIT_OK
+from .errors import internal_error_line
+from .exitcodes import EXIT_ERROR, EXIT_INTERNAL, EXIT_OK
+
+DEBUG_FLAG = "--debug"
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
+
+
+def _usage_line(exc: Any) -> str:
+    """Click's message as one ``error:`` line, with the valid range of a numeric option.
+
+    Typer (0.29: its own copy of Click, pydantic coercion) keeps an option's ``min=``/``max=``
+    on the parameter; Click's range types keep them on ``param.type``."""
+    text = " ".join(exc.format_message().split()).rstrip(".").replace(": Input should", ": it should")
+    param = getattr(exc, "param", None)
+    bounds = [(getattr(o, "min", None), getattr(o, "max", None)) for o in (param, getattr(param, "type", None))]
+    lo, hi = next(((a, b) for a, b in bounds if a is not None or b is not None), (None, None))
+    if lo is not None and hi is not None:
+        text += f" (valid: {lo} to {hi})"
+    elif lo is not None:
+        text += f" (valid: at least {lo})"
+    elif hi is not None:
+        text += f" (valid: at most {hi})"
+    ctx = getattr(exc, "ctx", None)
+    if ctx is not None:
+        text += f"; see '{ctx.command_path} -h'"
+    return f"error: {text[0].lower() + text[1:] if text else 'bad usage'}"
+
+
+class PaastarGroup(TyperGroup):
+    """The root command: runs Click in non-standalone mode so that every way out — a usage
+    error, a bug, Ctrl-C — goes through one place and becomes one line and an exit code."""
+
+    def main(self, args: Any = None, prog_name: Any = None, complete_var: Any = None,
+             standalone_mode: bool = True, **extra: Any) -> Any:
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode, **extra)
+        argv = list(sys.argv[1:] if args is None else args)
+        cut = argv.index("--") if "--" in argv else len(argv)
+        debug = DEBUG_FLAG in argv[:cut]
+        argv = [a for i, a in enumerate(argv) if not (i < cut and a == DEBUG_FLAG)]
+        try:
+            rv = super().main(argv, prog_name, complete_var, standalone_mode=False, **extra)
+        except typer.TyperException as exc:  # Click's usage errors (Typer's copy of Click)
+            if type(exc).__name__ == "NoArgsIsHelpError":  # bare `paastar`: the help
+                exc.show()
+                sys.exit(EXIT_ERROR)
+            typer.echo(_usage_line(exc), err=True)
+            sys.exit(EXIT_ERROR)
+        except (typer.Abort, KeyboardInterrupt):
+            typer.echo("error: interrupted", err=True)
+            sys.exit(EXIT_INTERRUPTED)
+        except Exception as exc:  # noqa: BLE001 - this is the one place for bugs
+            if debug:
+                traceback.print_exception(exc, file=sys.stderr)
+            typer.echo(internal_error_line(exc), err=True)
+            sys.exit(EXIT_INTERNAL)
+        sys.exit(rv if isinstance(rv, int) else EXIT_OK)
+
 
 app = typer.Typer(
     name="paastar",
+    cls=PaastarGroup,
     help="Physics-aware level validator for 2D platformers (Physics-Aware A*).",
     context_settings={"help_option_names": ["-h", "--help"]},
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
-    rich_markup_mode=None,  # plain click errors: "Error: ..." lines, as linters print them
+    rich_markup_mode=None,  # plain help text; errors are PaastarGroup's one "error: ..." line
 )
 
 
@@ -42,6 +110,14 @@ def _root(
         Optional[bool],
         typer.Option("--version", callback=_version, is_eager=True, help="Show the version and exit."),
     ] = None,
+    debug: Annotated[
+        bool,
+        typer.Option(
+            DEBUG_FLAG,
+            help="On an internal error (exit code 3), also show the traceback. Accepted "
+            "anywhere on the command line.",
+        ),
+    ] = False,
 ) -> None:
     """Physics-aware level validator for 2D platformers."""
 

@@ -6,6 +6,9 @@ Every message is one line and, where a position in a file applies, starts with
 
 from __future__ import annotations
 
+import traceback
+from pathlib import Path
+
 
 class PaastarError(Exception):
     """Base class: anything the user can fix (a bad file, a bad option)."""
@@ -36,3 +39,43 @@ def located(path: str, line: int | None = None, col: int | None = None) -> str:
     if col is None:
         return f"{path}:{line}"
     return f"{path}:{line}:{col}"
+
+
+def internal_error_line(exc: BaseException) -> str:
+    """The one line for an exception that is a bug in paastar, not bad input: its type,
+    where it was raised (the innermost frame in paastar's own code, else the innermost
+    one), its message, and how to report it.
+
+    >>> try:
+    ...     {}["x"]
+    ... except KeyError as e:
+    ...     internal_error_line(e).split(" at ")[0]
+    'internal error: KeyError'
+    """
+    frames = traceback.extract_tb(exc.__traceback__) if exc.__traceback__ else []
+    package = Path(__file__).resolve().parent
+    ours = [f for f in frames if _inside(f.filename, package)]
+    frame = (ours or frames or [None])[-1]
+    if frame is None:
+        where = "unknown place"
+    else:
+        path = Path(frame.filename)
+        if _inside(frame.filename, package):
+            path = Path(package.name) / Path(frame.filename).resolve().relative_to(package)
+        where = f"{path.as_posix()}:{frame.lineno}"
+    text = " ".join(str(exc).split())
+    if len(text) > 200:
+        text = text[:197] + "..."
+    return (
+        f"internal error: {type(exc).__name__} at {where}: {text or 'no message'}; this is a "
+        "bug in paastar, please report it with the command and the input "
+        "(--debug shows the traceback)"
+    )
+
+
+def _inside(filename: str, package: Path) -> bool:
+    try:
+        Path(filename).resolve().relative_to(package)
+    except (ValueError, OSError):
+        return False
+    return True

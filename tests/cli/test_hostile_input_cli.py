@@ -5,11 +5,12 @@ derives is validated in one place, naming the flag or key that caused it."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
 
-from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
 from paastar_cli.physics import PhysicsProfile, derived_error, level_bound_error
 
 LVL = ".S...G\n######\n"
@@ -111,3 +112,61 @@ def test_derived_bounds_are_the_documented_ones() -> None:
     assert "jump distance" in level_bound_error(PhysicsProfile.from_jump(4.0, 16 * 20 + 257), 10, 20)
     with pytest.raises(ValueError, match="at most 1e\\+12"):
         PhysicsProfile(gravity=50.0, run_speed=1.0, jump_speed=1e13)
+
+
+# Usage errors and internal errors: one line, and the exit code says which ---------------
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["check", "{lvl}", "--factor", "0"], "invalid value for '--factor': it should be greater than or equal to 1 (valid: 1 to 8)"),
+        (["check", "{lvl}", "--factor", "9"], "(valid: 1 to 8)"),
+        (["path", "{lvl}", "--tile-size", "0"], "invalid value for '--tile-size'"),
+        (["check", "{lvl}", "--jobs", "0"], "(valid: at least 1)"),
+        (["check", "{lvl}", "--margin", "-1"], "(valid: at least 0"),
+        (["check", "{lvl}", "--bogus"], "no such option: --bogus"),
+        (["check", "{lvl}", "--format"], "option '--format' requires an argument"),
+        (["check"], "missing argument 'LEVEL...'"),
+        (["nosuch"], "no such command 'nosuch'"),
+    ],
+)
+def test_click_usage_errors_are_one_error_line(cli, lvl: Path, args: list[str], needle: str) -> None:
+    r = cli.expect(EXIT_ERROR, *(a.format(lvl=lvl) for a in args))
+    line = one_error_line(r)
+    assert needle in line, line
+    assert "Usage:" not in r.output and "Try '" not in r.output, r.output
+
+
+def test_bare_command_still_shows_the_help(cli) -> None:
+    r = cli()
+    assert r.exit_code == EXIT_ERROR and "Usage:" in r.output and "check" in r.output, r.output
+
+
+def _boom(*args, **kwargs):
+    raise ZeroDivisionError("boom")
+
+
+def test_an_unexpected_exception_is_one_internal_error_line_and_exit_3(cli, lvl: Path, monkeypatch) -> None:
+    from paastar_cli.search.problem import Problem
+
+    monkeypatch.setattr(Problem, "paastar", _boom)
+    r = cli("path", lvl, "--format", "json")
+    assert r.exit_code == EXIT_INTERNAL, r.output
+    lines = [line for line in r.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, r.output
+    assert re.fullmatch(
+        r"internal error: ZeroDivisionError at paastar_cli/[\w/]+\.py:\d+: boom; this is a bug in "
+        r"paastar, please report it with the command and the input \(--debug shows the traceback\)",
+        lines[0],
+    ), lines[0]
+    assert "Traceback" not in r.output
+    # --debug, anywhere on the line, adds the traceback and keeps the exit code
+    for args in (["--debug", "path", lvl], ["path", lvl, "--debug"]):
+        r = cli(*args)
+        assert r.exit_code == EXIT_INTERNAL and "Traceback (most recent call last)" in r.stderr, r.output
+        assert r.stderr.rstrip().splitlines()[-1].startswith("internal error: ZeroDivisionError")
+
+
+def test_internal_errors_have_their_own_exit_code() -> None:
+    assert len({EXIT_OK, EXIT_FAIL, EXIT_ERROR, EXIT_INTERNAL}) == 4 and EXIT_INTERNAL == 3
