@@ -65,6 +65,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import stat
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
@@ -674,8 +675,17 @@ def _display(path: Path, cwd: Path | None = None) -> str:
     return str(path)
 
 
+MAX_CONFIG_BYTES = 4 * 1024 * 1024  # a configuration (or pyproject.toml) larger than this is refused
+
+
 def _parse_toml(path: Path, display: str) -> dict[str, Any]:
     try:
+        st = os.stat(path)
+        if stat.S_ISREG(st.st_mode) and st.st_size > MAX_CONFIG_BYTES:
+            raise ConfigError(f"{display}: {st.st_size:,} bytes; paastar reads at most {MAX_CONFIG_BYTES:,}")
+        if not stat.S_ISREG(st.st_mode) and not stat.S_ISDIR(st.st_mode):
+            # a FIFO would block the read forever; a device could be endless
+            raise ConfigError(f"{display}: not a regular file")
         raw = path.read_bytes()
     except FileNotFoundError:
         raise ConfigError(f"{display}: no such file") from None
@@ -689,6 +699,10 @@ def _parse_toml(path: Path, display: str) -> dict[str, Any]:
         raise ConfigError(f"{display}: not UTF-8 text") from None
     try:
         return tomllib.loads(text)
+    except RecursionError:
+        # tomllib parses nested arrays and inline tables recursively: `a = [[[...]]]` 500 deep
+        # overflows the stack (issue 17). No real configuration nests beyond a few levels.
+        raise ConfigError(f"{display}: invalid TOML: values nested too deeply") from None
     except tomllib.TOMLDecodeError as exc:
         msg = " ".join(str(exc).split())
         m = re.match(r"^(.*) \(at line (\d+), column (\d+)\)$", msg)

@@ -5,6 +5,7 @@ derives is validated in one place, naming the flag or key that caused it."""
 from __future__ import annotations
 
 import json
+import os
 import re
 from pathlib import Path
 
@@ -170,3 +171,31 @@ def test_an_unexpected_exception_is_one_internal_error_line_and_exit_3(cli, lvl:
 
 def test_internal_errors_have_their_own_exit_code() -> None:
     assert len({EXIT_OK, EXIT_FAIL, EXIT_ERROR, EXIT_INTERNAL}) == 4 and EXIT_INTERNAL == 3
+
+
+# Configuration files -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("name", "body"),
+    [
+        ("paastar.toml", "a = " + "[" * 500 + "]" * 500 + "\n"),
+        ("pyproject.toml", "[tool.paastar]\na = " + "{b = " * 900 + "1" + "}" * 900 + "\n"),
+    ],
+)
+@pytest.mark.parametrize("command", ["check", "path", "config"])
+def test_deeply_nested_toml_is_one_error_line(cli, lvl: Path, name: str, body: str, command: str) -> None:
+    # 5. RecursionError from tomllib, for check, path and config
+    (lvl.parent / name).write_text(body)
+    r = cli.expect(EXIT_ERROR, command, lvl)
+    assert one_error_line(r) == f"error: {name}: invalid TOML: values nested too deeply" or one_error_line(
+        r
+    ).endswith(f"{name}: invalid TOML: values nested too deeply"), r.output
+
+
+def test_a_configuration_that_is_a_fifo_is_never_read(cli, lvl: Path) -> None:
+    fifo = lvl.parent / "paastar.toml"
+    os.mkfifo(fifo)  # reading it would block forever
+    cli.expect(EXIT_OK, "check", lvl)  # discovery takes regular files only
+    r = cli.expect(EXIT_ERROR, "check", lvl, "--config", fifo)
+    assert one_error_line(r).endswith("paastar.toml: not a regular file"), r.output
