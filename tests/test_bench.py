@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import csv
+import os
 import io
 import itertools
 import json
@@ -156,6 +157,15 @@ def test_plot_writes_a_png(tiny: Path, tmp_path: Path) -> None:
         colours = {c for _, c in im.convert("RGB").getcolors(maxcolors=1 << 20)}
     assert w > 100 and h > 300
     assert (200, 50, 50) in colours and (30, 150, 60) in colours  # an A* and a PAA* box
+    mask = os.umask(0)
+    os.umask(mask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~mask  # a normal file, not mkstemp's 0600
+
+
+def test_csv_into_a_missing_folder_is_one_error_line(tiny: Path, tmp_path: Path) -> None:
+    r = invoke(tiny, "--csv", tmp_path / "nowhere" / "b.csv", "--max-pairs", "2", "--no-memory")
+    assert r.exit_code == EXIT_ERROR
+    assert "does not exist" in r.output and "Traceback" not in r.output
 
 
 def test_table_output_names_both_tables(tiny: Path) -> None:

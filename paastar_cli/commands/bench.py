@@ -13,7 +13,6 @@ import json
 import math
 import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -21,6 +20,7 @@ import typer
 
 from ..analysis.bench import PAPER_MAPS, BenchResult, Quartiles, ratio
 from ..analysis.bench import bench as run_bench
+from ..atomic import write_bytes_atomic
 from ..errors import PaastarError, UsageError
 from ..exitcodes import EXIT_FAIL, EXIT_OK
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
@@ -156,9 +156,9 @@ def bench(
             typer.echo(f"bench: {f} factor {factor}: {sample_note(result)}, {result.wall_s:.1f} s", err=True)
             results.append(result)
         if csv_out is not None:
-            _write_atomic(csv_out, to_csv(results).encode())
+            write_bytes_atomic(csv_out, to_csv(results).encode(), what="the CSV")
         if plot is not None:
-            _write_atomic(plot, render_plot(results))
+            write_bytes_atomic(plot, render_plot(results), what="the plot")
     except PaastarError as exc:
         raise fail(exc) from None
     if fmt == "json":
@@ -336,22 +336,6 @@ def to_csv(results: list[BenchResult]) -> str:
 
 def _blank(v) -> object:
     return "" if v is None else v
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    """Written whole or not at all."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=str(path.parent if str(path.parent) else "."), prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 # Box plots (Pillow) ---------------------------------------------------------------------

@@ -28,17 +28,16 @@ writes a PNG whole or not at all.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 from ..analysis.levelcheck import CheckReport, PlatformStatus
 from ..analysis.route import RouteReport
+from ..atomic import write_atomic
 from ..errors import UsageError
 from ..levels.model import Cell, Level, Tile
 
@@ -800,44 +799,8 @@ def render_check(level: Level, report: CheckReport, scale: int | None = None) ->
 # Writing -----------------------------------------------------------------------------------
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def write_png_atomic(image: Image.Image, path: str | os.PathLike) -> None:
-    """Write ``image`` as a PNG at ``path``, whole or not at all: it is saved to a
-    temporary file in the same directory and renamed over ``path``; on any failure the
-    temporary file is removed and ``path`` is untouched. A missing or unwritable directory
-    (or a ``path`` that is a directory) is a :class:`~paastar_cli.errors.UsageError`."""
-    path = Path(path)
-    directory = path.parent
-    if not directory.is_dir():
-        raise UsageError(f"{path}: cannot write the image: directory {directory} does not exist")
-    if path.is_dir():
-        raise UsageError(f"{path}: cannot write the image: it is a directory")
-    if not os.access(directory, os.W_OK | os.X_OK):
-        raise UsageError(f"{path}: cannot write the image: directory {directory} is not writable")
-    try:
-        tmp = tempfile.NamedTemporaryFile(
-            dir=directory, prefix=f".{path.name}.", suffix=".png", delete=False
-        )
-    except PermissionError:
-        raise UsageError(
-            f"{path}: cannot write the image: directory {directory} is not writable"
-        ) from None
-    try:
-        with tmp:
-            image.save(tmp, format="PNG")
-            tmp.flush()
-            os.fsync(tmp.fileno())
-        # NamedTemporaryFile is 0600; give the picture the mode a plain open() would.
-        os.chmod(tmp.name, 0o666 & ~_umask())
-        os.replace(tmp.name, path)
-    except BaseException:
-        try:
-            os.unlink(tmp.name)
-        except FileNotFoundError:
-            pass
-        raise
+    """Write ``image`` as a PNG at ``path``, whole or not at all (:mod:`paastar_cli.atomic`).
+    A missing or unwritable directory (or a ``path`` that is a directory) is a
+    :class:`~paastar_cli.errors.UsageError`."""
+    write_atomic(path, lambda fh: image.save(fh, format="PNG"), what="the image")

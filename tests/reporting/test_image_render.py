@@ -368,7 +368,7 @@ def test_write_png_atomic_unwritable_directory(tmp_path):
 
 def test_write_png_atomic_reports_unwritable_directory_as_usage_error(tmp_path, monkeypatch):
     # The same check as above, for when the tests run as root (os.access is then always true).
-    monkeypatch.setattr("paastar_cli.reporting.image.os.access", lambda *a, **k: False)
+    monkeypatch.setattr("paastar_cli.atomic.os.access", lambda *a, **k: False)
     with pytest.raises(UsageError) as info:
         write_png_atomic(draw_level(parse_text(SMALL)), tmp_path / "route.png")
     assert "not writable" in str(info.value) and "\n" not in str(info.value)
