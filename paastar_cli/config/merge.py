@@ -1,0 +1,229 @@
+"""The merge: defaults, the configuration file, its matching overrides and the command line
+into one :class:`Settings` per level, each value with its source (provenance).
+
+Precedence, lowest first: defaults; ``[physics]`` (after its preset); the selected profile;
+each matching override's own keys, in file order; the command line. A value for one of the
+pairs ``jump_height``/``jump_speed`` and ``jump_distance``/``run_speed`` replaces the other
+from a lower layer. ``--legend NAME`` replaces the whole text legend.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .. import presets
+from ..body import parse_agent
+from ..errors import UsageError
+from ..levels.image import PngLegend
+from ..levels.text import TextLegend
+from ..physics import PhysicsProfile, resolve_profile
+from .legends import MarkerLegend, _char, _colour, _Legend
+from .reader import ConfigFile, Override
+from .schema import (
+    DEFAULT_PROFILE,
+    FLAGS,
+    MARKERS,
+    PAIRS,
+    PHYSICS_DEFAULTS,
+    PHYSICS_KEYS,
+    TILE_CLASSES,
+    Sourced,
+)
+
+
+@dataclass(frozen=True)
+class CommandLine:
+    """What the command line gave: only flags that were given (``None`` = not given)."""
+
+    physics: Mapping[str, Any] = field(default_factory=dict)  # canonical key -> value
+    profile: str | None = None
+    legend: str | None = None
+    fail_on: tuple[str, ...] | None = None
+
+    @classmethod
+    def from_flags(
+        cls,
+        *,
+        profile: str | None = None,
+        legend: str | None = None,
+        fail_on: tuple[str, ...] | None = None,
+        **physics: Any,
+    ) -> CommandLine:
+        unknown = set(physics) - set(PHYSICS_KEYS)
+        if unknown:
+            raise TypeError(f"not physics keys: {', '.join(sorted(unknown))}")
+        return cls({k: v for k, v in physics.items() if v is not None}, profile, legend, fail_on)
+
+
+class _Physics:
+    def __init__(self) -> None:
+        self.values = {k: Sourced(v, "default") for k, v in PHYSICS_DEFAULTS.items()}
+
+    def apply(self, values: Mapping[str, Sourced]) -> None:
+        for key, s in values.items():
+            for a, b in PAIRS:
+                other = b if key == a else a if key == b else None
+                if other is not None and self.values[other].value is not None:
+                    self.values[other] = Sourced(None, f"replaced by {key} from {s.source}")
+            self.values[key] = s
+
+    def preset(self, name: str, selected_by: Sourced) -> None:
+        source = f"preset:{name} via {selected_by.source}"
+        self.apply({k: Sourced(v, source) for k, v in presets.profile(name).values.items()})
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Everything a command needs for one level, each value with its source. Keys:
+    ``profile``, ``physics.<key>``, ``legend``, ``legend.<class|marker>``,
+    ``legend.png.<class|marker>``, ``fail-on``."""
+
+    level: str
+    config: str | None  # the configuration file, as displayed
+    values: Mapping[str, Sourced]
+
+    def __getitem__(self, key: str) -> Any:
+        return self.values[key].value
+
+    def physics_value(self, key: str) -> Any:
+        return self.values[f"physics.{key}"].value
+
+    @property
+    def physics(self) -> PhysicsProfile:
+        """The physics profile the ``physics.*`` values give (``settings["profile"]`` is the
+        name of the profile they came from)."""
+        v = self.physics_value
+        return resolve_profile(
+            v("jump_height"), v("jump_distance"), v("gravity"), v("run_speed"), v("jump_speed")
+        )
+
+    @property
+    def agent(self) -> tuple[int, int]:
+        return parse_agent(self.physics_value("agent"))
+
+    @property
+    def factor(self) -> int:
+        return int(self.physics_value("factor"))
+
+    @property
+    def bottom(self) -> str:
+        return str(self.physics_value("bottom"))
+
+    @property
+    def tile_size(self) -> int:
+        return int(self.physics_value("tile_size"))
+
+    @property
+    def fail_on(self) -> tuple[str, ...]:
+        return tuple(self["fail-on"])
+
+    def text_legend(self) -> TextLegend:
+        tiles = {ch: TILE_CLASSES[c] for c in TILE_CLASSES for ch in self[f"legend.{c}"]}
+        return MarkerLegend(
+            tiles=tiles, spawn=_char(self["legend.spawn"]), goal=_char(self["legend.goal"])
+        )
+
+    def png_legend(self) -> PngLegend:
+        tiles = {rgb: TILE_CLASSES[c] for c in TILE_CLASSES for rgb in self[f"legend.png.{c}"]}
+        return PngLegend(
+            tiles=tiles,
+            spawn=_colour(self["legend.png.spawn"]),
+            goal=_colour(self["legend.png.goal"]),
+        )
+
+    def placements(self, png: bool) -> tuple[str | None, str | None]:
+        """The spawn and goal placements (``leftmost``, ...) the legend asks for, else ``None``."""
+        prefix = "legend.png." if png else "legend."
+        return tuple(  # type: ignore[return-value]
+            v if v in presets.PLACEMENTS else None
+            for v in (self[prefix + "spawn"], self[prefix + "goal"])
+        )
+
+
+def resolve(
+    level: str | Path, config: ConfigFile | None, cli: CommandLine | None = None
+) -> Settings:
+    """Merge defaults, ``config`` and the command line into the settings for ``level``."""
+    cli = cli or CommandLine()
+    level_path = Path(level)
+    overrides: list[Override] = []
+    if config is not None:
+        try:
+            relative: str | None = (
+                Path(os.path.abspath(level_path)).relative_to(config.folder).as_posix()
+            )
+        except ValueError:
+            relative = None
+        overrides = [o for o in config.overrides if o.matches(relative, level_path.name)]
+
+    # Which profile.
+    chosen = Sourced(DEFAULT_PROFILE, "default")
+    if config is not None and config.profile is not None:
+        chosen = config.profile
+    for o in overrides:
+        if o.profile is not None:
+            chosen = o.profile
+    if cli.profile is not None:
+        chosen = Sourced(cli.profile, "command line (--profile)")
+    profiles = config.profiles if config is not None else {}
+    name = chosen.value
+    if name != DEFAULT_PROFILE and name not in profiles and name not in presets.PROFILES:
+        known = [DEFAULT_PROFILE, *profiles, *(p for p in presets.PROFILES if p not in profiles)]
+        where = (
+            f" in {config.display} or built in"
+            if config is not None
+            else " built in (no configuration file found)"
+        )
+        raise UsageError(f"--profile: no profile {name!r}{where} (known: {', '.join(known)})")
+
+    physics = _Physics()
+    if config is not None:
+        if config.physics.preset is not None:
+            physics.preset(config.physics.preset.value, config.physics.preset)
+        physics.apply(config.physics.values)
+    if name != DEFAULT_PROFILE:
+        if name in profiles:
+            table = profiles[name]
+            if table.preset is not None:
+                physics.preset(table.preset.value, table.preset)
+            physics.apply(table.values)
+        else:
+            physics.preset(name, chosen)
+    for o in overrides:
+        physics.apply(o.physics)
+    physics.apply({k: Sourced(v, f"command line ({FLAGS[k]})") for k, v in cli.physics.items()})
+
+    legend = _Legend()
+    if config is not None and config.legend is not None:
+        legend.table(config.legend)
+    for o in overrides:
+        if o.legend is not None:
+            legend.table(o.legend)
+    if cli.legend is not None:
+        legend.preset(cli.legend, "command line (--legend)", None)
+    legend.check()
+
+    from ..analysis.rules import DEFAULT_FAIL_ON
+
+    fail_on = Sourced(DEFAULT_FAIL_ON, "default")
+    if config is not None and config.fail_on is not None:
+        fail_on = config.fail_on
+    for o in overrides:
+        if o.fail_on is not None:
+            fail_on = o.fail_on
+    if cli.fail_on is not None:
+        fail_on = Sourced(cli.fail_on, "command line (--fail-on)")
+
+    values: dict[str, Sourced] = {"profile": chosen}
+    values.update({f"physics.{k}": physics.values[k] for k in PHYSICS_KEYS})
+    values["legend"] = legend.name
+    values.update({f"legend.{k}": legend.text[k] for k in (*TILE_CLASSES, *MARKERS)})
+    values.update({f"legend.png.{k}": legend.png[k] for k in (*TILE_CLASSES, *MARKERS)})
+    values["fail-on"] = fail_on
+    return Settings(
+        level=str(level), config=config.display if config is not None else None, values=values
+    )

@@ -1,0 +1,287 @@
+"""The configuration schema: the keys a ``paastar.toml`` (or ``[tool.paastar]``) takes, their
+value checks, and how a value is spelled back in TOML (:func:`show`) and JSON (:func:`plain`).
+
+Discovery (as yamllint's ``find_project_config_filepath``): from each level file's folder up
+to the filesystem root, the first folder holding ``paastar.toml``, or a ``pyproject.toml``
+with a ``[tool.paastar]`` table, gives the configuration; ``paastar.toml`` wins when a folder
+has both. Only the nearest file counts — files are not merged up the tree. ``--config FILE``
+names the file for every level instead, ``--no-config`` uses none.
+
+The schema (in ``pyproject.toml`` the same under ``[tool.paastar]``). Keys are the command
+line's flag names; ``jump_height`` and ``jump-height`` are the same key::
+
+    fail-on = ["goal", "softlock"]    # or "goal,softlock"
+    profile = "swim"                  # the profile for every level (default: [physics])
+    legend = "vglc-smb"               # a built-in legend, or a [legend] table
+
+    [physics]                         # the default profile
+    preset = "smb-small-mario"        # optional: start from a built-in profile
+    jump_height = 4.0                 # cells; or jump_speed (cells/s), not both
+    jump_distance = 6.0               # cells; or run_speed (cells/s), not both
+    gravity = 50.0                    # cells/s^2
+    agent = "1x1"                     # WxH cells
+    factor = 1                        # 1..8
+    bottom = "floor"                  # floor | pit
+    tile_size = 1                     # PNG pixels per cell
+
+    [profiles.swim]                   # named profiles: [physics], then these keys
+    jump_height = 6.0                 # (a profile may have its own preset)
+
+    [legend]                          # a class key replaces that class's characters
+    preset = "vglc-smb"               # optional: start from a built-in legend
+    solid = ["#", "X"]
+    empty = [".", "-", " "]
+    one_way = ["="]
+    hazard = ["^"]
+    spawn = "S"                       # a character, "none", or leftmost | rightmost | bottom | top
+    goal = "G"
+
+    [legend.png]                      # PNG colours; unlisted colours: dark solid, light empty
+    solid = ["#000000"]
+    spawn = "#00ff00"
+
+    [[overrides]]                     # for the levels matching a glob, later ones win
+    files = "levels/water/*.txt"      # or a list; relative to this file's folder
+    profile = "swim"                  # and/or physics keys, legend, fail-on
+
+Precedence, lowest first: defaults; ``[physics]`` (after its preset); the selected profile
+(``--profile``, else the last matching override's ``profile``, else the top-level
+``profile``; a config profile after its preset, or a built-in profile); each matching
+override's own keys, in file order; the command line. A value for one of the pairs
+``jump_height``/``jump_speed`` and ``jump_distance``/``run_speed`` replaces the other from a
+lower layer. ``--legend NAME`` replaces the whole text legend.
+
+An override's ``files`` glob is matched against the level's path relative to the
+configuration's folder: ``*`` and ``?`` stay within a folder, ``**`` crosses folders; a
+pattern without ``/`` matches the file name in any folder (as ``.gitignore`` does).
+
+Every problem is a :class:`ConfigError` with one line ``FILE: key: message`` naming the file
+and the dotted key (``tool.paastar.physics.jump_height`` in ``pyproject.toml``); unknown keys
+are errors, never ignored (as yamllint's ``validate_rule_conf``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+from .. import presets
+from ..body import parse_agent
+from ..levels.image import format_rgb, parse_rgb
+from ..levels.model import BottomEdge, Tile
+from ..physics import DEFAULT_GRAVITY, DEFAULT_JUMP_DISTANCE, DEFAULT_JUMP_HEIGHT
+
+CONFIG_FILE = "paastar.toml"
+PYPROJECT = "pyproject.toml"
+
+PHYSICS_KEYS = (
+    "jump_height",
+    "jump_distance",
+    "gravity",
+    "run_speed",
+    "jump_speed",
+    "agent",
+    "factor",
+    "bottom",
+    "tile_size",
+)
+PHYSICS_DEFAULTS: dict[str, Any] = {
+    "jump_height": DEFAULT_JUMP_HEIGHT,
+    "jump_distance": DEFAULT_JUMP_DISTANCE,
+    "gravity": DEFAULT_GRAVITY,
+    "run_speed": None,  # derived from jump_distance
+    "jump_speed": None,  # derived from jump_height
+    "agent": "1x1",
+    "factor": 1,
+    "bottom": BottomEdge.FLOOR,
+    "tile_size": 1,
+}
+# Each replaces the other: the higher layer's wins.
+PAIRS = (("jump_height", "jump_speed"), ("jump_distance", "run_speed"))
+FLAGS = {key: "--" + key.replace("_", "-") for key in PHYSICS_KEYS}
+
+TILE_CLASSES: dict[str, Tile] = {
+    "solid": Tile.SOLID,
+    "empty": Tile.EMPTY,
+    "one_way": Tile.ONE_WAY,
+    "hazard": Tile.HAZARD,
+}
+MARKERS = ("spawn", "goal")
+TOP_KEYS = ("fail_on", "profile", "physics", "profiles", "legend", "overrides")
+OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on")
+DEFAULT_PROFILE = "default"  # the name of the [physics] table as a profile
+DEFAULT_LEGEND_NAME = "default"  # the built-in default legend, as a legend name
+
+
+@dataclass(frozen=True)
+class Sourced:
+    """A setting and where it came from: ``default``, ``preset:NAME via SOURCE``,
+    ``FILE:[table].key``, ``override FILE files="glob"`` or ``command line (--flag)``.
+    ``where`` is ``(file, dotted key)`` when it came from a configuration file."""
+
+    value: Any
+    source: str
+    where: tuple[str, str] | None = None
+
+
+# Values ----------------------------------------------------------------------------------
+
+
+def _positive(value: Any, unit: str) -> float:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, float))
+        or not math.isfinite(value)
+        or value <= 0
+    ):
+        raise ValueError(f"must be a positive number of {unit}, got {value!r}")
+    return float(value)
+
+
+def _whole(value: Any, lo: int, hi: int | None, what: str) -> int:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int)
+        or value < lo
+        or (hi is not None and value > hi)
+    ):
+        raise ValueError(f"must be {what}, got {value!r}")
+    return value
+
+
+def check_physics_value(key: str, value: Any) -> Any:
+    """The value of physics key ``key`` (canonical spelling), normalised; ``ValueError``
+    with a message that does not repeat the key otherwise.
+
+    >>> check_physics_value("jump_height", 4)
+    4.0
+    >>> check_physics_value("jump_height", "x")
+    Traceback (most recent call last):
+    ...
+    ValueError: must be a positive number of cells, got 'x'
+    """
+    if key in ("jump_height", "jump_distance"):
+        return _positive(value, "cells")
+    if key == "gravity":
+        return _positive(value, "cells/s²")
+    if key in ("run_speed", "jump_speed"):
+        return _positive(value, "cells/s")
+    if key == "agent":
+        try:
+            if not isinstance(value, str):
+                raise ValueError
+            w, h = parse_agent(value)
+        except ValueError:
+            raise ValueError(
+                f'must be WxH in whole cells (for example "1x2"), got {value!r}'
+            ) from None
+        return f"{w}x{h}"
+    if key == "factor":
+        return _whole(value, 1, 8, "a whole number from 1 to 8")
+    if key == "tile_size":
+        return _whole(value, 1, None, "a whole number of pixels, at least 1")
+    if key == "bottom":
+        if value not in BottomEdge.ALL:
+            raise ValueError(f"must be one of {', '.join(BottomEdge.ALL)}, got {value!r}")
+        return value
+    raise KeyError(key)
+
+
+def parse_fail_on(values: str | Iterable[str]) -> tuple[str, ...]:
+    """``--fail-on`` categories from a list and/or comma-separated strings; ``ValueError``
+    naming the bad one.
+
+    >>> parse_fail_on(["goal,softlock"]), parse_fail_on("unreachable")
+    (('goal', 'softlock'), ('unreachable',))
+    """
+    from ..analysis.rules import FAIL_ON_CHOICES
+
+    if isinstance(values, str):
+        values = [values]
+    out: list[str] = []
+    for v in values:
+        if not isinstance(v, str):
+            raise ValueError(f"takes {', '.join(FAIL_ON_CHOICES)}; got {v!r}")
+        for part in v.split(","):
+            part = part.strip()
+            if part not in FAIL_ON_CHOICES:
+                raise ValueError(f"takes {', '.join(FAIL_ON_CHOICES)}; got {part!r}")
+            if part not in out:
+                out.append(part)
+    if not out:
+        raise ValueError(f"takes {', '.join(FAIL_ON_CHOICES)}; got none")
+    if "none" in out and len(out) > 1:
+        raise ValueError("none cannot be combined with other categories")
+    return tuple(out)
+
+
+def _marker(value: Any, colour: bool) -> Any:
+    """A marker setting: a character (or a colour), ``"none"`` or a placement."""
+    if isinstance(value, str) and (value == presets.NO_MARKER or value in presets.PLACEMENTS):
+        return value
+    choices = f'"{presets.NO_MARKER}", or one of {", ".join(presets.PLACEMENTS)}'
+    if colour:
+        try:
+            return parse_rgb(value)
+        except ValueError:
+            raise ValueError(f'must be a colour like "#00ff00", {choices}; got {value!r}') from None
+    if isinstance(value, str) and len(value) == 1 and value not in "\r\n":
+        return value
+    raise ValueError(f"must be one character, {choices}; got {value!r}")
+
+
+def _members(value: Any, colour: bool) -> tuple[Any, ...]:
+    """A tile class's characters (or colours): a list."""
+    what = 'a list of colours like "#000000"' if colour else "a list of single characters"
+    if not isinstance(value, list):
+        raise ValueError(f"must be {what}, got {value!r}")
+    out: list[Any] = []
+    for item in value:
+        if colour:
+            try:
+                item = parse_rgb(item)
+            except ValueError:
+                raise ValueError(f"must be {what}, got {item!r}") from None
+        elif not (isinstance(item, str) and len(item) == 1 and item not in "\r\n"):
+            raise ValueError(f"must be {what}, got {item!r}")
+        if item not in out:
+            out.append(item)
+    return tuple(out)
+
+
+def show(value: Any) -> str:
+    """A setting as it is written in a configuration file (TOML), colours as ``#rrggbb``.
+
+    >>> show(4.0), show("1x1"), show(("#", "X")), show((0, 255, 0)), show(None)
+    ('4.0', '"1x1"', '["#", "X"]', '"#00ff00"', 'unset')
+    """
+    if value is None:
+        return "unset"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if (
+        isinstance(value, tuple)
+        and len(value) == 3
+        and all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+    ):
+        return f'"{format_rgb(value)}"'
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(show(v) for v in value) + "]"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return repr(value)
+
+
+def plain(value: Any) -> Any:
+    """A setting as JSON: colours as ``#rrggbb``, tuples as lists."""
+    if (
+        isinstance(value, tuple)
+        and len(value) == 3
+        and all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+    ):
+        return format_rgb(value)
+    if isinstance(value, (tuple, list)):
+        return [plain(v) for v in value]
+    return value
