@@ -1,0 +1,433 @@
+"""Canvas primitives for the pictures (:mod:`.route_picture`, :mod:`.check_picture`): plain
+Pillow, no plotting library.
+
+:class:`Canvas` is an image with its scale in pixels per cell; :func:`level_canvas` paints a
+level scaled up so cells are visible (solid cells dark grey, empty cells near-white, a faint
+grid from 6 px per cell, the spawn as a blue square, the goal as a gold star). The rest are
+the marks both pictures draw with (polylines, dashes, arcs, arrow heads, crosses), the legend
+strip's layout and drawing (word-wrapped paragraphs, then one swatch per mark, each picture
+drawing its own swatches), and :func:`write_png_atomic`, which writes a PNG whole or not at
+all through :mod:`paastar_cli.atomic`.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+from ..atomic import write_atomic
+from ..errors import UsageError
+from ..levels.model import Cell, Level, Tile
+
+# Pixels per cell when not given: as large as possible up to MAX_SCALE, at least MIN_SCALE,
+# keeping the longer side within TARGET_SIDE pixels when MIN_SCALE allows it.
+MAX_SCALE = 24
+MIN_SCALE = 3
+TARGET_SIDE = 2400
+GRID_MIN_SCALE = 6  # below this a grid line would be a third of the cell or more
+
+EMPTY_RGB = (0xF4, 0xF4, 0xF0)
+SOLID_RGB = (0x3A, 0x3A, 0x3A)
+EMPTY_GRID_RGB = (0xE0, 0xE0, 0xDA)
+SOLID_GRID_RGB = (0x4A, 0x4A, 0x4A)
+
+JUMP_X_RGB = (0x8B, 0x00, 0x00)  # the rejected move: dark red X
+SPAWN_RGB = (0x1F, 0x5F, 0xD0)
+GOAL_RGB = (0xF5, 0xB8, 0x00)
+GOAL_EDGE_RGB = (0x7A, 0x5A, 0x00)
+HALO_RGB = (0xFF, 0xFF, 0xFF)
+LEGEND_BG_RGB = (0xFF, 0xFF, 0xFF)
+LEGEND_TEXT_RGB = (0x20, 0x20, 0x20)
+LEGEND_RULE_RGB = (0xB0, 0xB0, 0xB0)
+
+LEGEND_FONT_SIZE = 14
+LEGEND_PAD = 8
+SWATCH_CELL = 18  # the legend draws its marks as if one cell were this many pixels
+
+
+@dataclass(frozen=True, eq=False)
+class Canvas:
+    """A picture of a level: ``scale`` pixels per cell, the level's ``columns`` x ``rows``
+    cells at the top-left, and a legend strip of ``legend_height`` pixels below (0 for a
+    bare level). The image is at least ``columns * scale`` wide (wider only when a legend
+    entry would not fit) and exactly ``rows * scale + legend_height`` high."""
+
+    image: Image.Image
+    scale: int
+    columns: int
+    rows: int
+    legend_height: int = 0
+
+    @property
+    def level_size(self) -> tuple[int, int]:
+        """Width and height in pixels of the level area."""
+        return (self.columns * self.scale, self.rows * self.scale)
+
+    def center(self, cell: Cell) -> tuple[int, int]:
+        """The pixel at the centre of ``cell`` (paths are drawn through these)."""
+        s = self.scale
+        return (cell[0] * s + s // 2, cell[1] * s + s // 2)
+
+    def box(self, cell: Cell) -> tuple[int, int, int, int]:
+        """The cell's pixels as ``(left, top, right, bottom)``, right and bottom inclusive."""
+        s = self.scale
+        return (cell[0] * s, cell[1] * s, cell[0] * s + s - 1, cell[1] * s + s - 1)
+
+
+def choose_scale(columns: int, rows: int) -> int:
+    """Pixels per cell for a ``columns`` x ``rows`` level.
+
+    >>> choose_scale(18, 9), choose_scale(202, 14), choose_scale(5000, 20)
+    (24, 11, 3)
+    """
+    return max(MIN_SCALE, min(MAX_SCALE, TARGET_SIDE // max(columns, rows, 1)))
+
+
+def resolve_scale(level: Level, scale: int | None) -> int:
+    if scale is None:
+        return choose_scale(level.width, level.height)
+    if isinstance(scale, bool) or not isinstance(scale, (int, np.integer)) or scale < 1:
+        raise UsageError(
+            f"image scale must be a whole number of pixels per cell >= 1, got {scale!r}"
+        )
+    return int(scale)
+
+
+# The level ---------------------------------------------------------------------------------
+
+
+def tile_pixels(level: Level, scale: int) -> np.ndarray:
+    """RGB array of the tiles, ``scale`` pixels per cell, with a faint grid."""
+    solid = level.tiles == Tile.SOLID
+    fill = np.where(solid[..., None], SOLID_RGB, EMPTY_RGB).astype(np.uint8)
+    pixels = np.repeat(np.repeat(fill, scale, axis=0), scale, axis=1)
+    if scale >= GRID_MIN_SCALE:
+        grid = np.where(solid[..., None], SOLID_GRID_RGB, EMPTY_GRID_RGB).astype(np.uint8)
+        # Grid lines on each cell's top row and left column of pixels.
+        pixels[::scale, :] = np.repeat(grid, scale, axis=1)
+        pixels[:, ::scale] = np.repeat(grid, scale, axis=0)
+    return pixels
+
+
+@lru_cache(maxsize=16)
+def load_font(size: int) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
+    """Pillow's built-in font, at ``size`` when this Pillow can scale it (>= 10.1 with
+    FreeType), else the fixed bitmap font."""
+    try:
+        return ImageFont.load_default(size=size)
+    except (TypeError, ImportError, OSError, AttributeError):
+        return ImageFont.load_default()
+
+
+def text_size(font, text: str) -> tuple[int, int]:
+    left, top, right, bottom = font.getbbox(text)
+    return (int(right - left), int(bottom - top))
+
+
+def star_points(cx: float, cy: float, outer: float, inner: float) -> list[tuple[float, float]]:
+    points = []
+    for i in range(10):
+        r = outer if i % 2 == 0 else inner
+        a = np.pi / 2 + i * np.pi / 5  # first point straight up
+        points.append((cx + r * np.cos(a), cy - r * np.sin(a)))
+    return points
+
+
+def mark_spawn(draw: ImageDraw.ImageDraw, c: tuple[int, int], s: int) -> None:
+    """A blue square filling most of the cell (never smaller than 9 px, so it shows at any
+    scale), with a white "S" when it is big enough."""
+    half = max(4, round(s * 0.42))
+    x, y = c
+    draw.rectangle(
+        (x - half, y - half, x + half, y + half),
+        fill=SPAWN_RGB,
+        outline=HALO_RGB if s >= 8 else None,
+        width=max(1, s // 14),
+    )
+    font = load_font(max(8, round(s * 0.7))) if s >= 14 else None
+    # Anchored text needs a FreeType font; with the fixed bitmap fallback, no letter.
+    if isinstance(font, ImageFont.FreeTypeFont):
+        draw.text((x, y), "S", fill=HALO_RGB, font=font, anchor="mm")
+
+
+def mark_goal(draw: ImageDraw.ImageDraw, c: tuple[int, int], s: int) -> None:
+    """A gold five-pointed star, never smaller than 12 px across so it shows at any scale."""
+    x, y = c
+    outer = max(6.0, s * 0.55)
+    points = star_points(x, y + outer * 0.07, outer, outer * 0.45)
+    draw.polygon(points, fill=GOAL_RGB, outline=GOAL_EDGE_RGB, width=max(1, s // 16))
+
+
+def mark_endpoints(
+    draw: ImageDraw.ImageDraw, canvas: Canvas, start: Cell | None, goal: Cell | None
+) -> None:
+    s = canvas.scale
+    if start is not None:
+        mark_spawn(draw, canvas.center(start), s)
+    if goal is not None:
+        mark_goal(draw, canvas.center(goal), s)
+
+
+def level_canvas(level: Level, scale: int | None = None) -> Canvas:
+    """The level scaled up, spawn and goal marked; see :func:`choose_scale` for ``scale``."""
+    s = resolve_scale(level, scale)
+    image = Image.fromarray(tile_pixels(level, s), "RGB")
+    canvas = Canvas(image=image, scale=s, columns=level.width, rows=level.height)
+    mark_endpoints(ImageDraw.Draw(image), canvas, level.spawn, level.goal)
+    return canvas
+
+
+def draw_level(level: Level, scale: int | None = None) -> Image.Image:
+    """The picture of :func:`level_canvas` (``level.width * scale`` x ``level.height *
+    scale`` pixels)."""
+    return level_canvas(level, scale).image
+
+
+# Marks -------------------------------------------------------------------------------------
+
+
+def polyline(draw: ImageDraw.ImageDraw, points: list[tuple[int, int]], fill, width: int) -> None:
+    if not points:
+        return
+    if len(points) == 1:
+        (x, y), r = points[0], max(1, width // 2)
+        draw.ellipse((x - r, y - r, x + r, y + r), fill=fill)
+        return
+    draw.line(points, fill=fill, width=width, joint="curve")
+    # Round ends, so the first and last cells read as part of the path.
+    r = width / 2
+    for x, y in (points[0], points[-1]):
+        draw.ellipse((x - r, y - r, x + r, y + r), fill=fill)
+
+
+def dashed_polyline(
+    draw: ImageDraw.ImageDraw, points: list[tuple[float, float]], fill, width: int, dash: float, gap: float
+) -> None:
+    """A polyline drawn as dashes of ``dash`` pixels with ``gap`` between them, the pattern
+    carried over from one segment to the next."""
+    on, left = True, dash
+    for (x0, y0), (x1, y1) in zip(points, points[1:]):
+        length = float(np.hypot(x1 - x0, y1 - y0))
+        pos = 0.0
+        while pos < length:
+            step = min(left, length - pos)
+            if on:
+                a, b = pos / length, (pos + step) / length
+                draw.line(
+                    (x0 + (x1 - x0) * a, y0 + (y1 - y0) * a, x0 + (x1 - x0) * b, y0 + (y1 - y0) * b),
+                    fill=fill,
+                    width=width,
+                )
+            pos += step
+            left -= step
+            if left <= 1e-9:
+                on = not on
+                left = dash if on else gap
+
+
+def arc_points(
+    p0: tuple[float, float], p2: tuple[float, float], apex: float, samples: int = 48
+) -> list[tuple[float, float]]:
+    """A quadratic Bezier from ``p0`` to ``p2`` (pixels, y down) whose highest point is at
+    ``y = apex`` (above both ends), sampled as ``samples + 1`` points.
+
+    The control point sits midway across; its height solves ``min_t y(t) = apex``, giving
+    ``yc = apex - sqrt((y0 - apex) * (y2 - apex))``.
+
+    >>> pts = arc_points((0, 10), (20, 10), 4)
+    >>> pts[0], pts[-1], min(y for _, y in pts)
+    ((0.0, 10.0), (20.0, 10.0), 4.0)
+    """
+    (x0, y0), (x2, y2) = p0, p2
+    apex = min(apex, y0, y2)
+    xc = (x0 + x2) / 2
+    yc = apex - float(np.sqrt((y0 - apex) * (y2 - apex)))
+    t = np.linspace(0.0, 1.0, samples + 1)
+    u = 1.0 - t
+    xs = u * u * x0 + 2 * u * t * xc + t * t * x2
+    ys = u * u * y0 + 2 * u * t * yc + t * t * y2
+    return [(float(x), float(y)) for x, y in zip(xs, ys)]
+
+
+def draw_arrow_head(
+    draw: ImageDraw.ImageDraw, tip: tuple[float, float], back: tuple[float, float], size: float, fill, outline
+) -> None:
+    dx, dy = tip[0] - back[0], tip[1] - back[1]
+    n = float(np.hypot(dx, dy)) or 1.0
+    ux, uy = dx / n, dy / n
+    bx, by = tip[0] - ux * size, tip[1] - uy * size
+    px, py = -uy * size * 0.55, ux * size * 0.55
+    draw.polygon([tip, (bx + px, by + py), (bx - px, by - py)], fill=fill, outline=outline)
+
+
+def draw_x(draw: ImageDraw.ImageDraw, c: tuple[float, float], s: int) -> None:
+    x, y = c
+    h = max(2.0, s * 0.36)
+    w = max(2, round(s / 6))
+    for colour, width in ((HALO_RGB, w + 2 * max(1, s // 12)), (JUMP_X_RGB, w)):
+        draw.line((x - h, y - h, x + h, y + h), fill=colour, width=width)
+        draw.line((x - h, y + h, x + h, y - h), fill=colour, width=width)
+
+
+def draw_cross(
+    draw: ImageDraw.ImageDraw, c: tuple[float, float], s: int, colour, size: float, width: int | None = None
+) -> None:
+    """An X of half-size ``size`` pixels in ``colour`` over a white halo."""
+    x, y = c
+    w = width if width is not None else max(2, round(s / 6))
+    for col, width in ((HALO_RGB, w + 2 * max(1, s // 24)), (colour, w)):
+        draw.line((x - size, y - size, x + size, y + size), fill=col, width=width)
+        draw.line((x - size, y + size, x + size, y - size), fill=col, width=width)
+
+
+# The legend strip --------------------------------------------------------------------------
+
+
+Swatch = Callable[[Image.Image, str, int, int], None]
+
+
+def draw_endpoint_swatch(image: Image.Image, kind: str, x: int, y: int) -> bool:
+    """Draw the ``start`` or ``goal`` swatch in a ``2 * SWATCH_CELL`` x ``SWATCH_CELL`` box at
+    (x, y); False for any other kind (the picture draws its own)."""
+    s = SWATCH_CELL
+    mid = (x + s, y + s // 2)
+    if kind == "start":
+        mark_spawn(ImageDraw.Draw(image), mid, s)
+    elif kind == "goal":
+        mark_goal(ImageDraw.Draw(image), mid, s)
+    else:
+        return False
+    return True
+
+
+def wrap_text(text: str, font, width: int) -> list[str]:
+    """Greedy word wrap to ``width`` pixels (a single over-long word stays on its line)."""
+    lines: list[str] = []
+    line = ""
+    for word in text.split():
+        trial = f"{line} {word}" if line else word
+        if line and text_size(font, trial)[0] > width:
+            lines.append(line)
+            line = word
+        else:
+            line = trial
+    if line:
+        lines.append(line)
+    return lines
+
+
+@dataclass(frozen=True)
+class LegendLayout:
+    width: int
+    height: int
+    verdict: list[tuple[int, int, str]]  # (x, y, text)
+    items: list[tuple[int, int, str, str]]  # (x, y, kind, label)
+
+
+def layout_legend(
+    paragraphs: Sequence[str], entries: Sequence[tuple[str, str]], level_width: int
+) -> LegendLayout:
+    """Lay out a legend: each paragraph word-wrapped on its own lines, then the swatches
+    (``(kind, label)``) in rows."""
+    font = load_font(LEGEND_FONT_SIZE)
+    line_h = max(text_size(font, "Ag")[1], 10) + 4
+    row_h = max(line_h, SWATCH_CELL) + 4
+    item_w = [2 * SWATCH_CELL + 6 + text_size(font, label)[0] for _, label in entries]
+    width = max(level_width, max(item_w, default=0) + 2 * LEGEND_PAD)
+    inner = width - 2 * LEGEND_PAD
+    y = LEGEND_PAD
+    verdict = []
+    for paragraph in paragraphs:
+        for text in wrap_text(paragraph, font, inner):
+            verdict.append((LEGEND_PAD, y, text))
+            y += line_h
+    if verdict:
+        y += 2
+    items = []
+    x = LEGEND_PAD
+    for (kind, label), w in zip(entries, item_w):
+        if x > LEGEND_PAD and x + w > width - LEGEND_PAD:
+            x, y = LEGEND_PAD, y + row_h
+        items.append((x, y, kind, label))
+        x += w + 18
+    height = y + row_h + LEGEND_PAD - 4
+    return LegendLayout(width=width, height=height, verdict=verdict, items=items)
+
+
+def draw_legend(image: Image.Image, layout: LegendLayout, top: int, swatch: Swatch) -> None:
+    """Paint the legend strip from pixel row ``top`` down; ``swatch`` draws each mark."""
+    font = load_font(LEGEND_FONT_SIZE)
+    draw = ImageDraw.Draw(image)
+    draw.rectangle((0, top, image.width - 1, image.height - 1), fill=LEGEND_BG_RGB)
+    draw.line((0, top, image.width - 1, top), fill=LEGEND_RULE_RGB, width=1)
+    for x, y, text in layout.verdict:
+        draw.text((x, top + y), text, fill=LEGEND_TEXT_RGB, font=font)
+    for x, y, kind, label in layout.items:
+        swatch(image, kind, x, top + y)
+        draw = ImageDraw.Draw(image)  # the swatch may have composited onto the image
+        th = text_size(font, label)[1]
+        ty = top + y + (SWATCH_CELL - th) // 2 - font.getbbox(label)[1]
+        draw.text((x + 2 * SWATCH_CELL + 6, ty), label, fill=LEGEND_TEXT_RGB, font=font)
+
+
+# Writing -----------------------------------------------------------------------------------
+
+
+def write_png_atomic(image: Image.Image, path: str | os.PathLike) -> None:
+    """Write ``image`` as a PNG at ``path``, whole or not at all (:mod:`paastar_cli.atomic`).
+    A missing or unwritable directory (or a ``path`` that is a directory) is a
+    :class:`~paastar_cli.errors.UsageError`."""
+    write_atomic(path, lambda fh: image.save(fh, format="PNG"), what="the image")
+
+
+__all__ = [
+    "Canvas",
+    "EMPTY_GRID_RGB",
+    "EMPTY_RGB",
+    "GOAL_EDGE_RGB",
+    "GOAL_RGB",
+    "GRID_MIN_SCALE",
+    "HALO_RGB",
+    "JUMP_X_RGB",
+    "LEGEND_BG_RGB",
+    "LEGEND_FONT_SIZE",
+    "LEGEND_PAD",
+    "LEGEND_RULE_RGB",
+    "LEGEND_TEXT_RGB",
+    "LegendLayout",
+    "MAX_SCALE",
+    "MIN_SCALE",
+    "SOLID_GRID_RGB",
+    "SOLID_RGB",
+    "SPAWN_RGB",
+    "SWATCH_CELL",
+    "Swatch",
+    "TARGET_SIDE",
+    "arc_points",
+    "choose_scale",
+    "dashed_polyline",
+    "draw_arrow_head",
+    "draw_cross",
+    "draw_endpoint_swatch",
+    "draw_legend",
+    "draw_level",
+    "draw_x",
+    "layout_legend",
+    "level_canvas",
+    "load_font",
+    "mark_endpoints",
+    "mark_goal",
+    "mark_spawn",
+    "polyline",
+    "resolve_scale",
+    "star_points",
+    "text_size",
+    "tile_pixels",
+    "wrap_text",
+    "write_png_atomic",
+]

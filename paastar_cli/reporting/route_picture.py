@@ -1,0 +1,209 @@
+"""The route picture (``paastar path --image``), as in the paper's Figure 2: one route
+question drawn over :func:`~.canvas.level_canvas`'s level:
+
+* plain A* (geometry only) as a red polyline through cell centres, its impossible jumps
+  as a translucent orange band along the path from take-off to landing, with an X at the
+  cell the rejected move led to;
+* the PAA* path in green on top, take-offs (grounded -> air) marked with an upward
+  triangle, landings (air -> grounded) with a small filled circle;
+* with ``--verify``, the simulated trajectory (the box's centre) in blue;
+* a legend strip below the level (the verdict, then one swatch per mark).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from PIL import Image, ImageDraw
+
+from ..analysis.route import RouteReport
+from ..levels.model import Cell, Level
+from .canvas import (
+    HALO_RGB,
+    LEGEND_BG_RGB,
+    SWATCH_CELL,
+    Canvas,
+    LegendLayout,
+    draw_endpoint_swatch,
+    draw_legend,
+    draw_x,
+    layout_legend,
+    mark_endpoints,
+    polyline,
+    resolve_scale,
+    tile_pixels,
+)
+
+ASTAR_RGB = (0xD6, 0x27, 0x28)  # plain A*: red
+PAASTAR_RGB = (0x2C, 0xA0, 0x2C)  # PAA*: green
+SIMULATED_RGB = (0x1F, 0x4E, 0xB4)  # --verify: the simulated trajectory, blue
+JUMP_BAND_RGBA = (0xFF, 0x7F, 0x0E, 150)  # impossible jump: translucent orange
+AIR_MARK_RGB = (0x0B, 0x4D, 0x0B)  # take-off / landing marks: dark green
+
+AIR_STATES = ("jumping", "falling")
+
+
+def air_transitions(steps: Sequence) -> tuple[list[Cell], list[Cell]]:
+    """Take-off and landing cells of a PAA* path: a take-off is the ground cell left by a
+    step that becomes jumping/falling after a grounded step, a landing a grounded step
+    after an air step."""
+    take_offs: list[Cell] = []
+    landings: list[Cell] = []
+    for prev, step in zip(steps, steps[1:]):
+        if prev.state == "grounded" and step.state in AIR_STATES:
+            take_offs.append(tuple(step.origin))
+        elif prev.state in AIR_STATES and step.state == "grounded":
+            landings.append((step.x, step.y))
+    return take_offs, landings
+
+
+def _draw_take_off(draw: ImageDraw.ImageDraw, c: tuple[float, float], s: int) -> None:
+    x, y = c
+    r = max(2.0, s * 0.34)
+    points = [(x, y - r), (x + r * 0.87, y + r * 0.5), (x - r * 0.87, y + r * 0.5)]
+    draw.polygon(points, fill=AIR_MARK_RGB, outline=HALO_RGB, width=max(1, s // 16))
+
+
+def _draw_landing(draw: ImageDraw.ImageDraw, c: tuple[float, float], s: int) -> None:
+    x, y = c
+    r = max(1.5, s * 0.22)
+    draw.ellipse(
+        (x - r, y - r, x + r, y + r), fill=AIR_MARK_RGB, outline=HALO_RGB, width=max(1, s // 16)
+    )
+
+
+def _line_widths(s: int) -> tuple[int, int, int]:
+    """Widths of the plain A* line, the PAA* line (a little narrower, so where the two
+    coincide the red shows as a rim around the green) and the impossible-jump band."""
+    astar = max(2, round(s * 0.26))
+    paastar = max(2, round(s * 0.2))
+    band = max(astar + 4, round(s * 0.75))
+    return astar, paastar, band
+
+
+def _jump_segments(cells: list[Cell], report: RouteReport) -> list[list[Cell]]:
+    """For each impossible jump, the stretch of the plain path from its take-off to its
+    landing (just those two cells if the path does not visit them in that order)."""
+    segments = []
+    pos = 0
+    for jump in report.impossible_jumps:
+        try:
+            i = cells.index(tuple(jump.take_off), pos)
+            j = cells.index(tuple(jump.landing), i)
+        except ValueError:
+            segments.append([tuple(jump.take_off), tuple(jump.landing)])
+            continue
+        segments.append(cells[i : j + 1])
+        pos = j
+    return segments
+
+
+def _legend_entries(report: RouteReport) -> list[tuple[str, str]]:
+    def path_label(name: str, result) -> str:
+        if result.found:
+            return f"{name}: {len(result.steps)} cells, cost {result.cost:.1f}"
+        return f"{name}: {result.status}"
+
+    return [
+        ("astar", path_label("plain A* (geometry only)", report.astar)),
+        ("jump", f"impossible jump ({len(report.impossible_jumps)}), X = rejected move"),
+        ("paastar", path_label("PAA*", report.paastar)),
+        ("take_off", "take-off"),
+        ("landing", "landing"),
+        ("start", f"start {report.start[0]},{report.start[1]}"),
+        ("goal", f"goal {report.goal[0]},{report.goal[1]}"),
+    ]
+
+
+def _draw_swatch(image: Image.Image, kind: str, x: int, y: int) -> None:
+    """One legend mark in a ``2 * SWATCH_CELL`` x ``SWATCH_CELL`` box at (x, y)."""
+    s = SWATCH_CELL
+    cy = y + s // 2
+    left, right, mid = x + 3, x + 2 * s - 3, (x + s, cy)
+    astar_w, paastar_w, band_w = _line_widths(s)
+    if kind == "jump":
+        overlay = Image.new("RGBA", image.size, (0, 0, 0, 0))
+        ImageDraw.Draw(overlay).line((left, cy, right, cy), fill=JUMP_BAND_RGBA, width=band_w)
+        image.alpha_composite(overlay)
+    draw = ImageDraw.Draw(image)
+    if kind in ("astar", "jump"):
+        draw.line((left, cy, right, cy), fill=ASTAR_RGB, width=astar_w)
+    if kind == "jump":
+        draw_x(draw, mid, s)
+    elif kind == "paastar":
+        draw.line((left, cy, right, cy), fill=PAASTAR_RGB, width=paastar_w)
+    elif kind == "take_off":
+        draw.line((left, cy, right, cy), fill=PAASTAR_RGB, width=paastar_w)
+        _draw_take_off(draw, mid, s)
+    elif kind == "landing":
+        draw.line((left, cy, right, cy), fill=PAASTAR_RGB, width=paastar_w)
+        _draw_landing(draw, mid, s)
+    else:
+        draw_endpoint_swatch(image, kind, x, y)
+
+
+def _layout_legend(report: RouteReport, level_width: int) -> LegendLayout:
+    return layout_legend([report.verdict], _legend_entries(report), level_width)
+
+
+def route_canvas(level: Level, report: RouteReport, scale: int | None = None) -> Canvas:
+    """The level with the plain A* path, its impossible jumps and the PAA* path drawn on
+    it, and a legend strip below (see the module docstring)."""
+    s = resolve_scale(level, scale)
+    tiles = Image.fromarray(tile_pixels(level, s), "RGB")
+    layout = _layout_legend(report, tiles.width)
+    image = Image.new("RGBA", (layout.width, tiles.height + layout.height), LEGEND_BG_RGB)
+    image.paste(tiles, (0, 0))
+    canvas = Canvas(image, s, level.width, level.height, legend_height=layout.height)
+    astar_w, paastar_w, band_w = _line_widths(s)
+
+    plain_cells = [(st.x, st.y) for st in report.astar.steps] if report.astar.found else []
+    if plain_cells:
+        # Impossible jumps: a translucent band under the red line.
+        overlay = Image.new("RGBA", image.size, (0, 0, 0, 0))
+        odraw = ImageDraw.Draw(overlay)
+        for segment in _jump_segments(plain_cells, report):
+            polyline(odraw, [canvas.center(c) for c in segment], JUMP_BAND_RGBA, band_w)
+        image.alpha_composite(overlay)
+    draw = ImageDraw.Draw(image)
+    polyline(draw, [canvas.center(c) for c in plain_cells], ASTAR_RGB, astar_w)
+    steps = report.paastar.steps if report.paastar.found else []
+    polyline(draw, [canvas.center((st.x, st.y)) for st in steps], PAASTAR_RGB, paastar_w)
+    # --verify with --image: the simulator's trajectory (the box's centre) over the grid path.
+    simulated = (report.verify or {}).get("trajectory") or []
+    if simulated:
+        w, h = report.agent
+        centre = [(int(round((x + w / 2) * s)), int(round((y - h / 2) * s))) for _, x, y in simulated]
+        polyline(draw, centre, SIMULATED_RGB, max(1, paastar_w // 2))
+    if plain_cells:
+        for jump in report.impossible_jumps:
+            draw_x(draw, canvas.center(jump.at), s)
+    if steps:
+        take_offs, landings = air_transitions(steps)
+        for cell in landings:
+            _draw_landing(draw, canvas.center(cell), s)
+        for cell in take_offs:
+            _draw_take_off(draw, canvas.center(cell), s)
+
+    mark_endpoints(draw, canvas, report.start, report.goal)
+    draw_legend(image, layout, tiles.height, _draw_swatch)
+    rgb = image.convert("RGB")
+    return Canvas(rgb, s, level.width, level.height, legend_height=layout.height)
+
+
+def render_route(level: Level, report: RouteReport, scale: int | None = None) -> Image.Image:
+    """The picture of :func:`route_canvas` (the paper's Figure 2)."""
+    return route_canvas(level, report, scale).image
+
+
+__all__ = [
+    "AIR_MARK_RGB",
+    "AIR_STATES",
+    "ASTAR_RGB",
+    "JUMP_BAND_RGBA",
+    "PAASTAR_RGB",
+    "SIMULATED_RGB",
+    "air_transitions",
+    "render_route",
+    "route_canvas",
+]
