@@ -18,7 +18,7 @@ from helpers import problem_for
 from PIL import Image
 from typer.testing import CliRunner
 
-from paastar_cli.analysis.bench import (
+from paastar_cli.bench.harness import (
     PAPER_MAPS,
     Crossover,
     Quartiles,
@@ -28,7 +28,7 @@ from paastar_cli.analysis.bench import (
 )
 from paastar_cli.analysis.levelcheck import check_level
 from paastar_cli.cli import app
-from paastar_cli.commands.bench import csv_header
+from paastar_cli.bench.render import csv_header
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_OK
 from paastar_cli.levels import load_level
 from paastar_cli.physics import PhysicsProfile
@@ -309,7 +309,7 @@ def test_paper_map_jumps_are_at_the_limit(name: str) -> None:
     H, D = PAPER_MAPS[name]
     problem = Problem(level, PhysicsProfile.from_jump(H, D))
     reachable = _reachable_pairs(level, H, D)
-    assert (level.spawn, level.goal) and reachable
+    assert level.spawn is not None and level.goal is not None and reachable
     # the shortest reachable pairs first: their PAA* searches are the cheapest
     for a, b in sorted(reachable, key=lambda p: abs(p[0][0] - p[1][0]) + abs(p[0][1] - p[1][1])):
         plain = problem.plain_astar(a, b)
@@ -333,3 +333,14 @@ def test_paper_profiles_option_uses_the_table() -> None:
     assert conf["physics"]["jump_height"] == pytest.approx(H)
     assert conf["physics"]["jump_distance"] == pytest.approx(D)
     assert (conf["pairs"], conf["sampled"]) == (2, True)
+
+
+def test_old_import_paths_still_work() -> None:
+    # The harness moved out of analysis/ and the rendering out of the command; the old
+    # paths re-export the same objects, so scripts written against them keep working.
+    from paastar_cli.analysis import bench as old_harness
+    from paastar_cli.bench import harness, render
+    from paastar_cli.commands import bench as command
+
+    assert old_harness.bench is harness.bench and old_harness.PAPER_MAPS is harness.PAPER_MAPS
+    assert command.csv_header is render.csv_header
