@@ -4,11 +4,11 @@
 from __future__ import annotations
 
 import csv
-import os
 import io
 import itertools
 import json
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -18,6 +18,7 @@ from helpers import problem_for
 from PIL import Image
 from typer.testing import CliRunner
 
+from paastar_cli.analysis.levelcheck import check_level
 from paastar_cli.bench.harness import (
     PAPER_MAPS,
     Crossover,
@@ -26,9 +27,8 @@ from paastar_cli.bench.harness import (
     ledge_pairs,
     ledges,
 )
-from paastar_cli.analysis.levelcheck import check_level
-from paastar_cli.cli import app
 from paastar_cli.bench.render import csv_header
+from paastar_cli.cli import app
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_OK
 from paastar_cli.levels import load_level
 from paastar_cli.physics import PhysicsProfile

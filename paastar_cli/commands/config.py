@@ -34,9 +34,9 @@ from .common import (
     Profile,
     RunSpeed,
     TileSize,
-    shared_options,
     fail,
     resolver,
+    shared_options,
 )
 
 FORMATS = ("table", "json")
