@@ -21,7 +21,7 @@ class RouteReport:
     factor: int = 1
     agent: tuple[int, int] = (1, 1)
     physics: dict = field(default_factory=dict)
-    verify: dict | None = None  # --verify: the simulator's replay of the PAA* path
+    verify: object | None = None  # --verify: a :class:`~paastar_cli.sim.verify.PathVerification`
 
     @property
     def verdict(self) -> str:

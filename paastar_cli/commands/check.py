@@ -5,13 +5,13 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Optional
 
 import typer
 
 from ..config import parse_fail_on
 from ..errors import PaastarError, UsageError
-from ..exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from ..pipeline import CheckOptions, FileResult, Summary, check_file, exit_code, summary_fail_on
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .inputs import expand, run_all
@@ -35,13 +35,11 @@ from .common import (
     Trajectory,
     Verify,
     check_output,
-    shared_options,
+    echo_warnings,
     fail,
     get_reporter,
-    load_configured,
     parse_cell,
-    problem_for,
-    resolver,
+    shared_options,
 )
 
 
@@ -56,84 +54,17 @@ def fail_on_categories(values: list[str] | None) -> tuple[str, ...] | None:
         raise UsageError(f"--fail-on {exc}") from None
 
 
-def _summary_fail_on(
-    per_file: list[tuple[str, ...]], given: tuple[str, ...] | None
-) -> tuple[str, ...]:
-    """What the summary line names: the flag when given, else every category some file
-    fails on (files may have their own fail-on in their configuration)."""
-    from ..analysis.rules import DEFAULT_FAIL_ON
-
-    if given is not None:
-        return given
-    if not per_file:
-        return DEFAULT_FAIL_ON
-    out: list[str] = []
-    for cats in per_file:
-        out.extend(c for c in cats if c != "none" and c not in out)
-    return tuple(out) if out else ("none",)
-
-
 @dataclass(frozen=True)
 class _Job:
-    """Everything one file's check needs; picklable, so ``--jobs`` can send it to a worker."""
+    """One file's check for a worker: the pipeline's inputs, picklable for ``--jobs``."""
 
     path: Path
-    cli: Any
-    config: Path | None
-    no_config: bool
-    spawn: tuple[int, int] | None
-    goal: tuple[int, int] | None
-    all_pairs: bool
-    engine: str
-    max_states: int
+    options: CheckOptions
     image: Path | None
-    trajectory: str = DEFAULT_TRAJECTORY
-    margin: float = 0.0
-    verify: bool = False
 
 
-@dataclass(frozen=True)
-class _Outcome:
-    path: str
-    report: Any = None  # CheckReport, or None when the file could not be checked
-    error: str | None = None
-    warnings: tuple[str, ...] = ()
-    fail_on: tuple[str, ...] = ()
-
-
-def _check_one(job: _Job, progress=None) -> _Outcome:
-    """Check one file. Never raises for bad input: the error is this file's outcome, so one
-    bad file never stops the others."""
-    from ..analysis.levelcheck import apply_fail_on, check_level
-
-    try:
-        # A bad configuration is this file's error, like a bad level.
-        settings = resolver(job.config, job.no_config).resolve(job.path, job.cli)
-        level = load_configured(job.path, settings)
-        problem = problem_for(level, settings, job.trajectory, job.margin)
-        report = check_level(
-            problem,
-            job.spawn or level.spawn,
-            job.goal or level.goal,
-            all_pairs=job.all_pairs,
-            engine=job.engine,
-            max_expansions=job.max_states,
-            progress=progress,
-        )
-        apply_fail_on(report, settings.fail_on)
-        if job.verify:
-            from ..sim.verify import verify_check
-
-            # Searches keep --margin's shrunk profile; the replay uses the real one.
-            real = problem if job.margin == 0 else problem_for(level, settings, job.trajectory, 0.0)
-            report.verify = verify_check(real, report)
-        if job.image is not None:
-            from ..reporting.image import render_check, write_png_atomic
-
-            write_png_atomic(render_check(level, report), job.image)
-        return _Outcome(str(job.path), report, None, level.warnings, settings.fail_on)
-    except PaastarError as exc:
-        return _Outcome(str(job.path), None, str(exc))
+def _check_one(job: _Job, progress=None) -> FileResult:
+    return check_file(job.path, job.options, job.image, progress)
 
 
 def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) -> dict[Path, Path]:
@@ -233,7 +164,7 @@ def check(
     still checked). A LEVEL may be a file, a directory (its level files, recursively) or a
     quoted glob such as 'levels/**/*.txt'.
     """
-    from ..analysis.levelcheck import ENGINES, CheckRun
+    from ..analysis.engines import ENGINES
 
     try:
         reporter = get_reporter(fmt)
@@ -248,19 +179,15 @@ def check(
         images = _image_paths(level_files, image, image_dir)
         # The shared options are checked once, before any file is read.
         cli = shared_options(locals(), fail_on=categories)
-        settings_for = resolver(config, no_config)
     except PaastarError as exc:
         raise fail(exc) from None
 
-    run = CheckRun(
-        reports=[], errors=[], fail_on=(), order={str(f): i for i, f in enumerate(level_files)}
+    options = CheckOptions(
+        cli=cli, config=config, no_config=no_config, spawn=spawn_cell, goal=goal_cell, all_pairs=all_pairs,
+        engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
     )
-    used_fail_on: list[tuple[str, ...]] = []
-    work = [
-        _Job(f, cli, config, no_config, spawn_cell, goal_cell, all_pairs, engine, max_states, images.get(f),
-             trajectory, margin, verify)
-        for f in level_files
-    ]
+    work = [_Job(f, options, images.get(f)) for f in level_files]
+    results: list[FileResult] = []
     with _progress_bar(enabled=all_pairs or spawn_cell is None or len(work) > 1) as progress:
         if jobs > 1 and len(work) > 1:
             overall = progress("levels")
@@ -272,19 +199,18 @@ def check(
         else:
             outcomes = (_check_one(job, progress(str(job.path))) for job in work)
         for outcome in outcomes:
-            for w in outcome.warnings:
-                typer.echo(f"warning: {w}", err=True)
+            echo_warnings(outcome.warnings)
             if outcome.error is not None:
                 typer.echo(f"error: {outcome.error}", err=True)
-                run.errors.append((outcome.path, outcome.error))
-            else:
-                run.reports.append(outcome.report)
-                used_fail_on.append(outcome.fail_on)
-    run.fail_on = _summary_fail_on(used_fail_on, categories)
-    reporter.check(run, sys.stdout)
-    if run.errors:
-        raise typer.Exit(EXIT_ERROR)
-    raise typer.Exit(EXIT_FAIL if any(r.failing for r in run.reports) else EXIT_OK)
+            results.append(outcome)
+    summary = Summary(
+        command="check",
+        exit_code=exit_code(results),
+        fail_on=summary_fail_on(results, categories),
+        order={str(f): i for i, f in enumerate(level_files)},
+    )
+    reporter.write(results, summary, sys.stdout)
+    raise typer.Exit(summary.exit_code)
 
 
 class _progress_bar:

@@ -1,5 +1,8 @@
-"""What the commands share: option types, cell parsing, settings and problem set-up, error
-handling.
+"""What the commands share: option types, cell parsing, checking the flags, picking a
+reporter, error handling. The core work (settings, loading, markers, the problem) is in
+:mod:`paastar_cli.pipeline`; :func:`resolver`, :func:`load_configured`,
+:func:`problem_for` and :func:`marker_label` are re-exported from there for the commands
+that are not on the pipeline yet (``bench``, ``config``).
 
 Options that the configuration can also set default to ``None`` ("not given"), so a flag
 given on the command line overrides the configuration and one left out does not; the help
@@ -14,15 +17,17 @@ from typing import Annotated, Any, Optional
 import typer
 
 from .. import presets, reporting
-from ..body import BodyGrid, parse_agent
-from ..config import CommandLine, Resolver, Settings, legend_names, show
-from ..errors import LevelError, PaastarError, UsageError
+from ..body import parse_agent
+from ..config import CommandLine, legend_names
+from ..errors import PaastarError, UsageError
 from ..exitcodes import EXIT_ERROR
-from ..levels import BottomEdge, Level, load_level
-from ..levels.image import PNG_SIGNATURE, load_png
+from ..levels import BottomEdge, Level
 from ..levels.model import Cell
 from ..physics import DEFAULT_GRAVITY, DEFAULT_JUMP_DISTANCE, DEFAULT_JUMP_HEIGHT, resolve_profile
+from ..pipeline import load_configured, marker_label, problem_for, resolver
 from ..search.problem import Problem
+
+__all__ = ["load_configured", "marker_label", "problem_for", "resolver"]  # re-exported
 
 # Options shared by the commands that load a level and set up the physics ----------------
 
@@ -132,6 +137,7 @@ NoConfig = Annotated[
 
 
 def parse_cell(text: str | None, what: str) -> Cell | None:
+    """``X,Y`` as a cell; None for None; a usage error naming the flag otherwise."""
     if text is None:
         return None
     parts = text.replace(" ", "").split(",")
@@ -144,6 +150,7 @@ def parse_cell(text: str | None, what: str) -> Cell | None:
 
 
 def warn(level: Level) -> None:
+    """Print a level's load warnings on stderr."""
     for w in level.warnings:
         typer.echo(f"warning: {w}", err=True)
 
@@ -159,6 +166,7 @@ def build_problem(
     factor: int,
     bottom: str,
 ) -> Problem:
+    """A problem from explicit physics flags (no configuration)."""
     try:
         body = parse_agent(agent)
         physics = resolve_profile(jump_height, jump_distance, gravity, run_speed, jump_speed)
@@ -213,45 +221,6 @@ def command_line(
     return CommandLine.from_flags(profile=profile, legend=legend, fail_on=fail_on, **physics)
 
 
-def resolver(config: Path | None, no_config: bool) -> Resolver:
-    return Resolver(config=config, isolated=no_config)
-
-
-def _is_png(path: Path) -> bool:
-    try:
-        with path.open("rb") as f:
-            return f.read(len(PNG_SIGNATURE)) == PNG_SIGNATURE
-    except OSError:
-        return False  # load_level reports it
-
-
-def load_configured(path: Path, settings: Settings) -> Level:
-    """Load a level with the legend of ``settings`` (the text legend, or for a PNG its
-    colour legend and tile size), then place a spawn or goal the legend asks to place
-    (``leftmost``, ...) among the agent's ground positions."""
-    png = _is_png(path)
-    if png:
-        level = load_png(path, settings.tile_size, settings.png_legend())
-    else:
-        level = load_level(path, tile_size=settings.tile_size, legend=settings.text_legend())
-    spawn, goal = settings.placements(png)
-    if spawn is not None or goal is not None:
-        try:
-            ground = BodyGrid.build(level, settings.agent, settings.bottom).ground
-        except ValueError as exc:
-            raise LevelError(f"{path}: {exc}") from None
-        level = presets.place_markers(level, spawn, goal, ground)
-    return level
-
-
-def marker_label(path: Path, settings: Settings, name: str) -> str:
-    """`` 'S'`` or `` #00ff00`` — the marker a level of this format would have — or ``""``."""
-    value = settings[f"legend.png.{name}" if _is_png(path) else f"legend.{name}"]
-    if isinstance(value, tuple):
-        return " " + show(value).strip('"')
-    return f" {value!r}" if len(value) == 1 else ""
-
-
 Trajectory = Annotated[
     str,
     typer.Option(
@@ -276,21 +245,8 @@ Verify = Annotated[
 ]
 
 
-def problem_for(level: Level, settings: Settings, trajectory: str = "paper", margin: float = 0.0) -> Problem:
-    """The search problem for ``level`` under ``settings``, with the ``--trajectory`` mode's
-    chains and the physics shrunk by ``--margin`` cells."""
-    from ..search.filters import chains_for
-    from ..sim.margins import with_margin
-
-    try:
-        physics = with_margin(settings.physics, margin)
-        chains = chains_for(trajectory)
-    except (ValueError, KeyError) as exc:
-        raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
-    return Problem(level, physics, settings.agent, settings.factor, settings.bottom, chains=chains)
-
-
-def get_reporter(name: str):
+def get_reporter(name: str) -> reporting.Reporter:
+    """The ``--format`` reporter; a usage error naming the known formats otherwise."""
     try:
         return reporting.get(name)
     except KeyError as exc:
@@ -306,5 +262,12 @@ def check_output(out: Path, inputs: list[Path]) -> None:
 
 
 def fail(exc: PaastarError) -> typer.Exit:
+    """Print ``error: ...`` for ``exc`` and return the exit to raise (code 2)."""
     typer.echo(f"error: {exc}", err=True)
     return typer.Exit(EXIT_ERROR)
+
+
+def echo_warnings(warnings) -> None:
+    """Print load warnings on stderr, one ``warning: ...`` line each."""
+    for w in warnings:
+        typer.echo(f"warning: {w}", err=True)

@@ -12,7 +12,7 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import PaastarError, UsageError
-from ..exitcodes import EXIT_FAIL, EXIT_OK
+from ..pipeline import DIFF_FAIL_ON, CheckOptions, Summary, diff_files, exit_code
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .check import fail_on_categories
@@ -34,17 +34,13 @@ from .common import (
     RunSpeed,
     TileSize,
     Trajectory,
-    shared_options,
+    echo_warnings,
     fail,
     get_reporter,
-    load_configured,
-    problem_for,
-    resolver,
-    warn,
+    shared_options,
 )
 
-# A review wants to hear about every regression, so diff fails on all of them by default.
-DIFF_FAIL_ON = ("goal", "softlock", "unreachable")
+__all__ = ["DIFF_FAIL_ON", "diff", "old_version"]
 
 
 def _git(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
@@ -108,14 +104,9 @@ def diff(
     Both versions are checked with the settings of the new one. Exit code 0 when no
     regression fails the run (see --fail-on), 1 when one does, 2 for bad input or usage.
     """
-    from ..analysis.diff import diff_reports
-    from ..analysis.levelcheck import check_level
-
     with tempfile.TemporaryDirectory(prefix="paastar-diff-") as tmp:
         try:
             reporter = get_reporter(fmt)
-            if not hasattr(reporter, "diff"):
-                raise UsageError(f"--format {fmt} has no diff output (use table or json)")
             categories = fail_on_categories(fail_on) or DIFF_FAIL_ON
             if rev is not None:
                 if len(levels) != 1:
@@ -131,21 +122,14 @@ def diff(
                 old_path, new_path = levels
                 old_label = str(old_path)
             cli = shared_options(locals(), fail_on=categories)
-            settings = resolver(config, no_config).resolve(new_path, cli)
-            reports = []
-            for path in (old_path, new_path):
-                if path is None:
-                    reports.append(None)
-                    continue
-                level = load_configured(path, settings)
-                warn(level)
-                report = check_level(problem_for(level, settings, trajectory, margin), level.spawn, level.goal, max_expansions=max_states)
-                reports.append(report)
-            old, new = reports
-            if old is not None:
-                old.source = old_label
+            options = CheckOptions(
+                cli=cli, config=config, no_config=no_config, max_states=max_states, trajectory=trajectory,
+                margin=margin,
+            )
+            result = diff_files(old_path, new_path, options, categories, old_label)
         except PaastarError as exc:
             raise fail(exc) from None
-    d = diff_reports(old, new)
-    reporter.diff(d, categories, sys.stdout)
-    raise typer.Exit(EXIT_FAIL if d.failing(categories) else EXIT_OK)
+    echo_warnings(result.warnings)
+    summary = Summary(command="diff", exit_code=exit_code([result]), fail_on=categories, order={result.path: 0})
+    reporter.write([result], summary, sys.stdout)
+    raise typer.Exit(summary.exit_code)

@@ -8,9 +8,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from ..analysis.route import analyse_route
-from ..errors import PaastarError, UsageError
-from ..exitcodes import EXIT_FAIL, EXIT_OK
+from ..errors import PaastarError
+from ..pipeline import RouteOptions, Summary, exit_code, route_file
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
@@ -29,19 +28,15 @@ from .common import (
     Profile,
     RunSpeed,
     TileSize,
-    check_output,
-    shared_options,
-    fail,
-    get_reporter,
-    load_configured,
-    marker_label,
-    parse_cell,
     Margin,
     Trajectory,
     Verify,
-    problem_for,
-    resolver,
-    warn,
+    check_output,
+    echo_warnings,
+    fail,
+    get_reporter,
+    parse_cell,
+    shared_options,
 )
 
 
@@ -93,34 +88,14 @@ def path(
         if image is not None:
             check_output(image, [level_file])
         cli = shared_options(locals())
-        settings = resolver(config, no_config).resolve(level_file, cli)
-        level = load_configured(level_file, settings)
-        warn(level)
-        start = start or level.spawn
-        goal = goal or level.goal
-        if start is None:
-            raise UsageError(
-                f"{level_file}: no spawn{marker_label(level_file, settings, 'spawn')} in the level; give --from X,Y"
-            )
-        if goal is None:
-            raise UsageError(
-                f"{level_file}: no goal{marker_label(level_file, settings, 'goal')} in the level; give --to X,Y"
-            )
-        problem = problem_for(level, settings, trajectory, margin)
-        report = analyse_route(problem, start, goal, max_states)
-        if verify:
-            from dataclasses import replace
-
-            from ..sim.verify import verify_path_json
-
-            # Replay and judge margins under the real profile: --margin only shrinks the search's.
-            real = problem if margin == 0 else problem_for(level, settings, trajectory, 0.0)
-            report = replace(report, verify=verify_path_json(real, report.paastar, trajectory=image is not None))
-        if image is not None:
-            from ..reporting.image import render_route, write_png_atomic
-
-            write_png_atomic(render_route(level, report), image)
+        options = RouteOptions(
+            cli=cli, config=config, no_config=no_config, start=start, goal=goal, max_states=max_states,
+            trajectory=trajectory, margin=margin, verify=verify,
+        )
+        result = route_file(level_file, options, image)
     except PaastarError as exc:
         raise fail(exc) from None
-    reporter.route(report, sys.stdout)
-    raise typer.Exit(EXIT_OK if report.paastar.found else EXIT_FAIL)
+    echo_warnings(result.warnings)
+    summary = Summary(command="path", exit_code=exit_code([result]), order={result.path: 0})
+    reporter.write([result], summary, sys.stdout)
+    raise typer.Exit(summary.exit_code)

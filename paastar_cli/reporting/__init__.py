@@ -1,28 +1,47 @@
-"""Reporters: one module per output format, chosen by name from a registry.
+"""Reporters: one module per output format, chosen by name from an explicit registry.
 
-A reporter turns analysis records into text on a stream; none of them is imported by the
-core. Unknown format names are errors that list the known ones.
+Every reporter implements one protocol, :class:`Reporter`: ``write(results, summary,
+out)``, where ``results`` are the pipeline's records for one command run
+(:class:`~paastar_cli.pipeline.FileResult` for ``check``, one
+:class:`~paastar_cli.pipeline.RouteResult` for ``path``, one
+:class:`~paastar_cli.pipeline.DiffResult` for ``diff``) and ``summary`` is the run's
+:class:`~paastar_cli.pipeline.Summary` (the command, the file order, ``--fail-on`` and the
+exit code, decided once). A reporter turns records into text on a stream and decides
+nothing; none of them is imported by the core. Unknown format names are errors that list
+the known ones. A new format is a module with ``write`` and one line in :data:`_FORMATS`.
 """
 
 from __future__ import annotations
 
-from types import ModuleType
+from collections.abc import Sequence
+from typing import Any, Protocol, TextIO
 
 from . import github_format, json_format, sarif_format, table_format
 
-_FORMATS: dict[str, ModuleType] = {
-    "table": table_format,
-    "json": json_format,
-    "github": github_format,
-    "sarif": sarif_format,
+
+class Reporter(Protocol):
+    """One output format."""
+
+    def write(self, results: Sequence[Any], summary: Any, out: TextIO) -> None:
+        """Write the ``results`` of one command run to ``out``."""
+        ...
+
+
+_FORMATS: dict[str, Reporter] = {
+    "table": table_format,  # type: ignore[dict-item]
+    "json": json_format,  # type: ignore[dict-item]
+    "github": github_format,  # type: ignore[dict-item]
+    "sarif": sarif_format,  # type: ignore[dict-item]
 }
 
 
 def names() -> list[str]:
+    """The format names, in the order help lists them."""
     return list(_FORMATS)
 
 
-def get(name: str) -> ModuleType:
+def get(name: str) -> Reporter:
+    """The reporter called ``name``; a KeyError naming the known ones otherwise."""
     try:
         return _FORMATS[name]
     except KeyError:

@@ -4,7 +4,8 @@ Each finding becomes ``::error|warning|notice file=PATH,line=ROW,col=COL,title=I
 (rule level error / warning / note), with ``line`` and ``col`` the 1-based row and column of
 the finding's cell (the line and column of a text level; for a PNG, the pixel row and column
 of a one-pixel-per-cell image). A file that could not be loaded is one ``::error`` line (with
-its line and column when the error names one). Nothing else is printed: a clean run prints
+its line and column when the error names one). ``diff`` prints one annotation per change:
+a regression at its rule's level, an improvement as a ``::notice``. Nothing else is printed: a clean run prints
 nothing, as linters do; the verdict is the exit code.
 
 Escaping follows GitHub's workflow-command rules: in the message ``%``, CR and LF become
@@ -87,7 +88,7 @@ def annotation(
 
 
 def route(report: RouteReport, out: TextIO) -> None:
-    """One ``::error`` at the goal cell when no traversable path was found; nothing otherwise."""
+    """``paastar path``: one ``::error`` at the goal cell when no traversable path was found; nothing otherwise."""
     if report.paastar.found:
         return
     rule = RULES["PAA005"] if report.paastar.status == "unknown" else RULES["PAA001"]
@@ -98,18 +99,44 @@ def route(report: RouteReport, out: TextIO) -> None:
     )
 
 
-def check(run, out: TextIO) -> None:
+def check(results, summary, out: TextIO) -> None:
+    """One annotation per finding, then one ``::error`` per file that could not be checked,
+    in the user's file order."""
     lines: list[tuple[int, str]] = []
-    for r in run.reports:
+    for res in results:
+        if res.report is None:
+            continue
+        r = res.report
         file = display_path(r.source)
         for f in r.findings:
-            lines.append((run.order.get(r.source, 0), annotation(
+            lines.append((summary.position(r.source), annotation(
                 f.rule.level, file, f.message, line=f.cell[1] + 1, col=f.cell[0] + 1,
                 title=f"{f.rule.id} {f.rule.name}",
             )))
-    for path, message in run.errors:
-        line, col, text = split_error(path, message)
-        lines.append((run.order.get(path, 0), annotation("error", display_path(path), text, line=line, col=col)))
+    for res in results:
+        if res.report is None:
+            line, col, text = split_error(res.path, res.error)
+            lines.append((summary.position(res.path), annotation("error", display_path(res.path), text, line=line, col=col)))
     lines.sort(key=lambda item: item[0])  # stable: the user's file order, findings in order
     for _, text in lines:
         out.write(text + "\n")
+
+
+def diff(result, out: TextIO) -> None:
+    """One annotation per change of ``paastar diff``, on the new version's file."""
+    d = result.diff
+    file = display_path(d.new.source)
+    for c in [*d.regressions, *d.improvements]:
+        level = c.rule.level if c.kind == "regression" else "note"
+        out.write(annotation(level, file, f"{c.kind}: {c.message}", line=c.cell[1] + 1, col=c.cell[0] + 1,
+                             title=f"{c.rule.id} {c.rule.name}") + "\n")
+
+
+def write(results, summary, out: TextIO) -> None:
+    """The reporter protocol (see :mod:`paastar_cli.reporting`)."""
+    if summary.command == "check":
+        check(results, summary, out)
+    elif summary.command == "path":
+        route(results[0].report, out)
+    else:
+        diff(results[0], out)

@@ -1,4 +1,8 @@
-"""``--format json``: one JSON object per command run, stable keys for scripts."""
+"""``--format json``: one JSON object per command run, stable keys for scripts.
+
+``check``: ``{"files": [...], "summary": {...}}``; ``path``: the route object;
+``diff``: the change list with both versions' check objects.
+"""
 
 from __future__ import annotations
 
@@ -63,12 +67,8 @@ def route_dict(r: RouteReport) -> dict[str, Any]:
         "agent": f"{r.agent[0]}x{r.agent[1]}",
         "factor": r.factor,
         "physics": {k: round(v, 6) for k, v in r.physics.items()},
-        **({"verify": r.verify} if r.verify is not None else {}),
+        **({"verify": r.verify.to_json()} if r.verify is not None else {}),
     }
-
-
-def route(report: RouteReport, out: TextIO) -> None:
-    out.write(json.dumps(route_dict(report), indent=2) + "\n")
 
 
 def _platform(ps) -> dict[str, Any]:
@@ -137,43 +137,56 @@ def check_file_dict(r) -> dict[str, Any]:
         "stats": {k: (round(v, 3) if isinstance(v, float) else v) for k, v in r.stats.items()},
     }
     if r.verify is not None:
-        out["verify"] = r.verify
+        out["verify"] = r.verify.to_json()
     if r.reachable_pairs is not None:
         out["reachable_pairs"] = [[_cell(a), _cell(b)] for a, b in r.reachable_pairs]
     return out
 
 
-def check(run, out: TextIO) -> None:
-    files = [check_file_dict(r) for r in run.reports]
-    files += [{"path": path, "ok": False, "error": message} for path, message in run.errors]
-    files.sort(key=lambda f: run.order.get(f["path"], 0))
-    doc = {
+def check_dict(results, summary) -> dict[str, Any]:
+    """The ``check`` document: one object per file in the user's order, and the summary."""
+    files = [
+        check_file_dict(r.report) if r.report is not None else {"path": r.path, "ok": False, "error": r.error}
+        for r in results
+    ]
+    reports = [r.report for r in results if r.report is not None]
+    return {
         "files": files,
         "summary": {
             "files": len(files),
-            "failed": sum(1 for r in run.reports if r.failing),
-            "errors": len(run.errors),
-            "findings": sum(len(r.findings) for r in run.reports),
-            "fail_on": list(run.fail_on),
+            "failed": sum(1 for r in reports if r.failing),
+            "errors": sum(1 for r in results if r.report is None),
+            "findings": sum(len(r.findings) for r in reports),
+            "fail_on": list(summary.fail_on),
         },
     }
-    out.write(json.dumps(doc, indent=2) + "\n")
 
 
-def diff(d, fail_on, out: TextIO) -> None:
+def _change(c) -> dict[str, Any]:
+    return {"rule": c.rule.id, "name": c.rule.name, "message": c.message, "cell": _cell(c.cell)}
+
+
+def diff_dict(result) -> dict[str, Any]:
     """``paastar diff``: the changes between two versions of a level."""
-    doc = {
+    d, fail_on = result.diff, result.fail_on
+    return {
         "old": d.old.source if d.old is not None else None,
         "new": d.new.source,
         "failing": d.failing(fail_on),
         "fail_on": list(fail_on),
-        "regressions": [
-            {"rule": c.rule.id, "name": c.rule.name, "message": c.message, "cell": _cell(c.cell)} for c in d.regressions
-        ],
-        "improvements": [
-            {"rule": c.rule.id, "name": c.rule.name, "message": c.message, "cell": _cell(c.cell)} for c in d.improvements
-        ],
+        "regressions": [_change(c) for c in d.regressions],
+        "improvements": [_change(c) for c in d.improvements],
         "old_summary": check_file_dict(d.old) if d.old is not None else None,
         "new_summary": check_file_dict(d.new),
     }
+
+
+def write(results, summary, out: TextIO) -> None:
+    """The reporter protocol (see :mod:`paastar_cli.reporting`)."""
+    if summary.command == "check":
+        doc = check_dict(results, summary)
+    elif summary.command == "path":
+        doc = route_dict(results[0].report)
+    else:
+        doc = diff_dict(results[0])
     out.write(json.dumps(doc, indent=2) + "\n")

@@ -9,6 +9,11 @@
 * ``invocations[0]``: ``exitCode`` (the command's), ``executionSuccessful`` (false when a
   file could not be loaded) and one ``toolExecutionNotifications`` entry per such file.
 
+``paastar diff`` writes one result per change on the new version's file: a regression at
+its rule's level, an improvement as a ``note`` (``properties.kind`` says which).
+
+The exit code is the run's, decided once by the pipeline (:class:`paastar_cli.pipeline.Summary`).
+
 ``paastar path`` writes the same shape, with one result (PAA001, or PAA005 when the search
 hit ``--max-states``) at the goal cell when no traversable path was found.
 """
@@ -23,7 +28,6 @@ from urllib.parse import quote
 from .. import __version__
 from ..analysis.route import RouteReport
 from ..analysis.rules import RULES
-from ..exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 from .github_format import display_path, split_error
 
 SCHEMA_URI = "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
@@ -114,7 +118,8 @@ def _write(doc: dict[str, Any], out: TextIO) -> None:
     out.write(json.dumps(doc, indent=2) + "\n")
 
 
-def route(report: RouteReport, out: TextIO) -> None:
+def route(report: RouteReport, exit_code: int) -> dict[str, Any]:
+    """``paastar path``: one result at the goal when no traversable path was found."""
     results = []
     if not report.paastar.found:
         rule_id = "PAA005" if report.paastar.status == "unknown" else "PAA001"
@@ -123,21 +128,46 @@ def route(report: RouteReport, out: TextIO) -> None:
             rule_id, report.verdict, [_cell_location(report.source, report.goal)], level="error",
             relatedLocations=[{"id": 0, **_cell_location(report.source, s, f"start {s[0]},{s[1]}")}],
         ))
-    _write(_log(results, EXIT_OK if report.paastar.found else EXIT_FAIL), out)
+    return _log(results, exit_code)
 
 
-def check(run, out: TextIO) -> None:
-    reports = sorted(run.reports, key=lambda r: run.order.get(r.source, 0))
-    results = [
+def check(results, summary) -> dict[str, Any]:
+    """``paastar check``: one result per finding, one notification per file not checked."""
+    reports = [r.report for r in results if r.report is not None]
+    out = [
         _result(f.rule.id, f.message, [_cell_location(r.source, f.cell)])
         for r in reports
         for f in r.findings
     ]
     notifications = []
-    for path, message in sorted(run.errors, key=lambda e: run.order.get(e[0], 0)):
-        line, col, _ = split_error(path, message)
-        notifications.append(
-            {"level": "error", "message": {"text": message}, "locations": [_location(path, line, col)]}
+    for res in results:
+        if res.report is None:
+            line, col, _ = split_error(res.path, res.error)
+            notifications.append(
+                {"level": "error", "message": {"text": res.error}, "locations": [_location(res.path, line, col)]}
+            )
+    return _log(out, summary.exit_code, notifications)
+
+
+def diff(result, exit_code: int) -> dict[str, Any]:
+    """``paastar diff``: one result per change, on the new version's file."""
+    d = result.diff
+    out = [
+        _result(
+            c.rule.id, f"{c.kind}: {c.message}", [_cell_location(d.new.source, c.cell)],
+            level=None if c.kind == "regression" else "note", properties={"kind": c.kind},
         )
-    exit_code = EXIT_ERROR if run.errors else EXIT_FAIL if any(r.failing for r in run.reports) else EXIT_OK
-    _write(_log(results, exit_code, notifications), out)
+        for c in [*d.regressions, *d.improvements]
+    ]
+    return _log(out, exit_code)
+
+
+def write(results, summary, out: TextIO) -> None:
+    """The reporter protocol (see :mod:`paastar_cli.reporting`)."""
+    if summary.command == "check":
+        doc = check(results, summary)
+    elif summary.command == "path":
+        doc = route(results[0].report, summary.exit_code)
+    else:
+        doc = diff(results[0], summary.exit_code)
+    _write(doc, out)

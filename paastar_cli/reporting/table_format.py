@@ -22,6 +22,7 @@ def console_for(out: TextIO) -> Console:
 
 
 def route(report: RouteReport, out: TextIO) -> None:
+    """``paastar path``: the verdict, the PAA* path, plain A*'s impossible jumps, the replay."""
     con = console_for(out)
     style = "green" if report.paastar.found else "yellow" if report.paastar.status == "unknown" else "red"
     con.print(f"[bold {style}]{report.verdict}[/]")
@@ -57,7 +58,7 @@ def route(report: RouteReport, out: TextIO) -> None:
                 j.reason,
             )
         con.print(table)
-    v = report.verify
+    v = report.verify.to_json() if report.verify is not None else None
     if v is not None:
         if v.get("executed"):
             con.print(f"[green]verified:[/] the simulator executes the PAA* path ({len(v.get('jumps', []))} air time(s))")
@@ -84,19 +85,22 @@ def _goal_text(r) -> str:
     }[r.goal_status]
 
 
-def check(run, out: TextIO) -> None:
+def check(results, summary, out: TextIO) -> None:
+    """``paastar check``: one summary row per file, then each file's findings and replays."""
     con = console_for(out)
-    summary = Table(title="paastar check", title_justify="left")
+    reports = [r.report for r in results if r.report is not None]
+    errors = [(r.path, r.error) for r in results if r.report is None]
+    table = Table(title="paastar check", title_justify="left")
     # The file name never folds or truncates: it is what a person searches for.
     for col, justify in (("file", "left"), ("size", "right"), ("ledges", "right"), ("reachable", "right"),
                          ("unreachable", "right"), ("soft-locks", "right"), ("goal", "left"), ("time", "right")):
-        summary.add_column(col, justify=justify, no_wrap=col == "file", overflow="fold")  # type: ignore[arg-type]
-    for r in run.reports:
+        table.add_column(col, justify=justify, no_wrap=col == "file", overflow="fold")  # type: ignore[arg-type]
+    for r in reports:
         assessed = [ps for ps in r.platforms if ps.assessed]
         reach = sum(1 for ps in assessed if ps.reachable)
         unreach = sum(1 for ps in assessed if ps.reachable is False)
         soft = sum(1 for ps in assessed if ps.softlock)
-        summary.add_row(
+        table.add_row(
             r.source,
             f"{r.width}x{r.height}",
             str(len(r.ledges)),
@@ -106,10 +110,10 @@ def check(run, out: TextIO) -> None:
             _goal_text(r),
             f"{r.stats.get('engine_ms', 0.0):.0f} ms",
         )
-    for path, message in run.errors:
-        summary.add_row(path, "", "", "", "", "", "[red]error[/]", "")
-    con.print(summary)  # load errors went to stderr as they happened, one line each
-    for r in run.reports:
+    for path, message in errors:
+        table.add_row(path, "", "", "", "", "", "[red]error[/]", "")
+    con.print(table)  # load errors went to stderr as they happened, one line each
+    for r in reports:
         if not r.findings:
             continue
         t = Table(title=f"findings in {r.source}", title_justify="left")
@@ -122,26 +126,29 @@ def check(run, out: TextIO) -> None:
         con.print(t)
         if r.reachable_pairs is not None:
             con.print(f"{len(r.reachable_pairs)} ordered ledge pairs reachable of {len(r.ledges) * (len(r.ledges) - 1)}")
-    for r in run.reports:
+    for r in reports:
         v = r.verify
         if v is None:
             continue
-        ok = v["executed"] == v["paths"]
+        ok = v.executed == v.paths
         style = "green" if ok else "red"
-        con.print(f"[{style}]{r.source}: the simulator executes {v['executed']} of {v['paths']} path(s) behind the verdicts[/]"
-                  + (f" ({v['skipped']} not replayed)" if v.get("skipped") else ""))
-        for f in v.get("failed", [])[:10]:
-            d = f.get("divergence") or {}
-            con.print(f"  {f['from'][0]},{f['from'][1]} -> {f['to'][0]},{f['to'][1]}: {d.get('reason') or f.get('reason')}")
-    failed = sum(1 for r in run.reports if r.failing)
-    if failed or run.errors:
-        con.print(f"[bold red]{failed} of {len(run.reports) + len(run.errors)} file(s) fail "
-                  f"(--fail-on {','.join(run.fail_on) or 'none'}); {len(run.errors)} could not be checked[/]")
+        con.print(f"[{style}]{r.source}: the simulator executes {v.executed} of {v.paths} path(s) behind the verdicts[/]"
+                  + (f" ({v.skipped} not replayed)" if v.skipped else ""))
+        for f in v.failed[:10]:
+            why = f.divergence.reason if f.divergence is not None else f.reason
+            con.print(f"  {f.start[0]},{f.start[1]} -> {f.goal[0]},{f.goal[1]}: {why}")
+    failed = sum(1 for r in reports if r.failing)
+    fail_on = ",".join(summary.fail_on) or "none"
+    if failed or errors:
+        con.print(f"[bold red]{failed} of {len(reports) + len(errors)} file(s) fail "
+                  f"(--fail-on {fail_on}); {len(errors)} could not be checked[/]")
     else:
-        con.print(f"[bold green]all {len(run.reports)} file(s) pass (--fail-on {','.join(run.fail_on) or 'none'})[/]")
+        con.print(f"[bold green]all {len(reports)} file(s) pass (--fail-on {fail_on})[/]")
 
 
-def diff(d, fail_on, out: TextIO) -> None:
+def diff(result, out: TextIO) -> None:
+    """``paastar diff``: the regressions and improvements, then the verdict."""
+    d, fail_on = result.diff, result.fail_on
     con = console_for(out)
     old = d.old.source if d.old is not None else "(new level)"
     if not d.changes:
@@ -158,3 +165,13 @@ def diff(d, fail_on, out: TextIO) -> None:
     con.print(t)
     verdict = "[bold red]fails[/]" if d.failing(fail_on) else "[bold green]passes[/]"
     con.print(f"{len(d.regressions)} regression(s), {len(d.improvements)} improvement(s): {verdict} (--fail-on {','.join(fail_on)})")
+
+
+def write(results, summary, out: TextIO) -> None:
+    """The reporter protocol (see :mod:`paastar_cli.reporting`)."""
+    if summary.command == "check":
+        check(results, summary, out)
+    elif summary.command == "path":
+        route(results[0].report, out)
+    else:
+        diff(results[0], out)

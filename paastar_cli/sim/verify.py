@@ -1,82 +1,191 @@
-"""``--verify``: replay the PAA* paths behind verdicts in the simulator (JSON-ready dicts).
+"""``--verify``: replay the PAA* paths behind verdicts in the simulator, as frozen records.
 
-* :func:`verify_path_json` — ``paastar path --verify``: the ``verify`` object of one path.
-* :func:`verify_check` — ``paastar check --verify``: every path behind a "reachable"
-  verdict of a :class:`~paastar_cli.analysis.levelcheck.CheckReport` (spawn mode: the goal
-  and each reachable platform, from the spawn; all-pairs mode: each reachable ordered ledge
-  pair), each searched with PAA* and replayed. Unreachable verdicts have no path to replay.
+* :func:`verify_route` — ``paastar path --verify``: a :class:`PathVerification` of one path.
+* :func:`verify_paths` — ``paastar check --verify``: a :class:`CheckVerification` of the
+  paths behind every "reachable" verdict of a
+  :class:`~paastar_cli.analysis.levelcheck.CheckReport` (spawn mode: the goal and each
+  reachable platform, from the spawn; all-pairs mode: each reachable ordered ledge pair).
+  The paths are the ones the engine found (:meth:`~paastar_cli.analysis.engines.Engine.path`):
+  the pairwise engine keeps them, the graph engine holds edges only and searches once per
+  question. Unreachable verdicts have no path to replay.
+
+The replay runs under the problem it is given; with ``--margin`` the pipeline passes the
+real profile there, so paths found under the shrunk one are flown at the game's own speeds.
+
+:func:`verify_path_json` and :func:`verify_check` are the JSON-ready forms (``to_json()``
+of the records above), kept for callers that want plain dicts.
 """
 
 from __future__ import annotations
 
-from .controller import verify_path
-from .margins import jump_margins
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from .controller import Divergence, VerifyResult, verify_path
+from .margins import JumpMargin, jump_margins
 from .simulator import DEFAULT_DT
 
+Cell = tuple[int, int]
 
-def verify_path_json(
-    problem, result, dt: float = DEFAULT_DT, trajectory: bool = False, margins: bool = True
-) -> dict:
-    """The ``verify`` object for one PAA* result: ``executed``, ``aligned``, ``jumps``
-    (with their margins), ``divergence`` when not executed, and optionally the simulated
-    ``trajectory`` (``[t, x, y]`` in file cells, the box's bottom-left corner) for images."""
-    if not result.found:
-        return {
-            "executed": False,
-            "divergence": None,
-            "reason": f"no path to replay ({result.status})",
+
+@dataclass(frozen=True)
+class PathVerification:
+    """The simulator's replay of one PAA* path (``paastar path --verify``).
+
+    ``replay`` is None when there was no path to replay (``reason`` says why); ``margins``
+    holds one :class:`~paastar_cli.sim.margins.JumpMargin` per air time of the path."""
+
+    replay: VerifyResult | None
+    margins: tuple[JumpMargin, ...] = ()
+    reason: str | None = None
+    with_trajectory: bool = False
+
+    @property
+    def executed(self) -> bool:
+        """The simulator flew the whole path."""
+        return self.replay is not None and self.replay.executed
+
+    @property
+    def divergence(self) -> Divergence | None:
+        """Where and why the replay left the path, when it did."""
+        return None if self.replay is None else self.replay.divergence
+
+    @property
+    def trajectory(self) -> list[tuple[float, float, float]]:
+        """The simulated ``(t, x, y)`` samples (file cells), when asked for."""
+        return list(self.replay.trajectory) if self.replay is not None and self.with_trajectory else []
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``verify`` object of ``path --format json``."""
+        if self.replay is None:
+            return {"executed": False, "divergence": None, "reason": self.reason}
+        out = self.replay.to_json(trajectory=self.with_trajectory)
+        for j, m in zip(out["jumps"], self.margins):
+            mj = m.to_json()
+            j["margin"] = {"height": mj["height"], "distance": mj["distance"], "message": m.describe()}
+        return out
+
+    def get(self, key: str, default: Any = None) -> Any:
+        """Mapping-style access to :meth:`to_json` (the route picture reads ``trajectory``)."""
+        return self.to_json().get(key, default)
+
+
+@dataclass(frozen=True)
+class Replay:
+    """One path behind a verdict, replayed: from ``start`` to ``goal`` (file cells)."""
+
+    start: Cell
+    goal: Cell
+    executed: bool
+    aligned: bool
+    divergence: Divergence | None = None
+    reason: str | None = None  # when there was no path to replay
+
+    def to_json(self) -> dict[str, Any]:
+        """One entry of ``verify.failed`` in ``check --format json``."""
+        out: dict[str, Any] = {
+            "from": list(self.start),
+            "to": list(self.goal),
+            "divergence": None if self.divergence is None else self.divergence.to_json(),
         }
-    v = verify_path(problem, result, dt)
-    out = v.to_json(trajectory=trajectory)
-    if margins:
-        for j, m in zip(out["jumps"], jump_margins(problem, result)):
-            j["margin"] = {
-                "height": m.to_json()["height"],
-                "distance": m.to_json()["distance"],
-                "message": m.describe(),
-            }
-    return out
+        if self.reason is not None:
+            out["reason"] = self.reason
+        return out
 
 
-def verify_check(problem, report, dt: float = DEFAULT_DT, limit: int | None = None) -> dict:
-    """Replay every path behind a reachable verdict of ``report``. Returns ``{"paths",
-    "executed", "aligned", "failed": [{"from", "to", "divergence"}], "skipped"}``;
-    ``limit`` caps the number of paths (the rest are counted in ``skipped``)."""
-    questions: list[tuple[tuple[int, int], tuple[int, int]]] = []
+@dataclass(frozen=True)
+class CheckVerification:
+    """The replays of the paths behind one level's "reachable" verdicts."""
+
+    replays: tuple[Replay, ...]
+    skipped: int = 0  # paths not replayed because of ``limit``
+
+    @property
+    def paths(self) -> int:
+        """Paths replayed."""
+        return len(self.replays)
+
+    @property
+    def executed(self) -> int:
+        """Paths the simulator flew to the end."""
+        return sum(r.executed for r in self.replays)
+
+    @property
+    def aligned(self) -> int:
+        """Executed paths whose every landing is over the landing platform."""
+        return sum(r.aligned for r in self.replays)
+
+    @property
+    def failed(self) -> tuple[Replay, ...]:
+        """The replays that did not execute."""
+        return tuple(r for r in self.replays if not r.executed)
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``verify`` object of ``check --format json``."""
+        return {
+            "paths": self.paths,
+            "executed": self.executed,
+            "aligned": self.aligned,
+            "failed": [r.to_json() for r in self.failed],
+            "skipped": self.skipped,
+        }
+
+
+def verify_route(problem, result, dt: float = DEFAULT_DT, trajectory: bool = False, margins: bool = True) -> PathVerification:
+    """Replay one PAA* ``result`` under ``problem``; with the jump margins of its air times."""
+    if not result.found:
+        return PathVerification(None, reason=f"no path to replay ({result.status})")
+    replay = verify_path(problem, result, dt)
+    ms = tuple(jump_margins(problem, result)) if margins else ()
+    return PathVerification(replay, ms, with_trajectory=trajectory)
+
+
+def questions(report) -> list[tuple[Cell, Cell]]:
+    """The ``(from, to)`` questions behind ``report``'s "reachable" verdicts, each once."""
+    qs: list[tuple[Cell, Cell]] = []
     if report.mode == "spawn" and report.spawn is not None:
         if report.goal is not None and report.goal_reachable:
-            questions.append((report.spawn, report.goal))
+            qs.append((report.spawn, report.goal))
         for ps in report.platforms:
             if ps.reachable:
-                questions.append((report.spawn, (ps.platform.x0, ps.platform.y)))
+                qs.append((report.spawn, (ps.platform.x0, ps.platform.y)))
     elif report.reachable_pairs is not None:
-        questions.extend((tuple(a), tuple(b)) for a, b in report.reachable_pairs)
-    seen = set()
-    qs = [q for q in questions if not (q in seen or seen.add(q)) and q[0] != q[1]]
+        qs.extend((tuple(a), tuple(b)) for a, b in report.reachable_pairs)
+    seen: set = set()
+    return [q for q in qs if not (q in seen or seen.add(q)) and q[0] != q[1]]
+
+
+def verify_paths(
+    replay_problem,
+    report,
+    path_for: Callable[[Cell, Cell], Any],
+    dt: float = DEFAULT_DT,
+    limit: int | None = None,
+) -> CheckVerification:
+    """Replay, under ``replay_problem``, the path ``path_for(a, b)`` behind each reachable
+    verdict of ``report``; ``limit`` caps the number of paths (the rest are ``skipped``)."""
+    qs: Sequence[tuple[Cell, Cell]] = questions(report)
     skipped = 0
     if limit is not None and len(qs) > limit:
         skipped = len(qs) - limit
         qs = qs[:limit]
-    out = {"paths": 0, "executed": 0, "aligned": 0, "failed": [], "skipped": skipped}
+    replays = []
     for a, b in qs:
-        res = problem.paastar(a, b)
+        res = path_for(a, b)
         if not res.found:
-            out["failed"].append(
-                {
-                    "from": list(a),
-                    "to": list(b),
-                    "divergence": None,
-                    "reason": f"search {res.status}",
-                }
-            )
-            out["paths"] += 1
+            replays.append(Replay(a, b, False, False, None, f"search {res.status}"))
             continue
-        v = verify_path(problem, res, dt)
-        out["paths"] += 1
-        out["executed"] += v.executed
-        out["aligned"] += v.aligned
-        if not v.executed:
-            out["failed"].append(
-                {"from": list(a), "to": list(b), "divergence": v.divergence.to_json()}
-            )
-    return out
+        v = verify_path(replay_problem, res, dt)
+        replays.append(Replay(a, b, v.executed, v.aligned, v.divergence))
+    return CheckVerification(tuple(replays), skipped)
+
+
+def verify_path_json(problem, result, dt: float = DEFAULT_DT, trajectory: bool = False, margins: bool = True) -> dict:
+    """:func:`verify_route` as the JSON ``verify`` object."""
+    return verify_route(problem, result, dt, trajectory, margins).to_json()
+
+
+def verify_check(problem, report, dt: float = DEFAULT_DT, limit: int | None = None) -> dict:
+    """:func:`verify_paths` with one PAA* search per question, as the JSON ``verify`` object."""
+    return verify_paths(problem, report, lambda a, b: problem.paastar(a, b), dt, limit).to_json()

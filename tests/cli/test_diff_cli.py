@@ -102,5 +102,23 @@ def test_rev_outside_a_repository_is_a_usage_error(tmp_path: Path) -> None:
 def test_usage_errors(versions) -> None:
     r = invoke("diff", versions[0])
     assert r.exit_code == EXIT_ERROR and "OLD and NEW" in r.stderr
-    r = invoke("diff", versions[0], versions[1], "--format", "sarif")
-    assert r.exit_code == EXIT_ERROR and "no diff output" in r.stderr
+    r = invoke("diff", versions[0], versions[1], "--format", "xml")
+    assert r.exit_code == EXIT_ERROR and "unknown format" in r.stderr
+
+
+def test_sarif_and_github_report_diff_through_the_same_reporter(versions) -> None:
+    """Every format supports diff: a new soft-lock is a PAA002 result in SARIF (with the
+    run's exit code) and an annotation in GitHub's format; the fix is a note."""
+    fixed, broken = versions[1], versions[0]
+    r = invoke("diff", fixed, broken, "--format", "sarif")
+    assert r.exit_code == EXIT_FAIL, r.output
+    run = json.loads(r.stdout)["runs"][0]
+    assert [(x["ruleId"], x["properties"]["kind"]) for x in run["results"]] == [("PAA002", "regression")]
+    assert run["invocations"][0]["exitCode"] == EXIT_FAIL
+    assert run["results"][0]["locations"][0]["physicalLocation"]["artifactLocation"]["uri"].endswith("old.txt")
+    r = invoke("diff", fixed, broken, "--format", "github")
+    assert r.exit_code == EXIT_FAIL
+    assert r.stdout.startswith("::error ") and "title=PAA002 softlock" in r.stdout
+    r = invoke("diff", broken, fixed, "--format", "github")
+    assert r.exit_code == EXIT_OK
+    assert r.stdout.startswith("::notice ") and "improvement" in r.stdout

@@ -1,0 +1,264 @@
+"""Reachability engines for ``paastar check``: one protocol, two implementations.
+
+Both answer the same questions about one :class:`~paastar_cli.search.problem.Problem`
+(tests hold them to the same answers):
+
+* :class:`GraphEngine` (``--engine fast``, the default): the ground graph of
+  :mod:`paastar_cli.search.jumpgraph`, built once, then graph reachability. It is
+  exhaustive, so its verdicts are never "unknown". It keeps no paths: :meth:`path` runs
+  one PAA* search when a caller (``--verify``) asks for the path behind a verdict.
+* :class:`PairwiseEngine` (``--engine pairwise``): the paper's protocol, one PAA* search per
+  question. A search that hits ``--max-states`` answers "unknown". It keeps every path it
+  found, so ``--verify`` replays those instead of searching again.
+
+The engine answers questions; :mod:`paastar_cli.analysis.levelcheck` decides which to ask
+and :mod:`paastar_cli.analysis.findings` turns the answers into findings.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Protocol
+
+from ..levels.model import Cell
+from ..search import jumpgraph
+from ..search.problem import DEFAULT_MAX_EXPANSIONS, PathResult, Problem
+from .platforms import Platform
+
+ENGINES = ("fast", "pairwise")
+
+Progress = Callable[[int, int], None]  # (done, total)
+Pair = tuple[Cell, Cell]
+
+
+class Engine(Protocol):
+    """What :func:`~paastar_cli.analysis.levelcheck.check_level` asks an engine.
+
+    ``None`` in an answer means "unknown" (a search limit was hit), never "unreachable".
+    """
+
+    name: str
+
+    def reached_from(self, spawn: Cell) -> Callable[[Cell], bool | None]:
+        """A function telling whether a cell can be reached from ``spawn``."""
+        ...
+
+    def reaches(self, a: Cell, b: Cell) -> bool | None:
+        """Whether ``b`` can be reached from ``a`` (one question)."""
+        ...
+
+    def softlocks(
+        self, spawn: Cell, goal: Cell | None, reachable: Sequence[Platform]
+    ) -> dict[Platform, bool | None]:
+        """For each reachable platform, whether the goal (without one: the spawn, or where
+        a mid-air spawn's first fall lands) is lost from it."""
+        ...
+
+    def ledge_pairs(
+        self, ledges: Sequence[Cell], progress: Progress | None
+    ) -> tuple[list[Pair], set[Pair]]:
+        """The ordered ledge pairs ``(a, b)``, ``a != b``, with ``b`` reachable from ``a``,
+        and the pairs left unknown."""
+        ...
+
+    def path(self, a: Cell, b: Cell) -> PathResult:
+        """The PAA* path behind a "reachable" verdict from ``a`` to ``b``."""
+        ...
+
+    def stats(self) -> dict:
+        """Counters for the report's ``stats`` (searches, expanded states, ...)."""
+        ...
+
+
+def flat(problem: Problem, cell: Cell) -> int:
+    """The search grid's flat index ``y * width + x`` of file cell ``cell``."""
+    x, y = problem.to_fine(cell)
+    return y * problem.ctx.width + x
+
+
+def _spawn_landings(problem: Problem, spawn: Cell) -> list[Cell]:
+    """Where a spawn's first fall lands (file cells); the spawn itself when it stands."""
+    if problem.ctx.is_ground(*problem.to_fine(spawn)):
+        return [spawn]
+    landings, _, _ = jumpgraph.air_time(problem, problem.start_state(problem.to_fine(spawn)))
+    w = problem.ctx.width
+    return sorted({problem.to_coarse((f % w, f // w)) for f in landings})
+
+
+class GraphEngine:
+    """The fast engine: reachability questions answered on the ground graph."""
+
+    name = "fast"
+
+    def __init__(self, problem: Problem, watch: Sequence[Cell]) -> None:
+        self.problem = problem
+        self.graph = jumpgraph.build(problem, [flat(problem, c) for c in watch])
+        self.adj = self.graph.adjacency()
+        self._radj: dict[int, list[int]] | None = None
+        self.ground = set(self.graph.nodes.tolist())
+        self._paths: dict[Pair, PathResult] = {}
+
+    @property
+    def radj(self) -> dict[int, list[int]]:
+        if self._radj is None:
+            self._radj = self.graph.reverse_adjacency()
+        return self._radj
+
+    def sources(self, cell: Cell) -> tuple[set[int], set[int]]:
+        """Ground nodes where an agent placed at ``cell`` can be (itself, or where it lands
+        if placed in the air), and the watched cells its first fall passes."""
+        f = flat(self.problem, cell)
+        if f in self.ground:
+            return {f}, set()
+        start = self.problem.start_state(self.problem.to_fine(cell))
+        landings, passed, _ = jumpgraph.air_time(self.problem, start, set(self.graph.watched))
+        return landings, passed
+
+    def _reach(self, cell: Cell) -> tuple[set[int], set[int]]:
+        srcs, passed = self.sources(cell)
+        return jumpgraph.reach_from(self.adj, srcs), passed
+
+    def _reaches_cell(self, reach: set[int], passed: set[int], cell: Cell) -> bool:
+        f = flat(self.problem, cell)
+        if f in self.ground:
+            return f in reach
+        if f in passed:
+            return True
+        return bool(self.graph.watched.get(f, set()) & reach)
+
+    def _nodes_reaching(self, cell: Cell) -> set[int]:
+        """Ground nodes from which ``cell`` can be reached."""
+        f = flat(self.problem, cell)
+        targets = {f} if f in self.ground else set(self.graph.watched.get(f, set()))
+        return jumpgraph.reach_from(self.radj, targets)
+
+    def reached_from(self, spawn: Cell) -> Callable[[Cell], bool | None]:
+        reach, passed = self._reach(spawn)
+        return lambda cell: self._reaches_cell(reach, passed, cell)
+
+    def reaches(self, a: Cell, b: Cell) -> bool | None:
+        return self.reached_from(a)(b)
+
+    def softlocks(
+        self, spawn: Cell, goal: Cell | None, reachable: Sequence[Platform]
+    ) -> dict[Platform, bool | None]:
+        if goal is not None:
+            good = self._nodes_reaching(goal)
+        elif flat(self.problem, spawn) not in self.ground:
+            good = jumpgraph.reach_from(self.radj, self.sources(spawn)[0])
+        else:
+            good = self._nodes_reaching(spawn)
+        return {p: flat(self.problem, (p.x0, p.y)) not in good for p in reachable}
+
+    def ledge_pairs(
+        self, ledges: Sequence[Cell], progress: Progress | None
+    ) -> tuple[list[Pair], set[Pair]]:
+        flats = {c: flat(self.problem, c) for c in ledges}
+        pairs: list[Pair] = []
+        for i, a in enumerate(ledges):
+            reach, _ = self._reach(a)
+            pairs.extend((a, b) for b in ledges if b != a and flats[b] in reach)
+            if progress:
+                progress(i + 1, len(ledges))
+        return pairs, set()
+
+    def path(self, a: Cell, b: Cell) -> PathResult:
+        # The graph holds edges, not paths: one PAA* search, under the same problem.
+        if (a, b) not in self._paths:
+            self._paths[(a, b)] = self.problem.paastar(a, b)
+        return self._paths[(a, b)]
+
+    def stats(self) -> dict:
+        return {
+            "searches": 0,
+            "expanded": 0,
+            "limit_hits": 0,
+            "graph_ms": self.graph.build_ms,
+            "graph_edges": int(len(self.graph.src)),
+            "graph_builder": self.graph.builder,
+        }
+
+
+class PairwiseEngine:
+    """The paper's protocol: one PAA* search per question, each path kept."""
+
+    name = "pairwise"
+
+    def __init__(self, problem: Problem, max_expansions: int | None = DEFAULT_MAX_EXPANSIONS) -> None:
+        self.problem = problem
+        self.max_expansions = max_expansions
+        self.searches = 0
+        self.expanded = 0
+        self.limit_hits = 0
+        self._results: dict[Pair, PathResult] = {}
+
+    def _search(self, a: Cell, b: Cell) -> PathResult:
+        if (a, b) not in self._results:
+            result = self.problem.paastar(a, b, self.max_expansions)
+            self.searches += 1
+            self.expanded += result.expanded
+            if result.status == "unknown":
+                self.limit_hits += 1
+            self._results[(a, b)] = result
+        return self._results[(a, b)]
+
+    def reaches(self, a: Cell, b: Cell) -> bool | None:
+        if a == b:
+            return True
+        result = self._search(a, b)
+        return None if result.status == "unknown" else result.found
+
+    def reached_from(self, spawn: Cell) -> Callable[[Cell], bool | None]:
+        return lambda cell: self.reaches(spawn, cell)
+
+    def softlocks(
+        self, spawn: Cell, goal: Cell | None, reachable: Sequence[Platform]
+    ) -> dict[Platform, bool | None]:
+        # Without a goal, "back to the spawn" means back to where the spawn's first fall
+        # lands when it is placed in mid-air, as in the graph engine.
+        targets = [goal] if goal is not None else _spawn_landings(self.problem, spawn)
+        out: dict[Platform, bool | None] = {}
+        for p in reachable:
+            answers = [self.reaches((p.x0, p.y), t) for t in targets]
+            back = True if any(answers) else None if None in answers else False
+            out[p] = None if back is None else not back
+        return out
+
+    def ledge_pairs(
+        self, ledges: Sequence[Cell], progress: Progress | None
+    ) -> tuple[list[Pair], set[Pair]]:
+        pairs: list[Pair] = []
+        unknown: set[Pair] = set()
+        total = len(ledges) * (len(ledges) - 1)
+        done = 0
+        for a in ledges:
+            for b in ledges:
+                if a == b:
+                    continue
+                r = self.reaches(a, b)
+                if r:
+                    pairs.append((a, b))
+                elif r is None:
+                    unknown.add((a, b))
+                done += 1
+                if progress and (done % 16 == 0 or done == total):
+                    progress(done, total)
+        return pairs, unknown
+
+    def path(self, a: Cell, b: Cell) -> PathResult:
+        return self._search(a, b)
+
+    def stats(self) -> dict:
+        return {"searches": self.searches, "expanded": self.expanded, "limit_hits": self.limit_hits}
+
+
+def make_engine(
+    name: str, problem: Problem, watch: Sequence[Cell], max_expansions: int | None = DEFAULT_MAX_EXPANSIONS
+) -> Engine:
+    """The engine called ``name`` (see :data:`ENGINES`) for ``problem``; ``watch`` names the
+    mid-air cells (the goal) the graph engine must track."""
+    if name == "fast":
+        return GraphEngine(problem, watch)
+    if name == "pairwise":
+        return PairwiseEngine(problem, max_expansions)
+    raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {name!r}")
