@@ -22,6 +22,8 @@ from .rules import RULES, Rule
 
 @dataclass(frozen=True)
 class Change:
+    """One difference between two versions: a regression or an improvement, with its rule."""
+
     rule: Rule
     kind: str  # "regression" | "improvement"
     message: str
@@ -30,19 +32,24 @@ class Change:
 
 @dataclass
 class LevelDiff:
+    """The changes between the check of an old version (None: a new level) and a new one."""
+
     old: CheckReport | None  # None: the level is new
     new: CheckReport
     changes: list[Change] = field(default_factory=list)
 
     @property
     def regressions(self) -> list[Change]:
+        """What the edit broke."""
         return [c for c in self.changes if c.kind == "regression"]
 
     @property
     def improvements(self) -> list[Change]:
+        """What the edit fixed."""
         return [c for c in self.changes if c.kind == "improvement"]
 
     def failing(self, fail_on: tuple[str, ...]) -> bool:
+        """A regression of a ``fail_on`` category."""
         if "none" in fail_on:
             return False
         return any(c.rule.category in fail_on for c in self.regressions)

@@ -17,6 +17,8 @@ from ..levels.model import Cell
 
 @dataclass(frozen=True)
 class Platform:
+    """A maximal horizontal run of ground positions in row ``y``, and its ledges."""
+
     y: int
     x0: int
     x1: int  # inclusive
@@ -24,13 +26,16 @@ class Platform:
 
     @property
     def cells(self) -> list[Cell]:
+        """The standing cells, left to right."""
         return [(x, self.y) for x in range(self.x0, self.x1 + 1)]
 
     @property
     def label(self) -> str:
+        """``x,y`` or ``x0..x1,y`` for messages."""
         return f"{self.x0},{self.y}" if self.x0 == self.x1 else f"{self.x0}..{self.x1},{self.y}"
 
     def nearest(self, cell: Cell) -> Cell:
+        """The platform cell nearest ``cell`` horizontally."""
         return (min(max(cell[0], self.x0), self.x1), self.y)
 
 

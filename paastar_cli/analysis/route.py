@@ -11,6 +11,9 @@ from ..search.problem import DEFAULT_MAX_EXPANSIONS, ImpossibleJump, PathResult,
 
 @dataclass(frozen=True)
 class RouteReport:
+    """One ``path`` question's answer: the PAA* result, the plain A* result and the plain
+    path's impossible jumps, the problem's settings, and the replay under ``--verify``."""
+
     source: str
     start: Cell
     goal: Cell
@@ -55,6 +58,7 @@ def analyse_route(
     goal: Cell,
     max_expansions: int | None = DEFAULT_MAX_EXPANSIONS,
 ) -> RouteReport:
+    """PAA* and plain A* from ``start`` to ``goal``, and plain A*'s impossible jumps."""
     paa = problem.paastar(start, goal, max_expansions)
     plain = problem.plain_astar(start, goal, max_expansions)
     jumps = problem.validate(plain.fine_path) if plain.found else []

@@ -10,6 +10,8 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Rule:
+    """A finding's stable code, name, SARIF level, ``--fail-on`` category and summary."""
+
     id: str
     name: str
     level: str  # SARIF-style: error | warning | note
@@ -37,6 +39,7 @@ DEFAULT_FAIL_ON = ("goal", "softlock")
 
 
 def rule(rule_id: str) -> Rule:
+    """The rule ``rule_id``; a KeyError naming the known ones otherwise."""
     try:
         return RULES[rule_id]
     except KeyError:
