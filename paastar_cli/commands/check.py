@@ -14,7 +14,6 @@ from ..errors import PaastarError, UsageError
 from ..pipeline import CheckOptions, FileResult, Summary, check_file, exit_code, summary_fail_on
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
-from .inputs import expand, run_all
 from .common import (
     Agent,
     Bottom,
@@ -41,6 +40,7 @@ from .common import (
     parse_cell,
     shared_options,
 )
+from .inputs import expand, run_all
 
 
 def fail_on_categories(values: list[str] | None) -> tuple[str, ...] | None:

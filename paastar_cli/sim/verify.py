@@ -152,8 +152,7 @@ def questions(report) -> list[tuple[Cell, Cell]]:
                 qs.append((report.spawn, (ps.platform.x0, ps.platform.y)))
     elif report.reachable_pairs is not None:
         qs.extend((tuple(a), tuple(b)) for a, b in report.reachable_pairs)
-    seen: set = set()
-    return [q for q in qs if not (q in seen or seen.add(q)) and q[0] != q[1]]
+    return [q for q in dict.fromkeys(qs) if q[0] != q[1]]
 
 
 def verify_paths(
