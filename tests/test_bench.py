@@ -8,6 +8,7 @@ import io
 import itertools
 import json
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -16,7 +17,8 @@ import pytest
 from helpers import problem_for
 from PIL import Image
 
-from paastar_cli.analysis.bench import (
+from paastar_cli.analysis.levelcheck import check_level
+from paastar_cli.bench.harness import (
     PAPER_MAPS,
     Crossover,
     Quartiles,
@@ -24,8 +26,7 @@ from paastar_cli.analysis.bench import (
     ledge_pairs,
     ledges,
 )
-from paastar_cli.analysis.levelcheck import check_level
-from paastar_cli.commands.bench import csv_header
+from paastar_cli.bench.render import csv_header
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_OK
 from paastar_cli.levels import load_level
 from paastar_cli.physics import PhysicsProfile
@@ -148,6 +149,15 @@ def test_plot_writes_a_png(cli, tiny: Path, tmp_path: Path) -> None:
         colours = {c for _, c in im.convert("RGB").getcolors(maxcolors=1 << 20)}
     assert w > 100 and h > 300
     assert (200, 50, 50) in colours and (30, 150, 60) in colours  # an A* and a PAA* box
+    mask = os.umask(0)
+    os.umask(mask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~mask  # a normal file, not mkstemp's 0600
+
+
+def test_csv_into_a_missing_folder_is_one_error_line(cli, tiny: Path, tmp_path: Path) -> None:
+    r = cli("bench", tiny, "--csv", tmp_path / "nowhere" / "b.csv", "--max-pairs", "2", "--no-memory")
+    assert r.exit_code == EXIT_ERROR
+    assert "does not exist" in r.output and "Traceback" not in r.output
 
 
 def test_table_output_names_both_tables(cli, tiny: Path) -> None:
@@ -320,3 +330,14 @@ def test_paper_profiles_option_uses_the_table(cli) -> None:
     assert conf["physics"]["jump_height"] == pytest.approx(H)
     assert conf["physics"]["jump_distance"] == pytest.approx(D)
     assert (conf["pairs"], conf["sampled"]) == (2, True)
+
+
+def test_old_import_paths_still_work() -> None:
+    # The harness moved out of analysis/ and the rendering out of the command; the old
+    # paths re-export the same objects, so scripts written against them keep working.
+    from paastar_cli.analysis import bench as old_harness
+    from paastar_cli.bench import harness, render
+    from paastar_cli.commands import bench as command
+
+    assert old_harness.bench is harness.bench and old_harness.PAPER_MAPS is harness.PAPER_MAPS
+    assert command.csv_header is render.csv_header
