@@ -14,6 +14,7 @@ exception is a bug and gives one ``internal error: ...`` line and exit code 3
 
 from __future__ import annotations
 
+import os
 import sys
 import traceback
 from typing import Annotated, Any, Optional
@@ -27,7 +28,7 @@ from .commands import check as check_cmd
 from .commands import config as config_cmd
 from .commands import diff as diff_cmd
 from .commands import path as path_cmd
-from .errors import internal_error_line
+from .errors import DEBUG_ENV, debug_enabled, internal_error_line
 from .exitcodes import EXIT_ERROR, EXIT_INTERNAL, EXIT_OK
 
 DEBUG_FLAG = "--debug"
@@ -65,25 +66,38 @@ class PaastarGroup(TyperGroup):
             return super().main(args, prog_name, complete_var, standalone_mode, **extra)
         argv = list(sys.argv[1:] if args is None else args)
         cut = argv.index("--") if "--" in argv else len(argv)
-        debug = DEBUG_FLAG in argv[:cut]
+        debug = DEBUG_FLAG in argv[:cut] or debug_enabled()
         argv = [a for i, a in enumerate(argv) if not (i < cut and a == DEBUG_FLAG)]
+        saved = os.environ.get(DEBUG_ENV)
+        if debug:
+            os.environ[DEBUG_ENV] = "1"  # commands and --jobs workers show tracebacks too
+        try:
+            sys.exit(self._run(argv, prog_name, complete_var, debug, **extra))
+        finally:  # in-process callers (tests) get their environment back
+            if saved is None:
+                os.environ.pop(DEBUG_ENV, None)
+            else:
+                os.environ[DEBUG_ENV] = saved
+
+    def _run(self, argv: list[str], prog_name: Any, complete_var: Any, debug: bool, **extra: Any) -> int:
+        """Run the command; every way out becomes an exit code (and at most one line)."""
         try:
             rv = super().main(argv, prog_name, complete_var, standalone_mode=False, **extra)
         except typer.TyperException as exc:  # Click's usage errors (Typer's copy of Click)
             if type(exc).__name__ == "NoArgsIsHelpError":  # bare `paastar`: the help
                 exc.show()
-                sys.exit(EXIT_ERROR)
+                return EXIT_ERROR
             typer.echo(_usage_line(exc), err=True)
-            sys.exit(EXIT_ERROR)
+            return EXIT_ERROR
         except (typer.Abort, KeyboardInterrupt):
             typer.echo("error: interrupted", err=True)
-            sys.exit(EXIT_INTERRUPTED)
+            return EXIT_INTERRUPTED
         except Exception as exc:  # noqa: BLE001 - this is the one place for bugs
             if debug:
                 traceback.print_exception(exc, file=sys.stderr)
             typer.echo(internal_error_line(exc), err=True)
-            sys.exit(EXIT_INTERNAL)
-        sys.exit(rv if isinstance(rv, int) else EXIT_OK)
+            return EXIT_INTERNAL
+        return rv if isinstance(rv, int) else EXIT_OK
 
 
 app = typer.Typer(

@@ -6,6 +6,7 @@ Every message is one line and, where a position in a file applies, starts with
 
 from __future__ import annotations
 
+import os
 import traceback
 from pathlib import Path
 
@@ -41,7 +42,15 @@ def located(path: str, line: int | None = None, col: int | None = None) -> str:
     return f"{path}:{line}:{col}"
 
 
-def internal_error_line(exc: BaseException) -> str:
+DEBUG_ENV = "PAASTAR_DEBUG"  # set by --debug, so that --jobs workers see it too
+
+
+def debug_enabled() -> bool:
+    """Whether ``--debug`` was given (or ``PAASTAR_DEBUG=1`` is set): show tracebacks."""
+    return os.environ.get(DEBUG_ENV, "") not in ("", "0")
+
+
+def internal_error_line(exc: BaseException, context: str | None = None) -> str:
     """The one line for an exception that is a bug in paastar, not bad input: its type,
     where it was raised (the innermost frame in paastar's own code, else the innermost
     one), its message, and how to report it.
@@ -66,8 +75,9 @@ def internal_error_line(exc: BaseException) -> str:
     text = " ".join(str(exc).split())
     if len(text) > 200:
         text = text[:197] + "..."
+    during = f" ({context})" if context else ""
     return (
-        f"internal error: {type(exc).__name__} at {where}: {text or 'no message'}; this is a "
+        f"internal error: {type(exc).__name__} at {where}: {text or 'no message'}{during}; this is a "
         "bug in paastar, please report it with the command and the input "
         "(--debug shows the traceback)"
     )

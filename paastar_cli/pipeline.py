@@ -27,8 +27,8 @@ from .analysis.levelcheck import CheckReport, check_level, with_fail_on
 from .analysis.route import RouteReport, analyse_route
 from .analysis.rules import DEFAULT_FAIL_ON
 from .config import CommandLine, Resolver, Settings, show
-from .errors import LevelError, PaastarError, UsageError
-from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from .errors import LevelError, PaastarError, UsageError, internal_error_line
+from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
 from .levels import Level, load_level
 from .levels.image import PNG_SIGNATURE, load_png
 from .levels.model import Cell
@@ -201,6 +201,10 @@ class FileResult:
     error: str | None = None
     warnings: tuple[str, ...] = ()
     fail_on: tuple[str, ...] = ()
+    # An unexpected exception (a bug, exit code 3): ``error`` is then the one
+    # ``internal error: ...`` line and ``traceback`` the text ``--debug`` shows.
+    internal: bool = False
+    traceback: str | None = None
 
     @property
     def failing(self) -> bool:
@@ -241,6 +245,13 @@ def check_file(
         return FileResult(str(path), report, None, level.warnings, settings.fail_on)
     except PaastarError as exc:
         return FileResult(str(path), None, str(exc))
+    except Exception as exc:  # noqa: BLE001 - a bug in one file never stops the others
+        import traceback
+
+        return FileResult(
+            str(path), None, internal_error_line(exc, f"checking {path}"), internal=True,
+            traceback="".join(traceback.format_exception(exc)),
+        )
 
 
 # path -------------------------------------------------------------------------------------
@@ -373,7 +384,10 @@ class Summary:
 
 
 def exit_code(results: Sequence[Any]) -> int:
-    """2 when some file could not be checked, else 1 when some result fails the run, else 0."""
+    """3 when paastar failed on some file (a bug), else 2 when some file could not be
+    checked, else 1 when some result fails the run, else 0."""
+    if any(getattr(r, "internal", False) for r in results):
+        return EXIT_INTERNAL
     if any(getattr(r, "error", None) is not None for r in results):
         return EXIT_ERROR
     return EXIT_FAIL if any(r.failing for r in results) else EXIT_OK

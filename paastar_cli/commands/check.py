@@ -10,7 +10,7 @@ from typing import Annotated, Optional
 import typer
 
 from ..config import parse_fail_on
-from ..errors import PaastarError, UsageError
+from ..errors import PaastarError, UsageError, debug_enabled
 from ..pipeline import CheckOptions, FileResult, Summary, check_file, exit_code, summary_fail_on
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
@@ -161,7 +161,7 @@ def check(
 
     Exit code 0 when nothing fails the run, 1 when a finding does (see --fail-on), 2 for
     usage errors or when a file could not be loaded or configured (the other files are
-    still checked). A LEVEL may be a file, a directory (its level files, recursively) or a
+    still checked), 3 when paastar itself failed on a file (a bug: please report it). A LEVEL may be a file, a directory (its level files, recursively) or a
     quoted glob such as 'levels/**/*.txt'.
     """
     from ..analysis.engines import ENGINES
@@ -200,7 +200,11 @@ def check(
             outcomes = (_check_one(job, progress(str(job.path))) for job in work)
         for outcome in outcomes:
             echo_warnings(outcome.warnings)
-            if outcome.error is not None:
+            if outcome.internal:
+                if debug_enabled() and outcome.traceback:
+                    typer.echo(outcome.traceback.rstrip(), err=True)
+                typer.echo(outcome.error, err=True)
+            elif outcome.error is not None:
                 typer.echo(f"error: {outcome.error}", err=True)
             results.append(outcome)
     summary = Summary(

@@ -199,3 +199,30 @@ def test_a_configuration_that_is_a_fifo_is_never_read(cli, lvl: Path) -> None:
     cli.expect(EXIT_OK, "check", lvl)  # discovery takes regular files only
     r = cli.expect(EXIT_ERROR, "check", lvl, "--config", fifo)
     assert one_error_line(r).endswith("paastar.toml: not a regular file"), r.output
+
+
+def test_a_bug_on_one_file_is_that_files_internal_error_and_the_others_are_checked(cli, tmp_path: Path, monkeypatch) -> None:
+    import paastar_cli.pipeline as pipeline
+
+    real = pipeline.check_level
+
+    def flaky(problem, *args, **kwargs):
+        if problem.level.width == 7:
+            raise KeyError("boom")
+        return real(problem, *args, **kwargs)
+
+    monkeypatch.setattr(pipeline, "check_level", flaky)
+    good, bad = tmp_path / "good.txt", tmp_path / "bad.txt"
+    good.write_text(LVL)
+    bad.write_text(".S....G\n#######\n")
+    r = cli("check", bad, good, "--format", "json")
+    assert r.exit_code == EXIT_INTERNAL, r.output
+    lines = [line for line in r.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("internal error: KeyError at paastar_cli/"), r.output
+    assert f"(checking {bad})" in lines[0], lines[0]
+    doc = json.loads(r.stdout)
+    assert [(f["path"], f["ok"]) for f in doc["files"]] == [(str(bad), False), (str(good), True)], doc
+    assert doc["files"][0]["error"] == lines[0]
+    r = cli("check", bad, good, "--debug")
+    assert r.exit_code == EXIT_INTERNAL and "Traceback (most recent call last)" in r.stderr, r.output
+    assert "PAASTAR_DEBUG" not in os.environ  # --debug does not leak out of the run
