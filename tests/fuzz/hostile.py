@@ -425,25 +425,16 @@ def classify(command: str, paths: list[Path], rc: int | None, out: str, err: str
     return crashes
 
 
-def campaign(
-    seed: int,
-    cases: int,
-    folder: Path,
-    batch: int = 12,
-    big: bool = False,
-    budget: float | None = None,
-    report: Callable[[Outcome], None] | None = None,
-) -> list[Outcome]:
-    """Run ``cases`` generated cases (seeded) in batches; stop early when ``budget`` seconds
-    are spent. Most batches are ``check`` (several files, one flag set); some are ``path``,
+def plan(seed: int, cases: int, batch: int = 12, big: bool = False) -> list[tuple[str, list[Case], list[str]]]:
+    """The batches of a seeded run: ``(command, cases, flags)``; the same seed gives the same
+    inputs. Most batches are ``check`` (several files, one flag set); some are ``path``,
     ``config`` or ``diff`` on one or two files."""
     rng = random.Random(seed)
-    outcomes: list[Outcome] = []
+    out: list[tuple[str, list[Case], list[str]]] = []
     done = 0
-    start = time.perf_counter()
-    n = 0
-    while done < cases and (budget is None or time.perf_counter() - start < budget):
-        r = rng.random()
+    while done < cases:
+        # every command early on (a short run covers all four), then mostly check
+        r = [0.85, 0.92, 0.97][len(out)] if len(out) < 3 else rng.random()
         if r < 0.8:
             command, k = "check", min(batch, cases - done)
         elif r < 0.9:
@@ -452,12 +443,40 @@ def campaign(
             command, k = "config", 1
         else:
             command, k = "diff", min(2, cases - done)
+        if command == "diff" and k < 2:
+            command = "path"
         chunk = [gen_case(rng, big) for _ in range(k)]
-        flags = gen_flags(rng, accepted(command))
-        o = run_batch(command, chunk, flags, folder / f"b{n}")
-        outcomes.append(o)
+        out.append((command, chunk, gen_flags(rng, accepted(command))))
+        done += k
+    return out
+
+
+def campaign(
+    seed: int,
+    cases: int,
+    folder: Path,
+    batch: int = 12,
+    big: bool = False,
+    budget: float | None = None,
+    workers: int = 2,
+    report: Callable[[Outcome], None] | None = None,
+) -> list[Outcome]:
+    """Run a seeded plan (see :func:`plan`), ``workers`` paastar processes at a time; batches
+    not started when ``budget`` seconds have passed are skipped."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    batches = plan(seed, cases, batch, big)
+    start = time.perf_counter()
+
+    def one(i: int) -> Outcome | None:
+        if budget is not None and time.perf_counter() - start > budget:
+            return None
+        command, chunk, flags = batches[i]
+        o = run_batch(command, chunk, flags, folder / f"b{i}")
         if report is not None:
             report(o)
-        done += k
-        n += 1
-    return outcomes
+        return o
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        results = list(pool.map(one, range(len(batches))))
+    return [o for o in results if o is not None]
