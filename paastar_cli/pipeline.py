@@ -377,6 +377,10 @@ class Summary:
     exit_code: int
     fail_on: tuple[str, ...] = ()
     order: dict[str, int] = field(default_factory=dict)
+    # False under --no-timings: reporters leave out every measured duration (the only part
+    # of an output that differs between runs and --jobs values), so the output is
+    # byte-identical for the same inputs.
+    timings: bool = True
 
     def position(self, path: str) -> int:
         """Where ``path`` came in the user's arguments (0 when unknown)."""

@@ -152,6 +152,14 @@ def check(
         int,
         typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
     ] = 1,
+    no_timings: Annotated[
+        bool,
+        typer.Option(
+            "--no-timings",
+            help="Leave measured durations out of the output: the same inputs then give "
+            "byte-identical output on every run and for every --jobs.",
+        ),
+    ] = False,
 ) -> None:
     """Validate whole levels: goal reachability, unreachable platforms, soft-locks, and the
     exact jump that physics forbids.
@@ -212,6 +220,7 @@ def check(
         exit_code=exit_code(results),
         fail_on=summary_fail_on(results, categories),
         order={str(f): i for i, f in enumerate(level_files)},
+        timings=not no_timings,
     )
     reporter.write(results, summary, sys.stdout)
     raise typer.Exit(summary.exit_code)

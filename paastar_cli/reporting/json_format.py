@@ -105,8 +105,14 @@ def _finding(f) -> dict[str, Any]:
     return out
 
 
-def check_file_dict(r) -> dict[str, Any]:
-    """One file's ``check`` result (see :class:`paastar_cli.analysis.levelcheck.CheckReport`)."""
+def is_timing(key: str) -> bool:
+    """A stats key that is a measured duration (``engine_ms``, ``graph_ms``, ...)."""
+    return key.endswith("_ms") or key.endswith("_s")
+
+
+def check_file_dict(r, timings: bool = True) -> dict[str, Any]:
+    """One file's ``check`` result (see :class:`paastar_cli.analysis.levelcheck.CheckReport`);
+    without the measured durations when ``timings`` is false (``--no-timings``)."""
     seen: set[tuple] = set()
     jumps = []
     for f in r.findings:
@@ -134,7 +140,11 @@ def check_file_dict(r) -> dict[str, Any]:
         "platforms": [_platform(ps) for ps in r.platforms],
         "impossible_jumps": jumps,
         "findings": [_finding(f) for f in r.findings],
-        "stats": {k: (round(v, 3) if isinstance(v, float) else v) for k, v in r.stats.items()},
+        "stats": {
+            k: (round(v, 3) if isinstance(v, float) else v)
+            for k, v in r.stats.items()
+            if timings or not is_timing(k)
+        },
     }
     if r.verify is not None:
         out["verify"] = r.verify.to_json()
@@ -146,7 +156,9 @@ def check_file_dict(r) -> dict[str, Any]:
 def check_dict(results, summary) -> dict[str, Any]:
     """The ``check`` document: one object per file in the user's order, and the summary."""
     files = [
-        check_file_dict(r.report) if r.report is not None else {"path": r.path, "ok": False, "error": r.error}
+        check_file_dict(r.report, getattr(summary, "timings", True))
+        if r.report is not None
+        else {"path": r.path, "ok": False, "error": r.error}
         for r in results
     ]
     reports = [r.report for r in results if r.report is not None]

@@ -108,7 +108,7 @@ def check(results, summary, out: TextIO) -> None:
             f"[red]{unreach}[/]" if unreach else "0",
             f"[red]{soft}[/]" if soft else "0",
             _goal_text(r),
-            f"{r.stats.get('engine_ms', 0.0):.0f} ms",
+            f"{r.stats.get('engine_ms', 0.0):.0f} ms" if getattr(summary, "timings", True) else "",
         )
     for path, message in errors:
         table.add_row(path, "", "", "", "", "", "[red]error[/]", "")
