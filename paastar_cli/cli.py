@@ -22,7 +22,7 @@ from typing import Annotated, Any, Optional
 import typer
 from typer.core import TyperGroup
 
-from . import __version__
+from . import __version__, memory
 from .commands import bench as bench_cmd
 from .commands import check as check_cmd
 from .commands import config as config_cmd
@@ -32,6 +32,7 @@ from .errors import DEBUG_ENV, debug_enabled, internal_error_line
 from .exitcodes import EXIT_ERROR, EXIT_INTERNAL, EXIT_OK
 
 DEBUG_FLAG = "--debug"
+MAX_MEMORY_FLAG = "--max-memory"
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
 
 
@@ -56,6 +57,27 @@ def _usage_line(exc: Any) -> str:
     return f"error: {text[0].lower() + text[1:] if text else 'bad usage'}"
 
 
+def _take_max_memory(argv: list[str], cut: int) -> tuple[list[str], str | None]:
+    """``--max-memory SIZE`` / ``--max-memory=SIZE`` from anywhere before ``--``."""
+    out: list[str] = []
+    value: str | None = None
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if i < cut and a == MAX_MEMORY_FLAG:
+            if i + 1 >= len(argv):
+                raise ValueError(f"{MAX_MEMORY_FLAG} needs a size such as 2G")
+            value = argv[i + 1]
+            i += 2
+            continue
+        if i < cut and a.startswith(MAX_MEMORY_FLAG + "="):
+            value = a.split("=", 1)[1]
+        else:
+            out.append(a)
+        i += 1
+    return out, value
+
+
 class PaastarGroup(TyperGroup):
     """The root command: runs Click in non-standalone mode so that every way out — a usage
     error, a bug, Ctrl-C — goes through one place and becomes one line and an exit code."""
@@ -68,16 +90,26 @@ class PaastarGroup(TyperGroup):
         cut = argv.index("--") if "--" in argv else len(argv)
         debug = DEBUG_FLAG in argv[:cut] or debug_enabled()
         argv = [a for i, a in enumerate(argv) if not (i < cut and a == DEBUG_FLAG)]
-        saved = os.environ.get(DEBUG_ENV)
+        try:
+            argv, max_memory = _take_max_memory(argv, cut)
+            budget = memory.parse_size(max_memory) if max_memory is not None else memory.budget()
+        except ValueError as exc:
+            typer.echo(f"error: {exc}", err=True)
+            sys.exit(EXIT_ERROR)
+        saved = {k: os.environ.get(k) for k in (DEBUG_ENV, memory.ENV)}
         if debug:
             os.environ[DEBUG_ENV] = "1"  # commands and --jobs workers show tracebacks too
+        os.environ[memory.ENV] = str(budget)  # the pipeline's estimates, and --jobs workers
         try:
-            sys.exit(self._run(argv, prog_name, complete_var, debug, **extra))
+            with memory.AddressSpaceLimit(budget):
+                code = self._run(argv, prog_name, complete_var, debug, **extra)
+            sys.exit(code)
         finally:  # in-process callers (tests) get their environment back
-            if saved is None:
-                os.environ.pop(DEBUG_ENV, None)
-            else:
-                os.environ[DEBUG_ENV] = saved
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
 
     def _run(self, argv: list[str], prog_name: Any, complete_var: Any, debug: bool, **extra: Any) -> int:
         """Run the command; every way out becomes an exit code (and at most one line)."""
@@ -92,6 +124,13 @@ class PaastarGroup(TyperGroup):
         except (typer.Abort, KeyboardInterrupt):
             typer.echo("error: interrupted", err=True)
             return EXIT_INTERRUPTED
+        except MemoryError:  # past the address-space cap: a clean refusal, never the OOM killer
+            typer.echo(
+                f"error: out of memory within the --max-memory budget of "
+                f"{memory.show_size(memory.budget())}; raise --max-memory, or lower --factor",
+                err=True,
+            )
+            return EXIT_ERROR
         except Exception as exc:  # noqa: BLE001 - this is the one place for bugs
             if debug:
                 traceback.print_exception(exc, file=sys.stderr)
@@ -123,6 +162,16 @@ def _root(
     version: Annotated[
         Optional[bool],
         typer.Option("--version", callback=_version, is_eager=True, help="Show the version and exit."),
+    ] = None,
+    max_memory: Annotated[
+        Optional[str],
+        typer.Option(
+            MAX_MEMORY_FLAG,
+            metavar="SIZE",
+            help="Memory budget per process beyond start-up, e.g. 2G or 1500M [default: half "
+            "the machine's memory]. A level estimated over it is refused with the estimate; "
+            "the address space is capped at it. Accepted anywhere on the command line.",
+        ),
     ] = None,
     debug: Annotated[
         bool,

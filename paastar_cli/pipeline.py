@@ -77,6 +77,7 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
     check_physics_fits(level, settings)
+    check_memory(level, settings.factor)
     try:
         return Problem(level, physics, settings.agent, settings.factor, settings.bottom, chains=chains)
     except ValueError as exc:
@@ -92,6 +93,36 @@ def check_physics_fits(level: Level, settings: Settings) -> None:
     problem = level_bound_error(settings.physics, level.height, level.width)
     if problem is not None:
         raise UsageError(f"{level.source or 'level'}: {problem} ({physics_sources(settings)})")
+
+
+def check_memory(level: Level, factor: int) -> None:
+    """Refuse a level whose search cells alone would exceed the --max-memory budget
+    (:mod:`paastar_cli.memory`, step 1), before anything is allocated for them."""
+    from . import memory
+
+    what = f"{level.source or 'level'}: {level.width} x {level.height} cells at factor {factor}"
+    refusal = memory.over_budget(what, memory.grid_estimate(level.width, level.height, factor), memory.budget())
+    if refusal is not None:
+        raise LevelError(refusal)
+
+
+def check_graph_memory(path: Path, problem: Problem) -> None:
+    """Step 2 of the estimate, before the fast engine builds its ground graph."""
+    from . import memory
+
+    refusal = memory.over_budget(f"{path}: the ground graph", memory.reach_estimate(problem), memory.budget())
+    if refusal is not None:
+        raise LevelError(refusal)
+
+
+def out_of_memory(path: Path | str) -> str:
+    """The error for a level whose search ran out of the --max-memory budget anyway."""
+    from . import memory
+
+    return (
+        f"{path}: out of memory within the --max-memory budget of {memory.show_size(memory.budget())} "
+        "(the estimate was too low); raise --max-memory, or lower --factor"
+    )
 
 
 def physics_sources(settings: Settings) -> str:
@@ -225,6 +256,8 @@ def check_file(
         loaded = prepare(path, settings, options.trajectory, options.margin)
         level, problem = loaded.level, loaded.problem
         spawn, goal = options.spawn or level.spawn, options.goal or level.goal
+        if options.engine == "fast":
+            check_graph_memory(path, problem)
         engine = make_engine(options.engine, problem, [goal] if goal is not None else [], options.max_states)
         report = check_level(
             problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
@@ -245,6 +278,8 @@ def check_file(
         return FileResult(str(path), report, None, level.warnings, settings.fail_on)
     except PaastarError as exc:
         return FileResult(str(path), None, str(exc))
+    except MemoryError:  # past --max-memory's address-space cap: this file only, never a kill
+        return FileResult(str(path), None, out_of_memory(path))
     except Exception as exc:  # noqa: BLE001 - a bug in one file never stops the others
         import traceback
 

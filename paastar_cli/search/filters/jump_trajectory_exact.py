@@ -168,6 +168,7 @@ class _Exact:
         self.ground = ground.tolist()
         self.valid = valid.tolist()
         self.cache: dict[tuple[int, int, float], frozenset] = {}
+        self.cache_cells = 0  # relative cells held by ``cache``; bounded by REACH_CACHE_CELLS
         self.index: dict[float, dict[tuple[int, int], np.ndarray]] = {}
 
     def pair_runs(self, r: int) -> _Runs:
@@ -191,8 +192,21 @@ class _Exact:
         got = self.cache.get(key)
         if got is None:
             aligned, near = self._reach(gx, gy, v0y)
-            got = self.cache[key] = (frozenset(aligned), frozenset(near))
+            got = (frozenset(aligned), frozenset(near))
+            self._remember(key, got)
         return got
+
+    def _remember(self, key: tuple[int, int, float], got: tuple[frozenset, frozenset]) -> None:
+        """Cache one take-off's sets, evicting the oldest take-offs first once the cache holds
+        more than :data:`REACH_CACHE_CELLS` cells (issue 17: unbounded, it reached 3.9 GB on a
+        2000 x 2000 level); a take-off whose sets alone are larger is kept alone. An evicted
+        take-off is recomputed when asked again: same answer."""
+        size = len(got[0]) + len(got[1]) + 1
+        while self.cache and self.cache_cells + size > REACH_CACHE_CELLS:
+            old = self.cache.pop(next(iter(self.cache)))
+            self.cache_cells -= len(old[0]) + len(old[1]) + 1
+        self.cache[key] = got
+        self.cache_cells += size
 
     def accepts(self, gx: int, gy: int, x: int, y: int, v0y: float) -> bool:
         aligned, near = self.reach(gx, gy, v0y)
@@ -330,6 +344,10 @@ def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int) -> list[Inte
             out.append((max(float(a), lo - reach), hi))
     return _merge(out)
 
+
+# At most this many relative cells in one level's reach cache (about 100 bytes each as
+# frozensets of tuples: ~200 MB), oldest take-offs evicted first.
+REACH_CACHE_CELLS = 2_000_000
 
 _TABLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
