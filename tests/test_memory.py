@@ -74,7 +74,7 @@ def test_the_reach_estimate_is_of_the_order_of_the_graph(monkeypatch) -> None:
     t = exact.tables(problem.ctx)
     pairs = 0
     ground = problem.body.ground
-    for gy, gx in zip(*ground.nonzero()):
+    for gy, gx in zip(*ground.nonzero(), strict=True):
         for v0y in (problem.ctx.jump_v0y, 0.0):
             a, n = t._reach(int(gx), int(gy), v0y)
             pairs += len(a) + len(n) + 1
