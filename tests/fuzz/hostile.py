@@ -351,6 +351,7 @@ class Outcome:
     seconds: float
     crashes: list[tuple[str, str]] = field(default_factory=list)  # (kind, detail)
     stderr: str = ""
+    checked: int = 0  # check: files with a report (the others have an error record)
 
 
 ALLOWED_LINE = re.compile(r"^(error|warning): ")
@@ -374,6 +375,8 @@ def run_batch(command: str, cases: list[Case], flags: list[str], folder: Path, t
         rc, out, err = None, (exc.stdout or b"").decode("utf-8", "replace"), (exc.stderr or b"").decode("utf-8", "replace")
     o = Outcome(argv[3:], cases, paths, rc, time.perf_counter() - start, stderr=err)
     o.crashes = classify(command, paths, rc, out, err)
+    if command == "check" and not o.crashes and out.strip():
+        o.checked = sum("error" not in f for f in json.loads(out)["files"])
     if _digest(paths) != before:
         o.crashes.append(("input modified", ""))
     return o

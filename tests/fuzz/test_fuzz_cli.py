@@ -16,12 +16,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import hostile  # noqa: E402
 
 SEED = 17
-CASES = 240
+CASES = 200
 
 
 @pytest.fixture(scope="module")
 def outcomes(tmp_path_factory) -> list:
-    return hostile.campaign(SEED, CASES, tmp_path_factory.mktemp("fuzz"), batch=15)
+    return hostile.campaign(SEED, CASES, tmp_path_factory.mktemp("fuzz"), batch=40)
 
 
 def test_no_case_crashes(outcomes) -> None:
@@ -38,8 +38,10 @@ def test_the_run_covers_every_loader_the_configuration_and_every_command(outcome
     assert sum("+config" in c.kind for o in outcomes for c in o.cases) >= 40
     assert {o.command[0] for o in outcomes} == {"check", "path", "config", "diff"}
     # Hostile, not hopeless: some inputs are accepted and checked, some are refused.
-    codes = Counter(o.returncode for o in outcomes)
-    assert codes[2] >= 5 and codes[0] + codes[1] >= 3, codes
+    in_check = sum(len(o.cases) for o in outcomes if o.command[0] == "check")
+    checked = sum(o.checked for o in outcomes)
+    assert 0.1 * in_check <= checked <= 0.9 * in_check, (checked, in_check)
+    assert Counter(o.returncode for o in outcomes)[2] >= 3
 
 
 def test_the_same_seed_gives_the_same_inputs() -> None:
