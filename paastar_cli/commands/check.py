@@ -130,7 +130,7 @@ def _check_one(job: _Job, progress=None) -> _Outcome:
         if job.image is not None:
             from ..reporting.image import render_check, write_png_atomic
 
-            write_png_atomic(render_check(level, report), job.image)
+            write_png_atomic(render_check(level, report, physics=problem.physics, agent=problem.agent), job.image)
         return _Outcome(str(job.path), report, None, level.warnings, settings.fail_on)
     except PaastarError as exc:
         return _Outcome(str(job.path), None, str(exc))

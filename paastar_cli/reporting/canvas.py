@@ -16,6 +16,7 @@ import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
@@ -35,6 +36,10 @@ EMPTY_RGB = (0xF4, 0xF4, 0xF0)
 SOLID_RGB = (0x3A, 0x3A, 0x3A)
 EMPTY_GRID_RGB = (0xE0, 0xE0, 0xDA)
 SOLID_GRID_RGB = (0x4A, 0x4A, 0x4A)
+ONE_WAY_RGB = (0x9A, 0x5B, 0x22)  # one-way platform: a brown plank on the cell's top third
+HAZARD_RGB = (0xC0, 0x16, 0x2C)  # hazard: crimson spikes ...
+HAZARD_BG_RGB = (0xF6, 0xD3, 0xD6)  # ... on a pink cell, so it reads even at 3 px a cell
+AXIS_RGB = (0x55, 0x55, 0x55)
 
 JUMP_X_RGB = (0x8B, 0x00, 0x00)  # the rejected move: dark red X
 SPAWN_RGB = (0x1F, 0x5F, 0xD0)
@@ -48,20 +53,39 @@ LEGEND_RULE_RGB = (0xB0, 0xB0, 0xB0)
 LEGEND_FONT_SIZE = 14
 LEGEND_PAD = 8
 SWATCH_CELL = 18  # the legend draws its marks as if one cell were this many pixels
+AXIS_FONT_SIZE = 11
+AXIS_TICK = 3  # pixels
+# A picture is at least this wide, so its legend stays readable beside a narrow level (Kid
+# Icarus is 16 cells wide); the level keeps its place at the top-left.
+MIN_PICTURE_WIDTH = 440
 
 
 @dataclass(frozen=True, eq=False)
 class Canvas:
     """A picture of a level: ``scale`` pixels per cell, the level's ``columns`` x ``rows``
-    cells at the top-left, and a legend strip of ``legend_height`` pixels below (0 for a
-    bare level). The image is at least ``columns * scale`` wide (wider only when a legend
-    entry would not fit) and exactly ``rows * scale + legend_height`` high."""
+    cells with their top-left corner at pixel ``origin`` (after the axis margins; ``(0, 0)``
+    for a bare level), and a legend strip of ``legend_height`` pixels below (0 for a bare
+    level). The image is at least ``origin[0] + columns * scale`` wide (wider when the
+    legend needs it, see :data:`MIN_PICTURE_WIDTH`) and exactly ``origin[1] + rows * scale
+    + legend_height`` high."""
 
     image: Image.Image
     scale: int
     columns: int
     rows: int
     legend_height: int = 0
+    origin: tuple[int, int] = (0, 0)
+    # Pixel boxes (left, top, right, bottom) of the captions written over the level.
+    captions: tuple[tuple[float, float, float, float], ...] = ()
+
+    @property
+    def level_bottom(self) -> int:
+        """The first pixel row below the level (where the legend strip starts)."""
+        return self.origin[1] + self.rows * self.scale
+
+    def point(self, x: float, y: float) -> tuple[float, float]:
+        """The pixel of a point in cell units (``(0, 0)`` is the level's top-left corner)."""
+        return (self.origin[0] + x * self.scale, self.origin[1] + y * self.scale)
 
     @property
     def level_size(self) -> tuple[int, int]:
@@ -70,13 +94,14 @@ class Canvas:
 
     def center(self, cell: Cell) -> tuple[int, int]:
         """The pixel at the centre of ``cell`` (paths are drawn through these)."""
-        s = self.scale
-        return (cell[0] * s + s // 2, cell[1] * s + s // 2)
+        s, (ox, oy) = self.scale, self.origin
+        return (ox + cell[0] * s + s // 2, oy + cell[1] * s + s // 2)
 
     def box(self, cell: Cell) -> tuple[int, int, int, int]:
         """The cell's pixels as ``(left, top, right, bottom)``, right and bottom inclusive."""
-        s = self.scale
-        return (cell[0] * s, cell[1] * s, cell[0] * s + s - 1, cell[1] * s + s - 1)
+        s, (ox, oy) = self.scale, self.origin
+        left, top = ox + cell[0] * s, oy + cell[1] * s
+        return (left, top, left + s - 1, top + s - 1)
 
 
 def choose_scale(columns: int, rows: int) -> int:
@@ -101,16 +126,52 @@ def resolve_scale(level: Level, scale: int | None) -> int:
 # The level ---------------------------------------------------------------------------------
 
 
+def _spike_mask(scale: int) -> np.ndarray:
+    """One cell's hazard spikes (``scale`` x ``scale`` booleans): two upward triangles from
+    the cell's floor to near its top (one below 10 px a cell)."""
+    n = 2 if scale >= 10 else 1
+    rows = np.arange(scale)[:, None] + 0.5
+    cols = np.arange(scale)[None, :] + 0.5
+    tip = scale * 0.2
+    height = (rows - tip) / max(scale - tip, 1e-9)  # 0 at the tips, 1 at the floor
+    width = scale / n
+    offset = np.abs((cols % width) - width / 2)  # distance from a spike's axis
+    return (height >= 0) & (offset <= height * width / 2 + 0.25)
+
+
 def tile_pixels(level: Level, scale: int) -> np.ndarray:
-    """RGB array of the tiles, ``scale`` pixels per cell, with a faint grid."""
-    solid = level.tiles == Tile.SOLID
-    fill = np.where(solid[..., None], SOLID_RGB, EMPTY_RGB).astype(np.uint8)
+    """RGB array of the tiles, ``scale`` pixels per cell, with a faint grid: solid cells dark
+    grey, one-way platforms a brown plank on the top third of the cell, hazards crimson
+    spikes on pink, empty cells near-white."""
+    tiles = level.tiles
+    solid = tiles == Tile.SOLID
+    hazard = tiles == Tile.HAZARD
+    one_way = tiles == Tile.ONE_WAY
+    fill = np.empty((*tiles.shape, 3), dtype=np.uint8)
+    fill[...] = EMPTY_RGB
+    fill[solid] = SOLID_RGB
+    fill[hazard] = HAZARD_BG_RGB
     pixels = np.repeat(np.repeat(fill, scale, axis=0), scale, axis=1)
+
+    def per_pixel(mask: np.ndarray) -> np.ndarray:
+        return np.repeat(np.repeat(mask, scale, axis=0), scale, axis=1)
+
+    if one_way.any():
+        plank = np.zeros((scale, scale), dtype=bool)
+        plank[: max(2, round(scale * 0.34)), :] = True
+        pixels[per_pixel(one_way) & np.tile(plank, tiles.shape)] = ONE_WAY_RGB
+    if hazard.any():
+        pixels[per_pixel(hazard) & np.tile(_spike_mask(scale), tiles.shape)] = HAZARD_RGB
     if scale >= GRID_MIN_SCALE:
         grid = np.where(solid[..., None], SOLID_GRID_RGB, EMPTY_GRID_RGB).astype(np.uint8)
-        # Grid lines on each cell's top row and left column of pixels.
-        pixels[::scale, :] = np.repeat(grid, scale, axis=1)
-        pixels[:, ::scale] = np.repeat(grid, scale, axis=0)
+        # Grid lines on each cell's top row and left column of pixels (a plank keeps its top).
+        keep = per_pixel(one_way)
+        top = np.repeat(grid, scale, axis=1)
+        rows_ = pixels[::scale, :]
+        rows_[~keep[::scale, :]] = top[~keep[::scale, :]]
+        left = np.repeat(grid, scale, axis=0)
+        cols_ = pixels[:, ::scale]
+        cols_[~keep[:, ::scale]] = left[~keep[:, ::scale]]
     return pixels
 
 
@@ -186,6 +247,101 @@ def draw_level(level: Level, scale: int | None = None) -> Image.Image:
     """The picture of :func:`level_canvas` (``level.width * scale`` x ``level.height *
     scale`` pixels)."""
     return level_canvas(level, scale).image
+
+
+# Axes and the frame of a picture -----------------------------------------------------------
+
+AXIS_STEPS = (1, 2, 5, 10, 20, 25, 50, 100, 200, 250, 500, 1000, 2000, 5000, 10000)
+
+
+def axis_step(scale: int, label_px: int) -> int:
+    """Label every ``step`` cells: the smallest of :data:`AXIS_STEPS` whose labels, each
+    ``label_px`` pixels long along the axis, keep 6 px apart.
+
+    >>> axis_step(24, 14), axis_step(11, 14), axis_step(3, 20)
+    (1, 2, 10)
+    """
+    for step in AXIS_STEPS:
+        if step * scale >= label_px + 6:
+            return step
+    return AXIS_STEPS[-1]
+
+
+def axis_margins(level: Level, scale: int) -> tuple[int, int]:
+    """The left and top margins (pixels) the row and column numbers need."""
+    font = load_font(AXIS_FONT_SIZE)
+    widest = text_size(font, str(max(level.height - 1, 0)))[0]
+    tall = text_size(font, "0123456789")[1]
+    return (widest + AXIS_TICK + 6, tall + AXIS_TICK + 6)
+
+
+def draw_axes(image: Image.Image, canvas: Canvas) -> None:
+    """Column numbers above the level and row numbers to its left, at cell centres, every
+    :func:`axis_step` cells (``x,y`` in messages are these numbers)."""
+    font = load_font(AXIS_FONT_SIZE)
+    draw = ImageDraw.Draw(image)
+    s, (ox, oy) = canvas.scale, canvas.origin
+    col_step = axis_step(s, text_size(font, str(max(canvas.columns - 1, 0)))[0])
+    row_step = axis_step(s, text_size(font, "0")[1] + 2)
+    for x in range(0, canvas.columns, col_step):
+        cx = ox + x * s + s / 2
+        label = str(x)
+        tw = text_size(font, label)[0]
+        left = min(max(cx - tw / 2, 0), image.width - tw)
+        draw.text((left, oy - AXIS_TICK - 2), label, fill=AXIS_RGB, font=font, anchor="ls")
+    for y in range(0, canvas.rows, row_step):
+        cy = oy + y * s + s / 2
+        draw.text((ox - AXIS_TICK - 2, cy), str(y), fill=AXIS_RGB, font=font, anchor="rm")
+
+
+def tile_legend_entries(level: Level) -> list[tuple[str, str]]:
+    """Legend entries for the tile classes the level has (solid, one-way, hazard)."""
+    present = set(np.unique(level.tiles).tolist())
+    out = []
+    if Tile.SOLID in present:
+        out.append(("tile_solid", "solid"))
+    if Tile.ONE_WAY in present:
+        out.append(("tile_one_way", "one-way platform (=)"))
+    if Tile.HAZARD in present:
+        out.append(("tile_hazard", "hazard (^)"))
+    return out
+
+
+def level_frame(level: Level, scale: int | None) -> Canvas:
+    """An RGBA picture of the level's tiles under axis numbers, to draw on; finish it with
+    :func:`finish_picture`, which adds the legend."""
+    s = resolve_scale(level, scale)
+    ox, oy = axis_margins(level, s)
+    # At least MIN_PICTURE_WIDTH wide from the start: captions may use the room right of a
+    # narrow level.
+    width = max(ox + level.width * s, MIN_PICTURE_WIDTH)
+    image = Image.new("RGBA", (width, oy + level.height * s), LEGEND_BG_RGB)
+    image.paste(Image.fromarray(tile_pixels(level, s), "RGB"), (ox, oy))
+    canvas = Canvas(image, s, level.width, level.height, origin=(ox, oy))
+    draw_axes(image, canvas)
+    return canvas
+
+
+def finish_picture(
+    canvas: Canvas,
+    paragraphs: Sequence[str],
+    entries: Sequence[tuple[str, str]],
+    swatch: Swatch,
+    captions: Sequence[tuple[float, float, float, float]] = (),
+) -> Canvas:
+    """The drawn ``canvas`` with the legend strip below it (``paragraphs`` word-wrapped, then
+    one swatch per ``(kind, label)`` drawn by ``swatch``), at least :data:`MIN_PICTURE_WIDTH`
+    wide, as an RGB picture."""
+    top = canvas.image.height
+    layout = layout_legend(paragraphs, entries, max(canvas.image.width, MIN_PICTURE_WIDTH))
+    width = max(canvas.image.width, layout.width)
+    image = Image.new("RGBA", (width, top + layout.height), LEGEND_BG_RGB)
+    image.paste(canvas.image, (0, 0))
+    draw_legend(image, layout, top, swatch)
+    return Canvas(
+        image.convert("RGB"), canvas.scale, canvas.columns, canvas.rows,
+        legend_height=layout.height, origin=canvas.origin, captions=tuple(captions),
+    )
 
 
 # Marks -------------------------------------------------------------------------------------
@@ -291,25 +447,51 @@ def draw_cross(
 Swatch = Callable[[Image.Image, str, int, int], None]
 
 
-def draw_endpoint_swatch(image: Image.Image, kind: str, x: int, y: int) -> bool:
-    """Draw the ``start`` or ``goal`` swatch in a ``2 * SWATCH_CELL`` x ``SWATCH_CELL`` box at
+def draw_common_swatch(image: Image.Image, kind: str, x: int, y: int) -> bool:
+    """Draw a swatch both pictures share (``start``, ``goal``, ``tile_solid``,
+    ``tile_one_way``, ``tile_hazard``) in a ``2 * SWATCH_CELL`` x ``SWATCH_CELL`` box at
     (x, y); False for any other kind (the picture draws its own)."""
     s = SWATCH_CELL
     mid = (x + s, y + s // 2)
+    draw = ImageDraw.Draw(image)
     if kind == "start":
-        mark_spawn(ImageDraw.Draw(image), mid, s)
+        mark_spawn(draw, mid, s)
     elif kind == "goal":
-        mark_goal(ImageDraw.Draw(image), mid, s)
+        mark_goal(draw, mid, s)
+    elif kind.startswith("tile_"):
+        tile = {"tile_solid": Tile.SOLID, "tile_one_way": Tile.ONE_WAY, "tile_hazard": Tile.HAZARD}[kind]
+        sample = Level(tiles=np.full((1, 2), tile, dtype=np.uint8))
+        patch = Image.fromarray(tile_pixels(sample, s), "RGB")
+        image.paste(patch, (x, y))
+        draw.rectangle((x, y, x + 2 * s - 1, y + s - 1), outline=(0x80, 0x80, 0x80))
     else:
         return False
     return True
 
 
+def _split_word(word: str, font, width: int) -> list[str]:
+    """A word wider than ``width`` pixels cut into pieces that fit (after ``/`` when it can:
+    file paths break at folders)."""
+    pieces: list[str] = []
+    while word and text_size(font, word)[0] > width:
+        cut = len(word) - 1
+        while cut > 1 and text_size(font, word[:cut])[0] > width:
+            cut -= 1
+        slash = word.rfind("/", 0, cut)
+        if slash > 0 and slash + 1 >= cut // 2:
+            cut = slash + 1
+        pieces.append(word[:cut])
+        word = word[cut:]
+    return [*pieces, word] if word else pieces
+
+
 def wrap_text(text: str, font, width: int) -> list[str]:
-    """Greedy word wrap to ``width`` pixels (a single over-long word stays on its line)."""
+    """Greedy word wrap to ``width`` pixels; a word longer than a line is cut (at a ``/``
+    when it can), so nothing runs past the picture's edge."""
     lines: list[str] = []
     line = ""
-    for word in text.split():
+    words = [piece for w in text.split() for piece in _split_word(w, font, width)]
+    for word in words:
         trial = f"{line} {word}" if line else word
         if line and text_size(font, trial)[0] > width:
             lines.append(line)
@@ -326,20 +508,24 @@ class LegendLayout:
     width: int
     height: int
     verdict: list[tuple[int, int, str]]  # (x, y, text)
-    items: list[tuple[int, int, str, str]]  # (x, y, kind, label)
+    items: list[tuple[int, int, str, list[str]]]  # (x, y, kind, label lines)
+
+
+def _legend_metrics() -> tuple[Any, int, int]:
+    font = load_font(LEGEND_FONT_SIZE)
+    line_h = max(text_size(font, "Ag")[1], 10) + 4
+    return font, line_h, max(line_h, SWATCH_CELL) + 4
 
 
 def layout_legend(
-    paragraphs: Sequence[str], entries: Sequence[tuple[str, str]], level_width: int
+    paragraphs: Sequence[str], entries: Sequence[tuple[str, str]], width: int
 ) -> LegendLayout:
-    """Lay out a legend: each paragraph word-wrapped on its own lines, then the swatches
-    (``(kind, label)``) in rows."""
-    font = load_font(LEGEND_FONT_SIZE)
-    line_h = max(text_size(font, "Ag")[1], 10) + 4
-    row_h = max(line_h, SWATCH_CELL) + 4
-    item_w = [2 * SWATCH_CELL + 6 + text_size(font, label)[0] for _, label in entries]
-    width = max(level_width, max(item_w, default=0) + 2 * LEGEND_PAD)
+    """Lay out a legend ``width`` pixels wide: each paragraph word-wrapped on its own lines,
+    then the swatches (``(kind, label)``) in rows, a label too long for the row wrapped
+    beside its swatch, so the legend always fits inside the picture."""
+    font, line_h, row_h = _legend_metrics()
     inner = width - 2 * LEGEND_PAD
+    label_x = 2 * SWATCH_CELL + 6
     y = LEGEND_PAD
     verdict = []
     for paragraph in paragraphs:
@@ -348,31 +534,38 @@ def layout_legend(
             y += line_h
     if verdict:
         y += 2
-    items = []
-    x = LEGEND_PAD
-    for (kind, label), w in zip(entries, item_w):
+    items: list[tuple[int, int, str, list[str]]] = []
+    x, this_row = LEGEND_PAD, row_h
+    for kind, label in entries:
+        w = label_x + text_size(font, label)[0]
+        lines = [label]
+        if w > inner:  # wrap it, on a row of its own
+            lines = wrap_text(label, font, inner - label_x)
+            w = inner
         if x > LEGEND_PAD and x + w > width - LEGEND_PAD:
-            x, y = LEGEND_PAD, y + row_h
-        items.append((x, y, kind, label))
+            x, y, this_row = LEGEND_PAD, y + this_row, row_h
+        items.append((x, y, kind, lines))
+        this_row = max(this_row, row_h + (len(lines) - 1) * line_h)
         x += w + 18
-    height = y + row_h + LEGEND_PAD - 4
+    height = y + this_row + LEGEND_PAD - 4
     return LegendLayout(width=width, height=height, verdict=verdict, items=items)
 
 
 def draw_legend(image: Image.Image, layout: LegendLayout, top: int, swatch: Swatch) -> None:
     """Paint the legend strip from pixel row ``top`` down; ``swatch`` draws each mark."""
-    font = load_font(LEGEND_FONT_SIZE)
+    font, line_h, _ = _legend_metrics()
     draw = ImageDraw.Draw(image)
     draw.rectangle((0, top, image.width - 1, image.height - 1), fill=LEGEND_BG_RGB)
     draw.line((0, top, image.width - 1, top), fill=LEGEND_RULE_RGB, width=1)
     for x, y, text in layout.verdict:
         draw.text((x, top + y), text, fill=LEGEND_TEXT_RGB, font=font)
-    for x, y, kind, label in layout.items:
+    for x, y, kind, lines in layout.items:
         swatch(image, kind, x, top + y)
         draw = ImageDraw.Draw(image)  # the swatch may have composited onto the image
-        th = text_size(font, label)[1]
-        ty = top + y + (SWATCH_CELL - th) // 2 - font.getbbox(label)[1]
-        draw.text((x + 2 * SWATCH_CELL + 6, ty), label, fill=LEGEND_TEXT_RGB, font=font)
+        for k, label in enumerate(lines):
+            th = text_size(font, label)[1]
+            ty = top + y + k * line_h + (SWATCH_CELL - th) // 2 - font.getbbox(label)[1]
+            draw.text((x + 2 * SWATCH_CELL + 6, ty), label, fill=LEGEND_TEXT_RGB, font=font)
 
 
 # Writing -----------------------------------------------------------------------------------
@@ -386,6 +579,10 @@ def write_png_atomic(image: Image.Image, path: str | os.PathLike) -> None:
 
 
 __all__ = [
+    "AXIS_FONT_SIZE",
+    "AXIS_RGB",
+    "AXIS_STEPS",
+    "AXIS_TICK",
     "Canvas",
     "EMPTY_GRID_RGB",
     "EMPTY_RGB",
@@ -393,6 +590,8 @@ __all__ = [
     "GOAL_RGB",
     "GRID_MIN_SCALE",
     "HALO_RGB",
+    "HAZARD_BG_RGB",
+    "HAZARD_RGB",
     "JUMP_X_RGB",
     "LEGEND_BG_RGB",
     "LEGEND_FONT_SIZE",
@@ -401,7 +600,9 @@ __all__ = [
     "LEGEND_TEXT_RGB",
     "LegendLayout",
     "MAX_SCALE",
+    "MIN_PICTURE_WIDTH",
     "MIN_SCALE",
+    "ONE_WAY_RGB",
     "SOLID_GRID_RGB",
     "SOLID_RGB",
     "SPAWN_RGB",
@@ -409,16 +610,21 @@ __all__ = [
     "Swatch",
     "TARGET_SIDE",
     "arc_points",
+    "axis_margins",
+    "axis_step",
     "choose_scale",
     "dashed_polyline",
     "draw_arrow_head",
+    "draw_axes",
+    "draw_common_swatch",
     "draw_cross",
-    "draw_endpoint_swatch",
     "draw_legend",
     "draw_level",
     "draw_x",
+    "finish_picture",
     "layout_legend",
     "level_canvas",
+    "level_frame",
     "load_font",
     "mark_endpoints",
     "mark_goal",
@@ -427,6 +633,7 @@ __all__ = [
     "resolve_scale",
     "star_points",
     "text_size",
+    "tile_legend_entries",
     "tile_pixels",
     "wrap_text",
     "write_png_atomic",

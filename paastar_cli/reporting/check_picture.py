@@ -15,23 +15,26 @@ from ..errors import UsageError
 from ..levels.model import Cell, Level
 from .canvas import (
     GRID_MIN_SCALE,
-    HALO_RGB,
-    JUMP_X_RGB,
-    LEGEND_BG_RGB,
     SWATCH_CELL,
     Canvas,
-    arc_points,
     dashed_polyline,
-    draw_arrow_head,
+    draw_common_swatch,
     draw_cross,
-    draw_endpoint_swatch,
-    draw_legend,
-    draw_x,
-    layout_legend,
+    finish_picture,
+    level_frame,
     mark_endpoints,
     mark_goal,
-    resolve_scale,
-    tile_pixels,
+    tile_legend_entries,
+)
+from .overlays import (
+    ARC_RGB,
+    OverlayStats,
+    draw_failed_jumps,
+    draw_overlay_swatch,
+    draw_replay_failures,
+    failed_jump_label,
+    reserve_cells,
+    select_jumps,
 )
 
 # Platform tints (the row of cells the agent stands in), picked from the Okabe-Ito palette
@@ -43,7 +46,6 @@ SOFTLOCK_RGB = (0x95, 0x78, 0xE0)  # soft-lock: blue-violet
 UNKNOWN_RGB = (0xC8, 0xB8, 0x60)  # unknown (a search limit was hit): grey-yellow
 LEDGE_RGB = (0x12, 0x12, 0x12)  # ledge tick
 ROUTE_FAINT_RGB = (0xE8, 0x8C, 0x8C)  # an explanation's plain-A* route: light red, dashed
-ARC_RGB = (0x00, 0x5C, 0xB0)  # a failed jump: strong blue arc
 GOAL_CROSS_RGB = (0xD0, 0x10, 0x10)  # unreachable goal: red X over the star
 
 STATUS_RGB = {
@@ -53,7 +55,6 @@ STATUS_RGB = {
     "unknown": UNKNOWN_RGB,
 }
 
-ARC_APEX_CELLS = 1.5  # the arc's top is this many cells above its higher end
 
 
 def platform_state(status: PlatformStatus) -> str | None:
@@ -104,52 +105,12 @@ def _ledge_sides(platform) -> list[tuple[Cell, str]]:
     return sides
 
 
-def _arc_widths(s: int) -> tuple[int, int]:
-    """The arc line's width and that of the white halo under it."""
-    w = max(2, round(s * 0.2))
-    return w, w + 2 * max(1, round(s / 12))
-
-
-def _draw_jump_arc(draw: ImageDraw.ImageDraw, canvas: Canvas, jump) -> None:
-    """A failed jump: an arc from the take-off centre to the landing centre bulging upward,
-    a dot at the take-off, an arrow head at the landing (the X at ``jump.at`` is drawn
-    after all arcs)."""
-    s = canvas.scale
-    p0, p2 = canvas.center(tuple(jump.take_off)), canvas.center(tuple(jump.landing))
-    higher = min(p0[1], p2[1])
-    # About ARC_APEX_CELLS above the higher end, but inside the picture (and always above
-    # both ends, so the arc bulges even for a jump to the top row).
-    apex = max(higher - ARC_APEX_CELLS * s, min(0.2 * s, higher - 1.0))
-    points = arc_points(p0, p2, apex)
-    w, halo = _arc_widths(s)
-    head = max(5.0, s * 0.5)
-    back = points[-4] if len(points) >= 4 else points[0]
-    draw.line(points, fill=HALO_RGB, width=halo, joint="curve")
-    draw_arrow_head(draw, p2, back, head + 2, HALO_RGB, HALO_RGB)
-    draw.line(points, fill=ARC_RGB, width=w, joint="curve")
-    draw_arrow_head(draw, p2, back, head, ARC_RGB, ARC_RGB)
-    r = max(2.0, w * 0.9)
-    draw.ellipse((p0[0] - r, p0[1] - r, p0[0] + r, p0[1] + r), fill=ARC_RGB, outline=HALO_RGB)
-
-
 def _explanations(report: CheckReport) -> list:
-    return [
-        f.explanation
-        for f in report.findings
-        if f.rule.id == "PAA003" and f.explanation is not None
-    ]
-
-
-def _unique_jumps(explanations) -> list:
-    seen: set = set()
-    jumps = []
-    for e in explanations:
-        for j in e.impossible_jumps:
-            key = (tuple(j.take_off), tuple(j.landing), tuple(j.at))
-            if key not in seen:
-                seen.add(key)
-                jumps.append(j)
-    return jumps
+    """The explanations to draw, the goal's (``PAA001``) first, then each unreachable
+    platform's (``PAA003``) in finding order."""
+    goal = [f.explanation for f in report.findings if f.rule.id == "PAA001" and f.explanation is not None]
+    rest = [f.explanation for f in report.findings if f.rule.id == "PAA003" and f.explanation is not None]
+    return goal + rest
 
 
 def check_summary(report: CheckReport) -> str:
@@ -174,7 +135,7 @@ def check_summary(report: CheckReport) -> str:
     return "; ".join(parts)
 
 
-_CHECK_SWATCHES = ("reachable", "unreachable", "softlock", "unknown", "ledge", "route", "arc", "goal_x")
+_CHECK_SWATCHES = ("reachable", "unreachable", "softlock", "unknown", "ledge", "route", "goal_x")
 
 
 def _draw_check_swatch(draw: ImageDraw.ImageDraw, kind: str, x: int, y: int) -> None:
@@ -189,36 +150,37 @@ def _draw_check_swatch(draw: ImageDraw.ImageDraw, kind: str, x: int, y: int) -> 
             _draw_ledge_tick(draw, (x + s, y + 1, x + 2 * s - 2, y + s - 2), "right", s)
     elif kind == "route":
         dashed_polyline(draw, [(x + 2, cy), (x + 2 * s - 2, cy)], ROUTE_FAINT_RGB, 3, 6, 4)
-    elif kind == "arc":
-        p0, p2 = (x + 4, y + s - 3), (x + 2 * s - 4, y + s - 3)
-        points = arc_points(p0, p2, y + 2)
-        w, _ = _arc_widths(s)
-        draw.line(points, fill=ARC_RGB, width=w, joint="curve")
-        draw_arrow_head(draw, p2, points[-4], 7, ARC_RGB, ARC_RGB)
-        draw_cross(draw, (x + s, y + s // 2 + 1), s, JUMP_X_RGB, s * 0.28)
     elif kind == "goal_x":
         mark_goal(draw, (x + s, cy), s)
         draw_cross(draw, (x + s, cy), s, GOAL_CROSS_RGB, s * 0.62, max(2, round(s / 14)))
 
 
 def _draw_swatch(image: Image.Image, kind: str, x: int, y: int) -> None:
-    """One legend mark of the check picture (its own kinds, or the spawn and goal)."""
+    """One legend mark of the check picture (its own kinds, the overlays', or the shared)."""
     if kind in _CHECK_SWATCHES:
         _draw_check_swatch(ImageDraw.Draw(image), kind, x, y)
-    else:
-        draw_endpoint_swatch(image, kind, x, y)
+    elif not draw_overlay_swatch(image, kind, x, y):
+        draw_common_swatch(image, kind, x, y)
 
 
-def _check_legend_entries(report: CheckReport, n_jumps: int) -> list[tuple[str, str]]:
-    entries = [
+def _check_legend_entries(level: Level, report: CheckReport, stats: OverlayStats, routes: int) -> list[tuple[str, str]]:
+    states = {platform_state(ps) for ps in report.platforms}
+    entries = tile_legend_entries(level)
+    for kind, label in (
         ("reachable", "reachable"),
         ("unreachable", "unreachable"),
         ("softlock", "soft-lock"),
-        ("unknown", "unknown"),
-        ("ledge", "ledge"),
-        ("route", "plain A* route to an unreachable platform"),
-        ("arc", f"failed jump ({n_jumps}), X = rejected move"),
-    ]
+        ("unknown", "unknown (search limit)"),
+    ):
+        if kind in states:
+            entries.append((kind, label))
+    entries.append(("ledge", "ledge"))
+    if routes:
+        entries.append(("route", "plain A* route to an unreachable platform"))
+    if stats.jumps_total:
+        entries.append(("arc", failed_jump_label(stats)))
+    if stats.replays_failed:
+        entries.append(("replay", f"--verify replay failed ({stats.replays_failed}), where it left the plan"))
     if report.spawn is not None:
         entries.append(("start", f"spawn {report.spawn[0]},{report.spawn[1]}"))
     if report.goal is not None:
@@ -230,15 +192,26 @@ def _check_legend_entries(report: CheckReport, n_jumps: int) -> list[tuple[str, 
     return entries
 
 
-def check_canvas(level: Level, report: CheckReport, scale: int | None = None) -> Canvas:
+def check_canvas(
+    level: Level,
+    report: CheckReport,
+    scale: int | None = None,
+    physics=None,
+    agent: tuple[int, int] = (1, 1),
+) -> Canvas:
     """The level with a :class:`~paastar_cli.analysis.levelcheck.CheckReport` drawn on it:
 
+    * row and column numbers on the axes; tiles by class (solid, one-way, hazard);
     * each assessed platform's cells (the row the agent stands in) tinted by status
       (:data:`REACHABLE_RGB`, :data:`UNREACHABLE_RGB`, :data:`SOFTLOCK_RGB`,
       :data:`UNKNOWN_RGB`), ledges marked with a dark tick at the platform's end;
-    * for each unreachable platform, the plain-A* route of its explanation as a light red
-      dashed line, and each jump physics forbids on it as an upward arc
-      (:data:`ARC_RGB`) from take-off to landing with an X at the rejected move;
+    * for the goal and each unreachable platform, the plain-A* route of its explanation as a
+      light red dashed line, and each jump physics forbids on it as the profile flies it,
+      cut where it fails, with the miss beside it (:mod:`.overlays`; ``physics`` is the
+      :class:`~paastar_cli.physics.PhysicsProfile` of the check, ``agent`` its box in
+      cells; without ``physics`` a schematic arc), at most
+      :data:`~.overlays.MAX_ARCS` of them;
+    * failed ``--verify`` replays as magenta "!" diamonds;
     * the spawn and goal as in the route picture, the goal crossed out in red when it is
       unreachable;
     * a legend strip: the file name, the verdict summary, then the swatches.
@@ -248,18 +221,8 @@ def check_canvas(level: Level, report: CheckReport, scale: int | None = None) ->
             f"the check report is for a {report.width}x{report.height} level, "
             f"the level is {level.width}x{level.height}"
         )
-    s = resolve_scale(level, scale)
-    tiles = Image.fromarray(tile_pixels(level, s), "RGB")
-    explanations = _explanations(report)
-    jumps = _unique_jumps(explanations)
-    layout = layout_legend(
-        [report.source or "<level>", check_summary(report)],
-        _check_legend_entries(report, len(jumps)),
-        tiles.width,
-    )
-    image = Image.new("RGB", (layout.width, tiles.height + layout.height), LEGEND_BG_RGB)
-    image.paste(tiles, (0, 0))
-    canvas = Canvas(image, s, level.width, level.height, legend_height=layout.height)
+    canvas = level_frame(level, scale)
+    image, s = canvas.image, canvas.scale
     draw = ImageDraw.Draw(image)
 
     # Platform tints, then ledge ticks on top.
@@ -273,36 +236,48 @@ def check_canvas(level: Level, report: CheckReport, scale: int | None = None) ->
         for cell, side in _ledge_sides(ps.platform):
             _draw_ledge_tick(draw, _cell_fill_box(canvas, cell), side, s)
 
-    # Explanations: faint routes under the arcs, X marks on top of everything.
+    # Explanations: faint routes (of the explanations whose jumps are drawn) under the jumps.
+    explanations = _explanations(report)
+    jumps, complete, total = select_jumps([e.impossible_jumps for e in explanations])
+    shown = explanations[:complete]  # routes only for the explanations drawn in full
     route_w = max(1, round(s * 0.12))
-    for e in explanations:
+    for e in shown:
         points = [canvas.center(tuple(c)) for c in e.route]
         if len(points) >= 2:
             dashed_polyline(draw, points, ROUTE_FAINT_RGB, route_w, max(3.0, s * 0.45), max(2.0, s * 0.3))
-    for j in jumps:
-        _draw_jump_arc(draw, canvas, j)
-    for j in jumps:
-        draw_x(draw, canvas.center(tuple(j.at)), s)
+    stats = OverlayStats(jumps_total=total)
+    reserve_cells(stats, canvas, (report.spawn, report.goal))
+    draw_failed_jumps(image, canvas, level, physics, agent, jumps, stats)
+    draw_replay_failures(image, canvas, report.verify, stats)
 
+    draw = ImageDraw.Draw(image)
     mark_endpoints(draw, canvas, report.spawn, report.goal)
     if report.goal is not None and report.goal_status == "unreachable":
         # Thinner than the jump X and reaching past the star's points, so the star shows.
         draw_cross(
             draw, canvas.center(tuple(report.goal)), s, GOAL_CROSS_RGB, max(6.0, s * 0.62), max(2, round(s / 14))
         )
+    return finish_picture(
+        canvas,
+        [report.source or "<level>", check_summary(report)],
+        _check_legend_entries(level, report, stats, len([e for e in shown if e.route])),
+        _draw_swatch,
+        stats.captions,
+    )
 
-    image = image.convert("RGBA")
-    draw_legend(image, layout, tiles.height, _draw_swatch)
-    return Canvas(image.convert("RGB"), s, level.width, level.height, legend_height=layout.height)
 
-
-def render_check(level: Level, report: CheckReport, scale: int | None = None) -> Image.Image:
+def render_check(
+    level: Level,
+    report: CheckReport,
+    scale: int | None = None,
+    physics=None,
+    agent: tuple[int, int] = (1, 1),
+) -> Image.Image:
     """The picture of :func:`check_canvas` (``paastar check --image``)."""
-    return check_canvas(level, report, scale).image
+    return check_canvas(level, report, scale, physics, agent).image
 
 
 __all__ = [
-    "ARC_APEX_CELLS",
     "ARC_RGB",
     "GOAL_CROSS_RGB",
     "LEDGE_RGB",

@@ -2,11 +2,14 @@
 question drawn over :func:`~.canvas.level_canvas`'s level:
 
 * plain A* (geometry only) as a red polyline through cell centres, its impossible jumps
-  as a translucent orange band along the path from take-off to landing, with an X at the
-  cell the rejected move led to;
+  as a translucent orange band along the path from take-off to landing, and each of them
+  as the profile really flies it, cut where it fails, the miss beside it
+  (:mod:`.overlays`);
 * the PAA* path in green on top, take-offs (grounded -> air) marked with an upward
   triangle, landings (air -> grounded) with a small filled circle;
-* with ``--verify``, the simulated trajectory (the box's centre) in blue;
+* with ``--verify``, the simulated trajectory (the box's centre) in blue, and a failed
+  replay as a magenta "!" where it left the plan;
+* row and column numbers on the axes, tiles by class (solid, one-way, hazard);
 * a legend strip below the level (the verdict, then one swatch per mark).
 """
 
@@ -20,23 +23,28 @@ from ..analysis.route import RouteReport
 from ..levels.model import Cell, Level
 from .canvas import (
     HALO_RGB,
-    LEGEND_BG_RGB,
     SWATCH_CELL,
     Canvas,
-    LegendLayout,
-    draw_endpoint_swatch,
-    draw_legend,
-    draw_x,
-    layout_legend,
+    draw_common_swatch,
+    finish_picture,
+    level_frame,
     mark_endpoints,
     polyline,
-    resolve_scale,
-    tile_pixels,
+    tile_legend_entries,
+)
+from .overlays import (
+    OverlayStats,
+    draw_failed_jumps,
+    draw_overlay_swatch,
+    draw_replay_failures,
+    failed_jump_label,
+    reserve_cells,
+    select_jumps,
 )
 
 ASTAR_RGB = (0xD6, 0x27, 0x28)  # plain A*: red
 PAASTAR_RGB = (0x2C, 0xA0, 0x2C)  # PAA*: green
-SIMULATED_RGB = (0x1F, 0x4E, 0xB4)  # --verify: the simulated trajectory, blue
+SIMULATED_RGB = (0x10, 0x10, 0x10)  # --verify: the simulated trajectory, near-black (blue is the failed jumps)
 JUMP_BAND_RGBA = (0xFF, 0x7F, 0x0E, 150)  # impossible jump: translucent orange
 AIR_MARK_RGB = (0x0B, 0x4D, 0x0B)  # take-off / landing marks: dark green
 
@@ -98,21 +106,30 @@ def _jump_segments(cells: list[Cell], report: RouteReport) -> list[list[Cell]]:
     return segments
 
 
-def _legend_entries(report: RouteReport) -> list[tuple[str, str]]:
+def _legend_entries(level: Level, report: RouteReport, stats: OverlayStats, simulated: bool) -> list[tuple[str, str]]:
     def path_label(name: str, result) -> str:
         if result.found:
             return f"{name}: {len(result.steps)} cells, cost {result.cost:.1f}"
         return f"{name}: {result.status}"
 
-    return [
-        ("astar", path_label("plain A* (geometry only)", report.astar)),
-        ("jump", f"impossible jump ({len(report.impossible_jumps)}), X = rejected move"),
-        ("paastar", path_label("PAA*", report.paastar)),
-        ("take_off", "take-off"),
-        ("landing", "landing"),
+    entries = tile_legend_entries(level)
+    entries.append(("astar", path_label("plain A* (geometry only)", report.astar)))
+    if report.impossible_jumps:
+        entries.append(("jump", f"impossible jump on plain A*'s route ({len(report.impossible_jumps)})"))
+    if stats.jumps_total:
+        entries.append(("arc", failed_jump_label(stats)))
+    entries.append(("paastar", path_label("PAA*", report.paastar)))
+    if report.paastar.found:
+        entries += [("take_off", "take-off"), ("landing", "landing")]
+    if simulated:
+        entries.append(("simulated", "simulated trajectory (--verify)"))
+    if stats.replays_failed:
+        entries.append(("replay", "--verify replay failed, where it left the plan"))
+    entries += [
         ("start", f"start {report.start[0]},{report.start[1]}"),
         ("goal", f"goal {report.goal[0]},{report.goal[1]}"),
     ]
+    return entries
 
 
 def _draw_swatch(image: Image.Image, kind: str, x: int, y: int) -> None:
@@ -128,33 +145,25 @@ def _draw_swatch(image: Image.Image, kind: str, x: int, y: int) -> None:
     draw = ImageDraw.Draw(image)
     if kind in ("astar", "jump"):
         draw.line((left, cy, right, cy), fill=ASTAR_RGB, width=astar_w)
-    if kind == "jump":
-        draw_x(draw, mid, s)
     elif kind == "paastar":
         draw.line((left, cy, right, cy), fill=PAASTAR_RGB, width=paastar_w)
+    elif kind == "simulated":
+        draw.line((left, cy, right, cy), fill=SIMULATED_RGB, width=max(1, paastar_w // 2))
     elif kind == "take_off":
         draw.line((left, cy, right, cy), fill=PAASTAR_RGB, width=paastar_w)
         _draw_take_off(draw, mid, s)
     elif kind == "landing":
         draw.line((left, cy, right, cy), fill=PAASTAR_RGB, width=paastar_w)
         _draw_landing(draw, mid, s)
-    else:
-        draw_endpoint_swatch(image, kind, x, y)
-
-
-def _layout_legend(report: RouteReport, level_width: int) -> LegendLayout:
-    return layout_legend([report.verdict], _legend_entries(report), level_width)
+    elif not draw_overlay_swatch(image, kind, x, y):
+        draw_common_swatch(image, kind, x, y)
 
 
 def route_canvas(level: Level, report: RouteReport, scale: int | None = None) -> Canvas:
     """The level with the plain A* path, its impossible jumps and the PAA* path drawn on
     it, and a legend strip below (see the module docstring)."""
-    s = resolve_scale(level, scale)
-    tiles = Image.fromarray(tile_pixels(level, s), "RGB")
-    layout = _layout_legend(report, tiles.width)
-    image = Image.new("RGBA", (layout.width, tiles.height + layout.height), LEGEND_BG_RGB)
-    image.paste(tiles, (0, 0))
-    canvas = Canvas(image, s, level.width, level.height, legend_height=layout.height)
+    canvas = level_frame(level, scale)
+    image, s = canvas.image, canvas.scale
     astar_w, paastar_w, band_w = _line_widths(s)
 
     plain_cells = [(st.x, st.y) for st in report.astar.steps] if report.astar.found else []
@@ -173,22 +182,26 @@ def route_canvas(level: Level, report: RouteReport, scale: int | None = None) ->
     simulated = (report.verify or {}).get("trajectory") or []
     if simulated:
         w, h = report.agent
-        centre = [(int(round((x + w / 2) * s)), int(round((y - h / 2) * s))) for _, x, y in simulated]
-        polyline(draw, centre, SIMULATED_RGB, max(1, paastar_w // 2))
-    if plain_cells:
-        for jump in report.impossible_jumps:
-            draw_x(draw, canvas.center(jump.at), s)
+        centre = [canvas.point(x + w / 2, y - h / 2) for _, x, y in simulated]
+        polyline(draw, [(round(x), round(y)) for x, y in centre], SIMULATED_RGB, max(1, paastar_w // 2))
     if steps:
         take_offs, landings = air_transitions(steps)
         for cell in landings:
             _draw_landing(draw, canvas.center(cell), s)
         for cell in take_offs:
             _draw_take_off(draw, canvas.center(cell), s)
+    # Each impossible jump as the profile flies it, cut where it fails, the miss beside it.
+    jumps, _, total = select_jumps([report.impossible_jumps] if plain_cells else [])
+    stats = OverlayStats(jumps_total=total)
+    reserve_cells(stats, canvas, (report.start, report.goal))
+    draw_failed_jumps(image, canvas, level, report.physics or None, report.agent, jumps, stats)
+    draw_replay_failures(image, canvas, report.verify, stats)
 
-    mark_endpoints(draw, canvas, report.start, report.goal)
-    draw_legend(image, layout, tiles.height, _draw_swatch)
-    rgb = image.convert("RGB")
-    return Canvas(rgb, s, level.width, level.height, legend_height=layout.height)
+    mark_endpoints(ImageDraw.Draw(image), canvas, report.start, report.goal)
+    return finish_picture(
+        canvas, [report.verdict], _legend_entries(level, report, stats, bool(simulated)), _draw_swatch,
+        stats.captions,
+    )
 
 
 def render_route(level: Level, report: RouteReport, scale: int | None = None) -> Image.Image:

@@ -1,6 +1,7 @@
 """Pictures of whole-level checks (``paastar check --image``): platform tints by status,
-ledge ticks, the explanation's faint route and failed-jump arcs, the goal crossed out when
-unreachable, and the legend strip, on the shipped example levels."""
+ledge ticks, the explanation's faint route and failed jumps as flown (cut where they fail,
+the miss beside them, capped), tile classes, axes, replay failures, the goal crossed out
+when unreachable, and the legend strip, on the shipped example levels."""
 
 from __future__ import annotations
 
@@ -16,6 +17,15 @@ from paastar_cli.analysis.levelcheck import check_level
 from paastar_cli.errors import UsageError
 from paastar_cli.levels import load_level, parse_text
 from paastar_cli.physics import resolve_profile
+from paastar_cli.reporting.canvas import (
+    AXIS_RGB,
+    HAZARD_RGB,
+    MIN_PICTURE_WIDTH,
+    ONE_WAY_RGB,
+    load_font,
+    text_size,
+    wrap_text,
+)
 from paastar_cli.reporting.image import (
     ARC_RGB,
     EMPTY_RGB,
@@ -34,7 +44,16 @@ from paastar_cli.reporting.image import (
     platform_state,
     render_check,
 )
-from paastar_cli.search.problem import Problem
+from paastar_cli.reporting.overlays import (
+    CAPTION_RGB,
+    MAX_ARCS,
+    REPLAY_RGB,
+    OverlayStats,
+    failed_jump_label,
+    flown_points,
+    select_jumps,
+)
+from paastar_cli.search.problem import ImpossibleJump, Problem
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 SCALE = 20
@@ -43,9 +62,17 @@ SCALE = 20
 @lru_cache(maxsize=None)
 def checked(name: str, all_pairs: bool = False):
     level = load_level(EXAMPLES / f"{name}.txt")
-    problem = Problem(level, resolve_profile(), (1, 1), 1)
+    problem = Problem(level, PROFILE, (1, 1), 1)
     spawn, goal = (None, None) if all_pairs else (level.spawn, level.goal)
     return level, check_level(problem, spawn, goal)
+
+
+PROFILE = resolve_profile()
+
+
+def flown(level, report, scale=None):
+    """The check picture with the failed jumps as the profile flies them."""
+    return check_canvas(level, report, scale, physics=PROFILE, agent=(1, 1))
 
 
 def colour_mask(image: Image.Image, rgb, box=None) -> np.ndarray:
@@ -63,7 +90,8 @@ def colour_mask(image: Image.Image, rgb, box=None) -> np.ndarray:
 
 def level_box(canvas) -> tuple[int, int, int, int]:
     w, h = canvas.level_size
-    return (0, 0, w - 1, h - 1)
+    ox, oy = canvas.origin
+    return (ox, oy, ox + w - 1, oy + h - 1)
 
 
 def centre_colour(canvas, cell) -> tuple[int, int, int]:
@@ -179,34 +207,52 @@ def unreachable_jumps(report):
 
 
 @pytest.mark.parametrize("name", ["unreachable_platform", "too_high"])
-def test_failed_jump_is_an_arc_above_the_straight_line(name):
+def test_failed_jump_is_drawn_as_flown_and_cut_where_it_fails(name):
     level, report = checked(name)
     jumps = unreachable_jumps(report)
     assert jumps
-    canvas = check_canvas(level, report, SCALE)
-    arc = colour_mask(canvas.image, ARC_RGB, level_box(canvas))
-    ys, xs = np.nonzero(arc)
+    canvas = flown(level, report, SCALE)
     for jump in jumps:
-        (x0, y0), (x2, y2) = canvas.center(jump.take_off), canvas.center(jump.landing)
-        if abs(x2 - x0) < 2 * SCALE:
-            # A (near) vertical jump: the arc still rises above its higher end.
-            lo, hi = min(x0, x2) - SCALE, max(x0, x2) + SCALE
-            inside = (xs >= lo) & (xs <= hi)
-            assert (ys[inside] < min(y0, y2) - SCALE // 2).any(), jump
-            continue
-        lo, hi = min(x0, x2) + SCALE // 2, max(x0, x2) - SCALE // 2
-        inside = (xs > lo) & (xs < hi)
-        assert inside.any(), jump
-        chord = y0 + (y2 - y0) * (xs[inside] - x0) / (x2 - x0)
-        # Some arc pixel well above the chord (half a cell), none far below it.
-        assert (ys[inside] < chord - SCALE / 2).any(), jump
+        points = flown_points(level, PROFILE, (1, 1), jump)
+        (x0, y0), (xe, ye) = points[0], points[-1]
+        # It starts on the take-off and never rises more than the profile's jump height.
+        assert (x0, y0) == (jump.take_off[0] + 0.5, jump.take_off[1] + 0.5)
+        assert min(y for _, y in points) >= y0 - PROFILE.jump_height - 1e-6
+        # Cut where it fails, not on its target: the X is at the cut, the target is a ring.
+        assert (int(xe), int(ye)) != tuple(jump.landing), jump
+        end_cell = (int(xe), int(ye))
+        assert colour_mask(canvas.image, JUMP_X_RGB, canvas.box(end_cell)).sum() > SCALE // 2, jump
+        assert centre_colour(canvas, jump.landing) != ARC_RGB  # a ring: its centre shows through
+        assert colour_mask(canvas.image, ARC_RGB, canvas.box(jump.landing)).any()
+    # The first jump's miss is written beside its cut (the caption box is CAPTION_RGB).
+    xe, ye = canvas.point(*flown_points(level, PROFILE, (1, 1), jumps[0])[-1])
+    (box,) = [b for b in canvas.captions if b[0] - 30 <= xe <= b[2] + 30 and b[1] - 30 <= ye <= b[3] + 30][:1]
+    assert colour_mask(canvas.image, CAPTION_RGB, tuple(int(v) for v in box)).any()
 
 
-def test_explanation_route_is_drawn_faintly_and_rejected_move_marked():
+def test_a_jump_too_high_is_cut_at_its_apex():
+    # too_high: from 12,7 the 5-high ledge at 13,2 is beyond a 4-high jump; the box rises
+    # along the wall 4 cells and the picture stops it there, at 12,3.
+    level, report = checked("too_high")
+    (jump,) = [j for j in unreachable_jumps(report) if tuple(j.take_off) == (12, 7)][:1]
+    points = flown_points(level, PROFILE, (1, 1), jump)
+    xe, ye = points[-1]
+    assert (int(xe), int(ye)) == (12, 3)
+    assert ye == pytest.approx(7.5 - PROFILE.jump_height, abs=0.05)
+
+
+def test_without_a_profile_the_arc_is_schematic_and_the_x_on_the_rejected_move():
     level, report = checked("unreachable_platform")
     (jump,) = unreachable_jumps(report)
-    (finding,) = [f for f in report.findings if f.rule.id == "PAA003"]
     canvas = check_canvas(level, report, SCALE)
+    assert colour_mask(canvas.image, ARC_RGB, level_box(canvas)).any()
+    assert colour_mask(canvas.image, JUMP_X_RGB, canvas.box(jump.at)).sum() > SCALE
+
+
+def test_explanation_route_is_drawn_faintly():
+    level, report = checked("unreachable_platform")
+    (finding,) = [f for f in report.findings if f.rule.id == "PAA003"]
+    canvas = flown(level, report, SCALE)
     faint = colour_mask(canvas.image, ROUTE_FAINT_RGB, level_box(canvas))
     assert faint.any()
     # The faint route passes through the cells of the explanation (dashed, so check a
@@ -215,7 +261,23 @@ def test_explanation_route_is_drawn_faintly_and_rejected_move_marked():
         colour_mask(canvas.image, ROUTE_FAINT_RGB, canvas.box(c)).any() for c in finding.explanation.route
     )
     assert near_route >= len(finding.explanation.route) // 2
-    assert colour_mask(canvas.image, JUMP_X_RGB, canvas.box(jump.at)).sum() > SCALE
+
+
+def _jump(i: int) -> ImpossibleJump:
+    return ImpossibleJump((i, 5), (i + 1, 0), "jump-reachability", "needs 5.0 cells of height, a jump reaches 4.0", (i + 1, 0))
+
+
+def test_arcs_are_capped_whole_explanations_first():
+    groups = [[_jump(i), _jump(i + 1)] for i in range(0, 60, 2)] + [[_jump(0)]]
+    chosen, complete, total = select_jumps(groups)
+    assert total == 60 and len(chosen) == MAX_ARCS
+    assert complete == MAX_ARCS // 2  # each explanation of two jumps drawn whole
+    assert [j.take_off for j in chosen] == [(i, 5) for i in range(MAX_ARCS)]
+    stats = OverlayStats(jumps_total=total, jumps_drawn=len(chosen))
+    assert f"+{60 - MAX_ARCS} more" in failed_jump_label(stats)
+    few, complete, total = select_jumps([[_jump(0)], [_jump(0), _jump(1)]])
+    assert (len(few), complete, total) == (2, 2, 2)  # a duplicate counts once
+    assert "more" not in failed_jump_label(OverlayStats(jumps_total=2, jumps_drawn=2))
 
 
 def test_no_arcs_or_routes_without_unreachable_platforms():
@@ -251,17 +313,18 @@ def test_image_size_is_level_plus_legend(name, scale):
     s = canvas.scale
     assert canvas.legend_height > 0
     assert canvas.image.mode == "RGB"
-    assert canvas.image.height == level.height * s + canvas.legend_height
-    assert canvas.image.width >= level.width * s
-    if scale is not None and scale >= 20:
-        assert canvas.image.size == (level.width * s, level.height * s + canvas.legend_height)
+    ox, oy = canvas.origin
+    assert ox > 0 and oy > 0  # room for the row and column numbers
+    assert canvas.image.height == oy + level.height * s + canvas.legend_height
+    assert canvas.image.width >= max(ox + level.width * s, MIN_PICTURE_WIDTH)
     assert render_check(level, report, scale).size == canvas.image.size
     # The legend is below the level: the bottom row of cells is still solid.
     assert centre_colour(canvas, (0, level.height - 1)) == SOLID_RGB
-    legend = (0, level.height * s, canvas.image.width - 1, canvas.image.height - 1)
-    # Swatches for every status are in the legend.
-    for rgb in STATUS_RGB.values():
-        assert colour_mask(canvas.image, rgb, legend).any(), rgb
+    legend = (0, canvas.level_bottom, canvas.image.width - 1, canvas.image.height - 1)
+    # A swatch for every status the level has is in the legend, and none for the others.
+    present = {platform_state(ps) for ps in report.platforms}
+    for state, rgb in STATUS_RGB.items():
+        assert colour_mask(canvas.image, rgb, legend).any() == (state in present), state
 
 
 def test_legend_names_the_file():
@@ -270,7 +333,7 @@ def test_legend_names_the_file():
     renamed = dataclasses.replace(report, source="some/other/name_that_is_longer.txt")
     a = np.asarray(render_check(level, report, SCALE))
     b = np.asarray(render_check(level, renamed, SCALE))
-    h = level.height * SCALE
+    h = check_canvas(level, report, SCALE).level_bottom
     assert a.shape == b.shape
     assert (a[:h] == b[:h]).all()
     assert (a[h:] != b[h:]).any()
@@ -287,3 +350,85 @@ def test_bad_scale_is_refused():
     level, report = checked("clean")
     with pytest.raises(UsageError):
         render_check(level, report, 0)
+
+
+# Tiles, axes, legend, replays ---------------------------------------------------------------
+
+TILES = """\
+..........
+...====...
+..........
+.S......G.
+###^^^####
+"""
+
+
+def test_one_way_and_hazard_tiles_are_drawn_and_in_the_legend():
+    level = parse_text(TILES)
+    report = check_level(Problem(level, PROFILE, (1, 1), 1), level.spawn, level.goal)
+    canvas = flown(level, report, SCALE)
+    assert colour_mask(canvas.image, ONE_WAY_RGB, canvas.box((4, 1))).sum() > SCALE  # a plank
+    assert not colour_mask(canvas.image, ONE_WAY_RGB, canvas.box((4, 2))).any()
+    assert colour_mask(canvas.image, HAZARD_RGB, canvas.box((4, 4))).sum() > SCALE  # spikes
+    assert not colour_mask(canvas.image, HAZARD_RGB, canvas.box((1, 4))).any()  # solid is solid
+    legend = (0, canvas.level_bottom, canvas.image.width - 1, canvas.image.height - 1)
+    for rgb in (ONE_WAY_RGB, HAZARD_RGB, SOLID_RGB):
+        assert colour_mask(canvas.image, rgb, legend).any(), rgb
+    # A level without them has no such swatch.
+    level, report = checked("clean")
+    canvas = flown(level, report, SCALE)
+    legend = (0, canvas.level_bottom, canvas.image.width - 1, canvas.image.height - 1)
+    assert not colour_mask(canvas.image, ONE_WAY_RGB, legend).any()
+
+
+def test_axes_carry_the_cell_numbers():
+    level, report = checked("clean")
+    canvas = flown(level, report, SCALE)
+    ox, oy = canvas.origin
+    arr = np.asarray(canvas.image).astype(int)
+
+    def ink(box) -> int:  # the numbers' (anti-aliased) dark pixels in a box
+        x0, y0, x1, y1 = box
+        return int((arr[y0 : y1 + 1, x0 : x1 + 1] < 160).all(axis=-1).sum())
+
+    assert ink((0, 0, ox - 1, oy - 1)) == 0  # the corner stays blank
+    # Over each column's centre (every column is numbered at 20 px a cell) and beside each
+    # row, some ink; nothing else is drawn in the margins.
+    for x in range(level.width):
+        cx = canvas.center((x, 0))[0]
+        assert ink((cx - SCALE // 2 + 1, 0, cx + SCALE // 2 - 1, oy - 1)) > 0, x
+    for y in range(level.height):
+        cy = canvas.center((0, y))[1]
+        assert ink((0, cy - SCALE // 2 + 1, ox - 1, cy + SCALE // 2 - 1)) > 0, y
+    assert AXIS_RGB[0] < 160
+
+
+def test_long_file_names_wrap_inside_the_picture():
+    font = load_font(14)
+    name = "/work/shared/corpus/vglc/kid_icarus/levels/kidicarus_5_with_a_long_name.txt"
+    lines = wrap_text(name, font, 200)
+    assert len(lines) > 1 and "".join(lines) == name
+    assert all(text_size(font, line)[0] <= 200 for line in lines)
+    level = parse_text("G\n.\n.\n.\nS\n#\n")  # one column: the narrowest picture
+    report = check_level(Problem(level, PROFILE, (1, 1), 1), level.spawn, level.goal)
+    report = dataclasses.replace(report, source=name)
+    canvas = flown(level, report)
+    assert canvas.image.width == MIN_PICTURE_WIDTH
+    # Nothing is drawn past the right edge of the legend text area: the last columns of the
+    # legend strip are blank (the legend wrapped inside the picture).
+    arr = np.asarray(canvas.image)[canvas.level_bottom + 1 :, -6:]
+    assert (arr == 255).all()
+
+
+def test_failed_replay_is_marked_and_in_the_legend():
+    level, report = checked("unreachable_platform")
+    verify = {
+        "paths": 2, "executed": 1, "aligned": 1, "skipped": 0,
+        "failed": [{"from": [1, 8], "to": [14, 5], "divergence": {"cell": [10, 7], "time": 0.8, "reason": "bonked on 11,6"}}],
+    }
+    canvas = flown(level, dataclasses.replace(report, verify=verify), SCALE)
+    assert colour_mask(canvas.image, REPLAY_RGB, canvas.box((10, 7))).sum() > SCALE
+    legend = (0, canvas.level_bottom, canvas.image.width - 1, canvas.image.height - 1)
+    assert colour_mask(canvas.image, REPLAY_RGB, legend).any()
+    plain = flown(level, report, SCALE)
+    assert not colour_mask(plain.image, REPLAY_RGB).any()

@@ -13,6 +13,7 @@ from paastar_cli.analysis.route import analyse_route
 from paastar_cli.errors import UsageError
 from paastar_cli.levels import parse_text
 from paastar_cli.physics import PhysicsProfile
+from paastar_cli.reporting.canvas import MIN_PICTURE_WIDTH
 from paastar_cli.reporting.image import (
     ASTAR_RGB,
     EMPTY_RGB,
@@ -31,6 +32,7 @@ from paastar_cli.reporting.image import (
     route_canvas,
     write_png_atomic,
 )
+from paastar_cli.reporting.overlays import flown_points
 from paastar_cli.search.problem import Problem
 
 SMALL = """\
@@ -77,6 +79,32 @@ def report_for(text: str):
 
 def pixel(canvas, cell) -> tuple[int, int, int]:
     return canvas.image.getpixel(canvas.center(cell))
+
+
+def level_box(canvas) -> tuple[int, int, int, int]:
+    (ox, oy), (w, h) = canvas.origin, canvas.level_size
+    return (ox, oy, ox + w - 1, oy + h - 1)
+
+
+def arc_cells(level, report) -> set:
+    """The cells the flown impossible jumps pass through."""
+    out = set()
+    for j in report.impossible_jumps:
+        if not j.miss:  # possible as a jump: just an X on the rejected move
+            out.add(tuple(j.at))
+            continue
+        for x, y in flown_points(level, report.physics, report.agent, j):
+            out.add((int(x), int(y)))
+    return out
+
+
+def paa_and_plain(report) -> set:
+    return {(s.x, s.y) for s in report.paastar.steps} | {(s.x, s.y) for s in report.astar.steps}
+
+
+def under_caption(canvas, cell) -> bool:
+    x, y = canvas.center(cell)
+    return any(b[0] <= x <= b[2] and b[1] <= y <= b[3] for b in canvas.captions)
 
 
 def count_colour(image: Image.Image, rgb, box=None) -> int:
@@ -194,9 +222,10 @@ def test_route_image_size_is_level_plus_legend():
     canvas = route_canvas(level, report)
     assert canvas.scale == choose_scale(level.width, level.height)
     assert canvas.legend_height > 0
+    ox, oy = canvas.origin
     assert canvas.image.size == (
-        level.width * canvas.scale,
-        level.height * canvas.scale + canvas.legend_height,
+        max(ox + level.width * canvas.scale, MIN_PICTURE_WIDTH),
+        oy + level.height * canvas.scale + canvas.legend_height,
     )
     assert canvas.image.mode == "RGB"
     assert render_route(level, report).size == canvas.image.size
@@ -210,7 +239,8 @@ def test_route_draws_paastar_green_and_plain_only_cells_red():
     canvas = route_canvas(level, report)
     take_offs, landings = air_transitions(report.paastar.steps)
     marked = set(take_offs) | set(landings) | {report.start, report.goal}
-    marked |= {j.at for j in report.impossible_jumps}
+    marked |= arc_cells(level, report)  # the impossible jumps as flown pass over these
+    marked |= {c for c in paa_and_plain(report) if under_caption(canvas, c)}
     paa = [(s.x, s.y) for s in report.paastar.steps]
     plain = [(s.x, s.y) for s in report.astar.steps]
 
@@ -233,7 +263,10 @@ def test_route_marks_impossible_jumps_and_air_transitions():
     level, report = report_for(JUMPABLE)
     canvas = route_canvas(level, report)
     for jump in report.impossible_jumps:
-        assert count_colour(canvas.image, JUMP_X_RGB, canvas.box(jump.at)) > 0, jump
+        # The X is where the flown jump is cut, not on the landing it aimed for (on the
+        # rejected move when the jump as such is possible and only the route's shape is not).
+        xe, ye = flown_points(level, report.physics, report.agent, jump)[-1] if jump.miss else jump.at
+        assert count_colour(canvas.image, JUMP_X_RGB, canvas.box((int(xe), int(ye)))) > 0, jump
     take_offs, landings = air_transitions(report.paastar.steps)
     assert take_offs == [(5, 6), (9, 3)]
     assert landings == [(9, 3), (13, 6)]
@@ -260,11 +293,10 @@ def test_route_without_a_paastar_path_has_no_green_on_the_level():
     level, report = report_for(TOO_TALL)
     assert not report.paastar.found and report.astar.found
     canvas = route_canvas(level, report)
-    w, h = canvas.level_size
-    assert count_colour(canvas.image, PAASTAR_RGB, (0, 0, w - 1, h - 1)) == 0
-    assert count_colour(canvas.image, ASTAR_RGB, (0, 0, w - 1, h - 1)) > 0
+    assert count_colour(canvas.image, PAASTAR_RGB, level_box(canvas)) == 0
+    assert count_colour(canvas.image, ASTAR_RGB, level_box(canvas)) > 0
     # The legend still shows the PAA* swatch.
-    legend_box = (0, h, canvas.image.width - 1, canvas.image.height - 1)
+    legend_box = (0, canvas.level_bottom, canvas.image.width - 1, canvas.image.height - 1)
     assert count_colour(canvas.image, PAASTAR_RGB, legend_box) > 0
 
 
@@ -273,10 +305,8 @@ def test_route_without_any_path_draws_just_the_level():
     report = analyse_route(Problem(level, PHYSICS), level.spawn, level.goal)
     assert not report.astar.found and not report.paastar.found
     canvas = route_canvas(level, report)
-    w, h = canvas.level_size
-    level_box = (0, 0, w - 1, h - 1)
-    assert count_colour(canvas.image, ASTAR_RGB, level_box) == 0
-    assert count_colour(canvas.image, PAASTAR_RGB, level_box) == 0
+    assert count_colour(canvas.image, ASTAR_RGB, level_box(canvas)) == 0
+    assert count_colour(canvas.image, PAASTAR_RGB, level_box(canvas)) == 0
     assert count_colour(canvas.image, SPAWN_RGB, canvas.box(report.start)) > 0
     assert count_colour(canvas.image, GOAL_RGB, canvas.box(report.goal)) > 0
     assert pixel(canvas, (2, 0)) == SOLID_RGB
@@ -286,8 +316,8 @@ def test_narrow_level_widens_for_the_legend_but_keeps_its_cells():
     level = parse_text("G\n.\n.\nS\n#\n")
     report = analyse_route(Problem(level, PHYSICS), level.spawn, level.goal)
     canvas = route_canvas(level, report)
-    assert canvas.image.width > level.width * canvas.scale  # room for the legend text
-    assert canvas.image.height == level.height * canvas.scale + canvas.legend_height
+    assert canvas.image.width == MIN_PICTURE_WIDTH > level.width * canvas.scale  # room for the legend
+    assert canvas.image.height == canvas.origin[1] + level.height * canvas.scale + canvas.legend_height
     assert pixel(canvas, (0, 4)) == SOLID_RGB
 
 
@@ -302,7 +332,7 @@ def test_route_with_explicit_small_scale():
     level, report = report_for(JUMPABLE)
     canvas = route_canvas(level, report, scale=5)
     assert canvas.scale == 5
-    assert canvas.image.height == level.height * 5 + canvas.legend_height
+    assert canvas.image.height == canvas.origin[1] + level.height * 5 + canvas.legend_height
     assert pixel(canvas, (7, 4)) == PAASTAR_RGB
 
 
