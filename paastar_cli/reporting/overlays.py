@@ -224,9 +224,13 @@ def _diamond(draw: ImageDraw.ImageDraw, c: tuple[float, float], r: float) -> Non
         pass
 
 
-def replay_failures(verify: dict | None) -> list[tuple[Cell, str]]:
+def replay_failures(verify) -> list[tuple[Cell, str]]:
     """Where and why the ``--verify`` replays failed: ``(cell, reason)`` per failure, from a
-    check's ``verify["failed"]`` or a path's ``verify`` (``executed`` false)."""
+    check's ``verify["failed"]`` or a path's ``verify`` (``executed`` false); ``verify`` is
+    the JSON-ready dict or a record with ``to_json()``
+    (:class:`~paastar_cli.sim.verify.CheckVerification`, ``PathVerification``)."""
+    if verify is not None and hasattr(verify, "to_json"):
+        verify = verify.to_json()
     if not verify:
         return []
     items = verify.get("failed")
@@ -242,7 +246,7 @@ def replay_failures(verify: dict | None) -> list[tuple[Cell, str]]:
     return out
 
 
-def draw_replay_failures(image: Image.Image, canvas: Canvas, verify: dict | None, stats: OverlayStats) -> None:
+def draw_replay_failures(image: Image.Image, canvas: Canvas, verify, stats: OverlayStats) -> None:
     """A magenta "!" diamond at each failed replay's divergence, with its reason beside it."""
     failures = replay_failures(verify)
     draw = ImageDraw.Draw(image)
