@@ -75,11 +75,14 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from .errors import LevelError
-from .levels.model import Cell, Level
+
+if TYPE_CHECKING:  # numpy and the level model load only when a marker is placed (start-up)
+    import numpy as np
+
+    from .levels.model import Cell, Level
 
 # Marker placements (see the module docstring), and the marker value meaning "no marker".
 PLACEMENTS = ("leftmost", "rightmost", "bottom", "top")
@@ -202,10 +205,13 @@ def legend(name: str) -> LegendPreset:
 def place(ground: np.ndarray, placement: str) -> Cell | None:
     """The ground position a placement picks, ``None`` when there is none.
 
+    >>> import numpy as np
     >>> g = np.array([[1, 0, 0, 0], [0, 0, 0, 0], [0, 1, 1, 1]], dtype=bool)
     >>> place(g, "leftmost"), place(g, "rightmost"), place(g, "bottom"), place(g, "top")
     ((1, 2), (3, 2), (1, 2), (0, 0))
     """
+    import numpy as np
+
     ys, xs = np.nonzero(ground)
     if len(xs) == 0:
         return None
@@ -228,6 +234,8 @@ def place(ground: np.ndarray, placement: str) -> Cell | None:
 def place_markers(level: Level, spawn: str | None, goal: str | None, ground: np.ndarray) -> Level:
     """``level`` with its spawn and/or goal placed (``spawn``/``goal`` a placement or ``None``
     to leave that marker as loaded). ``ground`` is the agent's ground-position grid."""
+    from .levels.model import Level
+
     cells: dict[str, Cell | None] = {"spawn": level.spawn, "goal": level.goal}
     for name, placement in (("spawn", spawn), ("goal", goal)):
         if placement is None:

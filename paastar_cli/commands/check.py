@@ -5,15 +5,12 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import TYPE_CHECKING, Annotated, Optional
 
 import typer
 
-from ..config import parse_fail_on
+from ..defaults import DEFAULT_MAX_EXPANSIONS, DEFAULT_TRAJECTORY
 from ..errors import PaastarError, UsageError
-from ..pipeline import CheckOptions, FileResult, Summary, check_file, exit_code, summary_fail_on
-from ..search.filters import DEFAULT_TRAJECTORY
-from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
     Agent,
     Bottom,
@@ -42,12 +39,17 @@ from .common import (
 )
 from .inputs import expand, run_all
 
+if TYPE_CHECKING:  # the pipeline (and the search under it) loads when a check runs, not for --help
+    from ..pipeline import CheckOptions, FileResult
+
 
 def fail_on_categories(values: list[str] | None) -> tuple[str, ...] | None:
     """The --fail-on flags as categories; ``None`` when none was given (the configuration,
     else the default, decides)."""
     if not values:
         return None
+    from ..config import parse_fail_on
+
     try:
         return parse_fail_on(values)
     except ValueError as exc:
@@ -64,6 +66,8 @@ class _Job:
 
 
 def _check_one(job: _Job, progress=None) -> FileResult:
+    from ..pipeline import check_file
+
     return check_file(job.path, job.options, job.image, progress)
 
 
@@ -165,6 +169,7 @@ def check(
     quoted glob such as 'levels/**/*.txt'.
     """
     from ..analysis.engines import ENGINES
+    from ..pipeline import CheckOptions, Summary, exit_code, summary_fail_on
 
     try:
         reporter = get_reporter(fmt)

@@ -12,22 +12,34 @@ text states the built-in default.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import TYPE_CHECKING, Annotated, Any, Optional
 
 import typer
 
+# Only what the options' help text needs is imported here: ``paastar check --help`` must not
+# load numpy, the levels or the search (start-up time, issue 13; tests/test_startup.py).
 from .. import presets, reporting
-from ..body import parse_agent
-from ..config import CommandLine, legend_names
+from ..config import legend_names
 from ..errors import PaastarError, UsageError
 from ..exitcodes import EXIT_ERROR
-from ..levels import BottomEdge, Level
-from ..levels.model import Cell
 from ..physics import DEFAULT_GRAVITY, DEFAULT_JUMP_DISTANCE, DEFAULT_JUMP_HEIGHT, resolve_profile
-from ..pipeline import load_configured, marker_label, problem_for, resolver
-from ..search.problem import Problem
 
-__all__ = ["load_configured", "marker_label", "problem_for", "resolver"]  # re-exported
+if TYPE_CHECKING:
+    from ..config import CommandLine
+    from ..levels import Level
+    from ..levels.model import Cell
+    from ..search.problem import Problem
+
+_FROM_PIPELINE = ("load_configured", "marker_label", "problem_for", "resolver")
+__all__ = list(_FROM_PIPELINE)  # re-exported from the pipeline, imported on first use
+
+
+def __getattr__(name: str) -> Any:
+    if name in _FROM_PIPELINE:
+        from .. import pipeline
+
+        return getattr(pipeline, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 # Options shared by the commands that load a level and set up the physics ----------------
 
@@ -167,6 +179,10 @@ def build_problem(
     bottom: str,
 ) -> Problem:
     """A problem from explicit physics flags (no configuration)."""
+    from ..body import parse_agent
+    from ..levels import BottomEdge
+    from ..search.problem import Problem
+
     try:
         body = parse_agent(agent)
         physics = resolve_profile(jump_height, jump_distance, gravity, run_speed, jump_speed)
@@ -199,6 +215,10 @@ def command_line(
 ) -> CommandLine:
     """The flags the user gave, checked once before any file is read: an agent that does not
     parse, two flags of one pair, a bad --bottom or an unknown --legend are usage errors."""
+    from ..body import parse_agent
+    from ..config import CommandLine
+    from ..levels import BottomEdge
+
     agent = physics.get("agent")
     bottom = physics.get("bottom")
     try:

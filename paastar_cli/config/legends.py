@@ -13,6 +13,7 @@ from ..errors import ConfigError
 from ..levels.image import PngLegend, format_rgb
 from ..levels.model import Tile
 from ..levels.text import DEFAULT_LEGEND, TextLegend
+from .names import legend_names as legend_names  # re-exported
 from .schema import DEFAULT_LEGEND_NAME, MARKERS, TILE_CLASSES, Sourced
 
 if TYPE_CHECKING:
@@ -105,11 +106,6 @@ class _Legend:
                     if culprit.where is None:
                         raise ConfigError(f"{label}: {msg}")
                     raise ConfigError(f"{culprit.where[0]}: {culprit.where[1]}: {msg}")
-
-
-def legend_names() -> list[str]:
-    """The legend names ``legend =`` and ``--legend`` take: ``default`` and the presets."""
-    return [DEFAULT_LEGEND_NAME, *presets.LEGENDS]
 
 
 def _char(marker: str) -> str:

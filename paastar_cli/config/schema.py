@@ -111,8 +111,7 @@ TILE_CLASSES: dict[str, Tile] = {
 MARKERS = ("spawn", "goal")
 TOP_KEYS = ("fail_on", "profile", "physics", "profiles", "legend", "overrides")
 OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on")
-DEFAULT_PROFILE = "default"  # the name of the [physics] table as a profile
-DEFAULT_LEGEND_NAME = "default"  # the built-in default legend, as a legend name
+from .names import DEFAULT_LEGEND_NAME, DEFAULT_PROFILE  # noqa: E402,F401 (re-exported)
 
 
 @dataclass(frozen=True)

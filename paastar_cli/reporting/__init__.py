@@ -8,15 +8,15 @@ out)``, where ``results`` are the pipeline's records for one command run
 :class:`~paastar_cli.pipeline.Summary` (the command, the file order, ``--fail-on`` and the
 exit code, decided once). A reporter turns records into text on a stream and decides
 nothing; none of them is imported by the core. Unknown format names are errors that list
-the known ones. A new format is a module with ``write`` and one line in :data:`_FORMATS`.
+the known ones. A new format is a module with ``write`` and one line in :data:`_FORMATS` (imported on
+first use).
 """
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Sequence
 from typing import Any, Protocol, TextIO
-
-from . import github_format, json_format, sarif_format, table_format
 
 
 class Reporter(Protocol):
@@ -27,11 +27,13 @@ class Reporter(Protocol):
         ...
 
 
-_FORMATS: dict[str, Reporter] = {
-    "table": table_format,  # type: ignore[dict-item]
-    "json": json_format,  # type: ignore[dict-item]
-    "github": github_format,  # type: ignore[dict-item]
-    "sarif": sarif_format,  # type: ignore[dict-item]
+# Format name -> its module. Modules are imported when a format is asked for, so listing the
+# names (``--help``) costs nothing at start-up (issue 13).
+_FORMATS: dict[str, str] = {
+    "table": "table_format",
+    "json": "json_format",
+    "github": "github_format",
+    "sarif": "sarif_format",
 }
 
 
@@ -43,6 +45,7 @@ def names() -> list[str]:
 def get(name: str) -> Reporter:
     """The reporter called ``name``; a KeyError naming the known ones otherwise."""
     try:
-        return _FORMATS[name]
+        module = _FORMATS[name]
     except KeyError:
         raise KeyError(f"unknown format {name!r} (known: {', '.join(_FORMATS)})") from None
+    return importlib.import_module(f".{module}", __name__)  # type: ignore[return-value]

@@ -24,7 +24,7 @@ from .filters import MOVES, PAPER, ChainSet, Reject
 from .state import FALLING, GROUNDED, MODE_NAMES, State
 
 
-DEFAULT_MAX_EXPANSIONS = 2_000_000  # states; a search that hits it answers "unknown"
+from ..defaults import DEFAULT_MAX_EXPANSIONS  # noqa: E402,F401 (2,000,000 states; re-exported)
 
 
 @dataclass(frozen=True)

@@ -196,7 +196,7 @@ TRAJECTORY_MODES = {"paper": PAPER, "exact": EXACT}
 # generated levels and the examples, "paper" reported 20% of truly unreachable pairs as
 # reachable. The library's Problem keeps the paper's chains (and `paastar bench` uses them),
 # so the paper's experiment is reproduced as published.
-DEFAULT_TRAJECTORY = "exact"
+from ...defaults import DEFAULT_TRAJECTORY  # noqa: E402,F401 ("exact"; re-exported)
 
 
 def chains_for(trajectory: str) -> ChainSet:
