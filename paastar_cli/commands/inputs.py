@@ -4,7 +4,9 @@ An argument may be a file, a directory (every level file under it, recursively) 
 pattern (``levels/**/*.txt``, expanded here for shells and CI runners that pass it quoted).
 Order is the order given, then sorted within each directory or pattern, duplicates once, so
 output is deterministic. In a directory, PNG files that a Tiled map or tileset there uses as
-its tileset image are not levels and are skipped. A name that matches nothing is kept, so that loading it reports
+its tileset image are not levels and are skipped, and so are Godot scenes without a tile map,
+``.json`` files that are not Ogmo levels and LDtk's ``.ldtkl`` files (their project lists
+them). An LDtk project stands for its levels, ``world.ldtk#Level_0`` each. A name that matches nothing is kept, so that loading it reports
 "no such file" like any other bad input.
 """
 
@@ -18,7 +20,9 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import TypeVar
 
-LEVEL_SUFFIXES = (".txt", ".png", ".tmx", ".tmj")
+from ..levels import is_level_file, world_members
+
+LEVEL_SUFFIXES = (".txt", ".png", ".tmx", ".tmj", ".ldtk", ".tscn", ".json")
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -51,10 +55,11 @@ def expand(args: Iterable[Path | str]) -> list[Path]:
     seen: set[str] = set()
 
     def add(p: Path) -> None:
-        key = os.path.normpath(str(p))
-        if key not in seen:
-            seen.add(key)
-            out.append(p)
+        for name in world_members(p):
+            key = os.path.normpath(name)
+            if key not in seen:
+                seen.add(key)
+                out.append(Path(name))
 
     for arg in args:
         text = str(arg)
@@ -62,7 +67,12 @@ def expand(args: Iterable[Path | str]) -> list[Path]:
         if path.is_dir():
             skip = _tileset_images(path)
             for p in sorted(path.rglob("*")):
-                if p.is_file() and p.suffix.lower() in LEVEL_SUFFIXES and p.resolve() not in skip:
+                if (
+                    p.is_file()
+                    and p.suffix.lower() in LEVEL_SUFFIXES
+                    and p.resolve() not in skip
+                    and is_level_file(p)
+                ):
                     add(p)
         elif not path.exists() and glob.has_magic(text):
             for m in sorted(glob.glob(text, recursive=True)):
