@@ -71,13 +71,17 @@ def split_level_name(path: str | Path) -> tuple[Path, str | None]:
 def world_members(path: str | Path) -> list[str]:
     """The names to check for ``path``: ``world.ldtk#<identifier>`` for each level of an LDtk
     project, else the path itself (also when the project cannot be read: loading it then
-    reports why)."""
+    reports why). A separate ``.ldtkl`` level file is named through its project, so giving
+both never checks a level twice."""
     p = Path(path)
-    if p.suffix.lower() != ".ldtk" or not p.is_file():
+    if p.suffix.lower() not in _WORLD_SUFFIXES or not p.is_file():
         return [str(path)]
-    from .ldtk import level_names
+    from .ldtk import level_names, project_of
 
     try:
+        if p.suffix.lower() == ".ldtkl":  # a separate level file: its project's name for it
+            project, ident = project_of(p)
+            return [f"{project}#{ident}"]
         return [f"{path}#{name}" for name in level_names(p)]
     except PaastarError:
         return [str(path)]

@@ -99,12 +99,12 @@ def level_names(path: str | Path) -> list[str]:
     """The identifiers of a project's levels, in the file's order (a ``.ldtkl`` has one)."""
     path = Path(path)
     if path.suffix.lower() == ".ldtkl":
-        project, ident = _project_of(path)
+        project, ident = project_of(path)
         return [ident]
     return [lv["identifier"] for lv in _levels(str(path), _project(path))]
 
 
-def _project_of(level_file: Path) -> tuple[Path, str]:
+def project_of(level_file: Path) -> tuple[Path, str]:
     """The project that lists ``level_file`` (a ``.ldtkl``) and the level's identifier there."""
     label = str(level_file)
     data = read_json(level_file, label)
@@ -276,7 +276,7 @@ def load_ldtk_levels(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS)
     """Every level of a project as ``(identifier, Level)``, in the file's order."""
     path = Path(path)
     if path.suffix.lower() == ".ldtkl":
-        project, ident = _project_of(path)
+        project, ident = project_of(path)
         return [(ident, load_ldtk(project, ident, options))]
     data = _project(path)
     return [(lv["identifier"], _level(path, data, lv, options)) for lv in _levels(str(path), data)]
@@ -287,7 +287,7 @@ def load_ldtk(path: str | Path, identifier: str | None = None, options: EditorOp
     ``.ldtkl`` file is its own level (``identifier`` must then be its own or ``None``)."""
     path = Path(path)
     if path.suffix.lower() == ".ldtkl":
-        project, ident = _project_of(path)
+        project, ident = project_of(path)
         if identifier not in (None, ident):
             raise LevelError(f"{path}: this level file holds {ident!r}, not {identifier!r}")
         path, identifier = project, ident
