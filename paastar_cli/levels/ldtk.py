@@ -210,12 +210,12 @@ def _level(project: Path, data: dict[str, Any], lv: dict[str, Any], options: Edi
         raise LevelError(f"{label}: {what} has no intGridCsv list (LDtk 1.0+ writes one)")
     if len(csv) != w * h:
         raise LevelError(f"{label}: {what} has {len(csv)} values; {w} x {h} needs {w * h}")
+    if not all(type(v) is int for v in csv):  # numpy would quietly turn "1" or 1.5 into 1
+        raise LevelError(f"{label}: {what} has values that are not whole numbers")
     try:
-        if any(isinstance(v, bool) for v in csv):
-            raise TypeError
         values = np.array(csv, dtype=np.int64).reshape(h, w)
-    except (TypeError, ValueError, OverflowError):
-        raise LevelError(f"{label}: {what} has values that are not whole numbers") from None
+    except OverflowError:
+        raise LevelError(f"{label}: {what} has values that are too large") from None
     if values.size and values.min() < 0:
         raise LevelError(f"{label}: {what} has a negative value {int(values.min())}")
 

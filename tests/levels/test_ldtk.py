@@ -1,0 +1,334 @@
+"""LDtk projects: IntGrid collision by identifier, entity markers, worlds of several levels
+(``world.ldtk#Level_0``), separate ``.ldtkl`` files, the pinned jsonVersion, hostile files,
+the shipped example and the real samples in ../shared/corpus/editors/ldtk."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from paastar_cli.cli import app
+from paastar_cli.commands.inputs import expand
+from paastar_cli.errors import LevelError
+from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from paastar_cli.levels import EditorOptions, Tile, load_level, world_members
+from paastar_cli.levels.ldtk import load_ldtk, load_ldtk_levels
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "ldtk" / "world.ldtk"
+CORPUS = ROOT.parent / "shared" / "corpus" / "editors" / "ldtk"
+ENV = {"COLUMNS": "200", "NO_COLOR": "1", "TERM": "dumb"}
+runner = CliRunner()
+
+
+def project(levels: dict[str, tuple[str, list[tuple[str, int, int]]]], values=None, version="1.5.3") -> dict:
+    """A minimal project: each level is (sketch, [(entity, x px, y px)]) with ``#`` = 1,
+    ``=`` = 2, ``^`` = 3 in an IntGrid layer 'Collision' of 16 px cells."""
+    values = values or [(1, "walls"), (2, "one_way"), (3, "Hazard")]
+    out_levels = []
+    for ident, (sketch, ents) in levels.items():
+        rows = sketch.split()
+        w, h = len(rows[0]), len(rows)
+        csv = [{"#": 1, "=": 2, "^": 3, "4": 4}.get(c, 0) for row in rows for c in row]
+        out_levels.append({
+            "identifier": ident, "iid": ident, "uid": len(out_levels), "pxWid": w * 16, "pxHei": h * 16,
+            "externalRelPath": None,
+            "layerInstances": [
+                {"__identifier": "Entities", "__type": "Entities", "__cWid": w, "__cHei": h, "__gridSize": 16,
+                 "__pxTotalOffsetX": 0, "__pxTotalOffsetY": 0, "layerDefUid": 2, "intGridCsv": [],
+                 "entityInstances": [
+                     {"__identifier": n, "__pivot": [0.5, 1], "px": [x, y], "width": 16, "height": 16}
+                     for n, x, y in ents]},
+                {"__identifier": "Collision", "__type": "IntGrid", "__cWid": w, "__cHei": h, "__gridSize": 16,
+                 "__pxTotalOffsetX": 0, "__pxTotalOffsetY": 0, "layerDefUid": 1, "intGridCsv": csv,
+                 "entityInstances": []},
+            ],
+        })
+    return {
+        "__header__": {"fileType": "LDtk Project JSON", "app": "LDtk", "appVersion": version},
+        "jsonVersion": version,
+        "defs": {"layers": [
+            {"identifier": "Collision", "type": "IntGrid", "uid": 1, "gridSize": 16,
+             "intGridValues": [{"value": v, "identifier": i} for v, i in values]},
+            {"identifier": "Entities", "type": "Entities", "uid": 2, "gridSize": 16, "intGridValues": []},
+        ]},
+        "levels": out_levels,
+        "worlds": [],
+    }
+
+
+LEVEL = """
+......
+..=...
+.#..^.
+######
+"""
+
+
+def write(tmp_path: Path, data: dict, name: str = "world.ldtk") -> Path:
+    p = tmp_path / name
+    p.write_text(json.dumps(data))
+    return p
+
+
+def test_values_map_to_classes_by_identifier(tmp_path: Path) -> None:
+    p = write(tmp_path, project({"Level_0": (LEVEL, [("Spawn", 8, 48), ("goal", 88, 16)])}))
+    level = load_ldtk(p)
+    assert level.tiles.tolist() == [
+        [0, 0, 0, 0, 0, 0],
+        [0, 0, Tile.ONE_WAY, 0, 0, 0],
+        [0, Tile.SOLID, 0, 0, Tile.HAZARD, 0],
+        [Tile.SOLID] * 6,
+    ]
+    # Entities with a bottom pivot on a tile's top edge mark the cell above it.
+    assert level.spawn == (0, 2) and level.goal == (5, 0)
+    assert level.source == f"{p}#Level_0"
+
+
+def test_configured_values_win_by_value_or_identifier(tmp_path: Path) -> None:
+    p = write(tmp_path, project({"Level_0": (LEVEL, [])}))
+    by_value = load_ldtk(p, options=EditorOptions(values={"2": "solid"}))
+    assert by_value.tiles[1, 2] == Tile.SOLID
+    by_ident = load_ldtk(p, options=EditorOptions(values={"HAZARD": "empty", "walls": "one-way"}))
+    assert by_ident.tiles[2, 4] == Tile.EMPTY and by_ident.tiles[3, 0] == Tile.ONE_WAY
+    with pytest.raises(LevelError, match="unknown tile class 'lava'"):
+        EditorOptions(values={"3": "lava"})
+
+
+def test_a_value_without_a_definition_is_solid(tmp_path: Path) -> None:
+    p = write(tmp_path, project({"L": ("4.\n..", [])}))
+    assert load_ldtk(p).tiles[0, 0] == Tile.SOLID
+
+
+def test_ladder_is_read_as_empty_with_a_warning(tmp_path: Path) -> None:
+    p = write(tmp_path, project({"L": ("4.\n##", [])}, values=[(1, "dirt"), (4, "ladder")]))
+    level = load_ldtk(p)
+    assert level.tiles[0, 0] == Tile.EMPTY
+    assert any("ladder" in w for w in level.warnings)
+
+
+def test_collision_layer_by_name_else_first_intgrid(tmp_path: Path) -> None:
+    data = project({"L": (LEVEL, [])})
+    data["levels"][0]["layerInstances"][1]["__identifier"] = "Terrain"
+    p = write(tmp_path, data)
+    assert load_ldtk(p).tiles[3].all()  # no layer named collision: the first IntGrid layer
+    other = copy.deepcopy(data["levels"][0]["layerInstances"][1])
+    other["__identifier"] = "COLLISION"
+    other["intGridCsv"] = [0] * len(other["intGridCsv"])
+    data["levels"][0]["layerInstances"].append(other)
+    p = write(tmp_path, data)
+    assert not load_ldtk(p).tiles.any()  # the layer named collision (any case) wins
+    assert load_ldtk(p, options=EditorOptions(layer="terrain")).tiles[3].all()
+    with pytest.raises(LevelError, match="no IntGrid layer named 'Walls'"):
+        load_ldtk(p, options=EditorOptions(layer="Walls"))
+
+
+def test_markers_by_configured_names_first_of_several_wins(tmp_path: Path) -> None:
+    ents = [("Player", 8, 48), ("Door", 88, 48), ("Door", 40, 16)]
+    p = write(tmp_path, project({"L": (LEVEL, ents)}))
+    level = load_ldtk(p, options=EditorOptions(spawn="player", goal="DOOR"))
+    assert level.spawn == (0, 2) and level.goal == (5, 2)
+    assert any("2 goal markers named 'DOOR'" in w for w in level.warnings)
+    assert load_ldtk(p).spawn is None  # the default names are spawn and goal
+
+
+@pytest.mark.parametrize(
+    "ents, message",
+    [
+        ([("Spawn", 24, 48)], "spawn inside a solid"),
+        ([("Spawn", 8, 200)], "outside the level"),
+        ([("Spawn", 8, 48), ("Goal", 8, 48)], "spawn and goal mark the same cell"),
+    ],
+)
+def test_bad_markers(tmp_path: Path, ents, message: str) -> None:
+    p = write(tmp_path, project({"L": (LEVEL, ents)}))
+    with pytest.raises(LevelError, match=message):
+        load_ldtk(p)
+
+
+def test_a_world_is_every_level_by_identifier(tmp_path: Path) -> None:
+    p = write(tmp_path, project({"Level_0": (LEVEL, []), "Level_1": (LEVEL, [])}))
+    assert world_members(p) == [f"{p}#Level_0", f"{p}#Level_1"]
+    assert [n for n, _ in load_ldtk_levels(p)] == ["Level_0", "Level_1"]
+    assert load_level(f"{p}#Level_1").source == f"{p}#Level_1"
+    with pytest.raises(LevelError, match=r"2 levels \(Level_0, Level_1\); name one as .*#Level_0"):
+        load_level(p)
+    with pytest.raises(LevelError, match="no level 'Nope'"):
+        load_level(f"{p}#Nope")
+    # A directory lists the project as its levels.
+    assert [str(x) for x in expand([tmp_path])] == [f"{p}#Level_0", f"{p}#Level_1"]
+
+
+@pytest.mark.parametrize("version", ["0.9.3", "1.6.0", "2.0.0"])
+def test_versions_outside_the_range_are_refused_by_name(tmp_path: Path, version: str) -> None:
+    p = write(tmp_path, project({"L": (LEVEL, [])}, version=version))
+    with pytest.raises(LevelError, match=rf"jsonVersion {version} is not supported \(paastar reads 1.0.0 to 1.5.x\)"):
+        load_ldtk(p)
+
+
+@pytest.mark.parametrize("version", ["1.0.0", "1.3.4", "1.5.3"])
+def test_versions_in_the_range_load(tmp_path: Path, version: str) -> None:
+    assert load_ldtk(write(tmp_path, project({"L": (LEVEL, [])}, version=version))).width == 6
+
+
+def _mutate(data: dict, how: str) -> dict:
+    layer = data["levels"][0]["layerInstances"][1]
+    if how == "short csv":
+        layer["intGridCsv"] = layer["intGridCsv"][:-3]
+    elif how == "text in csv":
+        layer["intGridCsv"][0] = "1"
+    elif how == "negative":
+        layer["intGridCsv"][0] = -1
+    elif how == "huge":
+        layer["__cWid"] = 100_000
+        layer["__cHei"] = 100_000
+    elif how == "no version":
+        del data["jsonVersion"]
+    elif how == "bad version":
+        data["jsonVersion"] = "latest"
+    elif how == "no levels":
+        data["levels"] = []
+    elif how == "no intgrid":
+        data["levels"][0]["layerInstances"] = data["levels"][0]["layerInstances"][:1]
+    elif how == "same identifier":
+        data["levels"].append(copy.deepcopy(data["levels"][0]))
+    return data
+
+
+@pytest.mark.parametrize(
+    "how, message",
+    [
+        ("short csv", r"has 21 values; 6 x 4 needs 24"),
+        ("text in csv", "not whole numbers"),
+        ("negative", "negative value"),
+        ("huge", "paastar reads at most"),
+        ("no version", "not an LDtk project"),
+        ("bad version", "'latest' is not a version number"),
+        ("no levels", "no levels"),
+        ("no intgrid", "no IntGrid layer"),
+        ("same identifier", "two levels named 'L'"),
+    ],
+)
+def test_malformed_projects_give_one_line_errors(tmp_path: Path, how: str, message: str) -> None:
+    p = write(tmp_path, _mutate(project({"L": (LEVEL, [])}), how))
+    with pytest.raises(LevelError, match=message) as err:
+        load_level(f"{p}#L" if how != "no levels" else p)
+    assert "\n" not in str(err.value) and str(p) in str(err.value)
+
+
+def test_json_syntax_errors_are_located(tmp_path: Path) -> None:
+    p = tmp_path / "w.ldtk"
+    p.write_text('{\n  "jsonVersion": "1.5.3",\n  "levels": [,]\n}')
+    with pytest.raises(LevelError, match=rf"^{p}:3:14: malformed JSON"):
+        load_level(p)
+
+
+def _separate(tmp_path: Path, rel: str = "world/Level_0.ldtkl") -> Path:
+    data = project({"Level_0": (LEVEL, [("Spawn", 8, 48)])})
+    lv = data["levels"][0]
+    body = {"identifier": "Level_0", "iid": "Level_0", "layerInstances": lv["layerInstances"]}
+    lv["layerInstances"] = None
+    lv["externalRelPath"] = rel
+    (tmp_path / "world").mkdir()
+    (tmp_path / "world" / "Level_0.ldtkl").write_text(json.dumps(body))
+    return write(tmp_path, data)
+
+
+def test_separate_level_files(tmp_path: Path) -> None:
+    p = _separate(tmp_path)
+    level = load_level(f"{p}#Level_0")
+    assert level.spawn == (0, 2) and level.tiles[3].all()
+    # A .ldtkl given by itself is read, and named, through its project, so a project and its
+    # level file together check the level once.
+    ldtkl = tmp_path / "world" / "Level_0.ldtkl"
+    assert load_level(ldtkl).source == f"{p}#Level_0"
+    assert [str(x) for x in expand([p, ldtkl])] == [f"{p}#Level_0"]
+    assert [str(x) for x in expand([tmp_path])] == [f"{p}#Level_0"]  # .ldtkl skipped in folders
+
+
+def test_separate_level_paths_stay_inside_the_project(tmp_path: Path) -> None:
+    inner = tmp_path / "proj"
+    inner.mkdir()
+    p = _separate(inner, rel="../outside.ldtkl")
+    (tmp_path / "outside.ldtkl").write_text("{}")
+    with pytest.raises(LevelError, match="points outside the project's folder"):
+        load_level(f"{p}#Level_0")
+
+
+def test_an_orphan_ldtkl_says_so(tmp_path: Path) -> None:
+    (tmp_path / "lost").mkdir()
+    f = tmp_path / "lost" / "x.ldtkl"
+    f.write_text(json.dumps({"identifier": "x", "layerInstances": []}))
+    with pytest.raises(LevelError, match="no LDtk project lists this level"):
+        load_level(f)
+
+
+def test_the_example_world() -> None:
+    levels = dict(load_ldtk_levels(EXAMPLE))
+    assert list(levels) == ["Level_0", "Level_1"]
+    l0 = levels["Level_0"]
+    assert l0.spawn == (3, 8) and l0.goal == (18, 4)
+    assert (l0.tiles == Tile.ONE_WAY).sum() == 7 and (l0.tiles == Tile.HAZARD).sum() == 3
+
+
+def test_check_reports_every_level_of_the_example_world() -> None:
+    r = runner.invoke(app, ["check", str(EXAMPLE), "--no-config", "--format", "json"], env=ENV)
+    assert r.exit_code == EXIT_FAIL, r.output
+    files = {f["path"].rsplit("#", 1)[1]: f for f in json.loads(r.stdout)["files"]}
+    assert files["Level_0"]["goal_reachable"] is True
+    assert files["Level_1"]["goal_reachable"] is False  # its goal is 5 cells up, a jump is 4
+
+
+def test_one_bad_level_does_not_stop_the_others(tmp_path: Path) -> None:
+    data = project({"Good": (LEVEL, [("Spawn", 8, 48)]), "Bad": (LEVEL, [("Spawn", 24, 48)])})
+    p = write(tmp_path, data)
+    r = runner.invoke(app, ["check", str(p), "--no-config", "--format", "json"], env=ENV)
+    assert r.exit_code == EXIT_ERROR
+    assert f"error: {p}#Bad: spawn inside a solid" in r.stderr
+    files = {f["path"]: f for f in json.loads(r.stdout)["files"]}
+    assert list(files) == [f"{p}#Good", f"{p}#Bad"]
+    assert files[f"{p}#Good"]["ok"] and "goal_reachable" in files[f"{p}#Good"]
+    assert not files[f"{p}#Bad"]["ok"] and "spawn inside a solid" in files[f"{p}#Bad"]["error"]
+
+
+# --- the real samples (skipped without ../shared) --------------------------------------------
+
+needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/corpus/editors is absent")
+
+# The configuration the README documents for LDtk's platformer sample: its entities are
+# Player and Door; its IntGrid identifiers dirt and stone are solid by default and ladder is
+# read as empty (no ladder mechanics yet).
+SAMPLE_OPTIONS = EditorOptions(spawn="Player", goal="Door")
+
+
+@needs_corpus
+def test_the_platformer_sample_loads_every_level() -> None:
+    levels = dict(load_ldtk_levels(CORPUS / "Typical_2D_platformer_example.ldtk", SAMPLE_OPTIONS))
+    assert list(levels) == ["Your_typical_2D_platformer", "Top", "Bottom", "World_Level_3"]
+    first = levels["Your_typical_2D_platformer"]
+    assert (first.width, first.height) == (53, 21)
+    # LDtk's own __grid for the Player is [11, 12] and for the first Door [27, 17].
+    assert first.spawn == (11, 12) and first.goal == (27, 17)
+    assert levels["Bottom"].spawn is None  # no Player there: checked in all-pairs mode
+
+
+@needs_corpus
+def test_the_separate_files_sample_loads_through_its_project() -> None:
+    project_file = CORPUS / "SeparateLevelFiles.ldtk"
+    levels = load_ldtk_levels(project_file)
+    assert [n for n, _ in levels] == ["World_Level_0", "World_Level_1", "World_Level_2"]
+    assert all(lv.width == 15 and lv.height == 15 and lv.tiles.any() for _, lv in levels)
+    single = load_level(CORPUS / "SeparateLevelFiles" / "World_Level_1.ldtkl")
+    assert single.source == f"{project_file}#World_Level_1"
+
+
+@needs_corpus
+def test_every_sample_level_checks() -> None:
+    r = runner.invoke(app, ["check", str(CORPUS), "--no-config", "--format", "json"], env=ENV)
+    assert r.exit_code in (EXIT_OK, EXIT_FAIL), r.output
+    paths = [f["path"] for f in json.loads(r.stdout)["files"]]
+    assert len(paths) == 7 and all("#" in p for p in paths)
