@@ -28,7 +28,7 @@ T = TypeVar("T")
 R = TypeVar("R")
 
 
-_IMAGE_REF = re.compile(r"""(?:<image\b[^>]*\bsource|"image")\s*[=:]\s*["']([^"']+\.png)["']""", re.I)
+_IMAGE_REF = re.compile(r"""(?:<image\b[^>]*\bsource|"image")\s*[=:]\s*["']([^"']+\.png)["']""", re.IGNORECASE)
 
 
 def _tileset_images(folder: Path) -> set[Path]:

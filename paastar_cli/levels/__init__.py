@@ -22,8 +22,8 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from ..errors import LevelError, PaastarError
-from .image import PNG_SIGNATURE, load_png, save_png, sniff_image_format
 from .editor import DEFAULT_OPTIONS, EditorOptions
+from .image import PNG_SIGNATURE, load_png, save_png, sniff_image_format
 from .model import BottomEdge, Level, Tile
 from .text import DEFAULT_LEGEND, TextLegend, load_text, parse_text, to_text
 
@@ -37,13 +37,13 @@ __all__ = [
     "Tile",
     "is_level_file",
     "load_level",
-    "split_level_name",
-    "world_members",
     "load_png",
     "load_text",
     "parse_text",
     "save_png",
+    "split_level_name",
     "to_text",
+    "world_members",
 ]
 
 
@@ -99,7 +99,7 @@ def is_level_file(path: Path) -> bool:
             text = path.read_bytes().decode("utf-8", errors="replace")
         except OSError:
             return True
-        return bool(re.search(r'^\[node\b[^\]]*\btype="(TileMapLayer|TileMap)"', text, re.M))
+        return bool(re.search(r'^\[node\b[^\]]*\btype="(TileMapLayer|TileMap)"', text, re.MULTILINE))
     if suffix == ".json":
         return _json_kind(path) == "ogmo"
     return True

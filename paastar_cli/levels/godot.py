@@ -49,8 +49,16 @@ from typing import Any
 import numpy as np
 
 from ..errors import LevelError, located
-from .editor import DEFAULT_OPTIONS, EditorOptions, Markers, check_cells, decode_utf8, foot_cell, read_bytes
-from .model import Tile
+from .editor import (
+    DEFAULT_OPTIONS,
+    EditorOptions,
+    Markers,
+    check_cells,
+    decode_utf8,
+    foot_cell,
+    read_bytes,
+)
+from .model import Level, Tile
 
 SUFFIXES = (".tscn",)
 DEFAULT_LAYER = "collision"
@@ -544,8 +552,6 @@ def _node_path(sec: Section) -> tuple[str, str | None]:
 
 def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Level:
     """Load a Godot 4 scene (see the module docstring for the rules)."""
-    from .model import Level
-
     path = Path(path)
     label = str(path)
     scene = _parse_file(path, label)
@@ -595,19 +601,19 @@ def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Le
     layers: list[_Layer] = []
     ignored = {"bodies": 0, "instances": 0}
     for sec, npath in nodes:
-        kind = sec.attrs.get("type")
+        node_type = sec.attrs.get("type")
         name = str(sec.attrs.get("name", ""))
         if "instance" in sec.attrs:
             ignored["instances"] += 1
-        if kind in _BODY_TYPES:
+        if node_type in _BODY_TYPES:
             ignored["bodies"] += 1
-        if kind == "TileMapLayer":
+        if node_type == "TileMapLayer":
             if sec.get("enabled", True) is False or sec.get("collision_enabled", True) is False:
                 continue
             entry = sec.props.get("tile_map_data")
             cells = _tile_map_data(label, *entry) if entry else np.zeros((0, 6), dtype=np.int64)
             layers.append(_Layer(name, npath, cells, tile_set_of(sec), positions[npath]))
-        elif kind == "TileMap":
+        elif node_type == "TileMap":
             tmfmt = sec.get("format", 1)
             has_layers = [k for k in sec.props if re.fullmatch(r"layer_\d+/tile_data", k)]
             if has_layers and tmfmt != 2:
@@ -715,8 +721,8 @@ def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Le
             "scenes (moving platforms, enemies, ...) are not read; only the tile map is judged"
         )
     warnings.append(f"{label}: the grid is the {width} x {height}-tile box around the tiles; cell (0, 0) is Godot cell ({lo_x}, {lo_y})")
-    for role, (cx, cy), desc in mark_cells:
-        marks.add(role, (cx - lo_x, cy - lo_y), desc)
+    for role, (mx, my), desc in mark_cells:
+        marks.add(role, (mx - lo_x, my - lo_y), desc)
     spawn, goal, mark_warnings = marks.finish(grid, width, height)
     warnings.extend(mark_warnings)
     return Level(tiles=grid, source=label, spawn=spawn, goal=goal, warnings=tuple(dict.fromkeys(warnings)))

@@ -99,8 +99,7 @@ def level_names(path: str | Path) -> list[str]:
     """The identifiers of a project's levels, in the file's order (a ``.ldtkl`` has one)."""
     path = Path(path)
     if path.suffix.lower() == ".ldtkl":
-        project, ident = project_of(path)
-        return [ident]
+        return [project_of(path)[1]]
     return [lv["identifier"] for lv in _levels(str(path), _project(path))]
 
 

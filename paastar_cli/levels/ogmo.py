@@ -31,7 +31,16 @@ from typing import Any
 import numpy as np
 
 from ..errors import LevelError
-from .editor import DEFAULT_OPTIONS, EditorOptions, Markers, check_cells, foot_cell, number, read_json, resolve_class
+from .editor import (
+    DEFAULT_OPTIONS,
+    EditorOptions,
+    Markers,
+    check_cells,
+    foot_cell,
+    number,
+    read_json,
+    resolve_class,
+)
 from .model import Level, Tile
 
 SUFFIXES = (".json",)
