@@ -155,9 +155,10 @@ def _external(label: str, project: Path, lv: dict[str, Any]) -> list[Any]:
 
 
 def _int_grid_classes(
-    label: str, layer_def: dict[str, Any] | None, options: EditorOptions, warnings: list[str]
+    label: str, layer_def: dict[str, Any] | None, options: EditorOptions, warnings: dict[int, str]
 ) -> dict[int, Tile]:
-    """Value -> class for the values the layer's definition names; others are resolved lazily."""
+    """Value -> class for the values the layer's definition names; others are resolved lazily.
+    ``warnings`` gets a warning per value whose class is only a stand-in (``ladder``)."""
     out: dict[int, Tile] = {}
     values = (layer_def or {}).get("intGridValues") or []
     for entry in values if isinstance(values, list) else []:
@@ -172,7 +173,7 @@ def _int_grid_classes(
             found = identifier_class(ident_s)
             tile, warn = found if found is not None else (Tile.SOLID, None)
         if warn:
-            warnings.append(f"{label}: IntGrid value {value} ({ident_s or 'no identifier'}): {warn}")
+            warnings[value] = f"{label}: IntGrid value {value} ({ident_s or 'no identifier'}): {warn}"
         out[value] = tile
     return out
 
@@ -224,11 +225,14 @@ def _level(project: Path, data: dict[str, Any], lv: dict[str, Any], options: Edi
     layer_def = layer_defs.get(layer.get("layerDefUid"))
     if layer_def is None:  # older files: match by identifier
         layer_def = next((d for d in layer_defs.values() if d.get("identifier") == lname), None)
-    classes = _int_grid_classes(label, layer_def, options, warnings)
+    stand_ins: dict[int, str] = {}
+    classes = _int_grid_classes(label, layer_def, options, stand_ins)
     tiles = np.zeros((h, w), dtype=np.uint8)
     for value in np.unique(values).tolist():
         if value == 0:
             continue
+        if value in stand_ins:  # only for values the level uses
+            warnings.append(stand_ins[value])
         tile = classes.get(value)
         if tile is None:
             chosen = options.values.get(str(value))

@@ -332,3 +332,21 @@ def test_every_sample_level_checks() -> None:
     assert r.exit_code in (EXIT_OK, EXIT_FAIL), r.output
     paths = [f["path"] for f in json.loads(r.stdout)["files"]]
     assert len(paths) == 7 and all("#" in p for p in paths)
+
+
+def test_the_pre_commit_hooks_match_the_editor_formats() -> None:
+    import re
+
+    yaml = pytest.importorskip("yaml")
+    hooks = {h["id"]: h for h in yaml.safe_load((ROOT / ".pre-commit-hooks.yaml").read_text())}
+
+    def matches(hook: str, path: str) -> bool:
+        return re.search(hooks[hook]["files"], path) is not None
+
+    assert matches("paastar-check", "levels/world.ldtk") and matches("paastar-check", "levels/w/L_0.LDTKL")
+    # Godot projects and repositories hold scenes and JSON that are not levels: their own
+    # hooks, narrowed by the user, not the default one.
+    assert not matches("paastar-check", "player.tscn") and not matches("paastar-check", "package.json")
+    assert matches("paastar-check-godot", "levels/level.tscn")
+    assert matches("paastar-check-ogmo", "levels/level.json")
+    assert {h["entry"] for h in hooks.values()} == {"paastar check"}
