@@ -3,6 +3,30 @@
 The pipeline, one subpackage a stage: ``levels`` (load a file into a Level) ->
 ``body`` (agent-body collision grid) -> ``search`` (PAA* and its filters) ->
 ``analysis`` (findings as records) -> ``reporting`` (table, json, image).
+
+The Python API (:mod:`paastar_cli.api`, docs/api.md) is importable from here::
+
+    from paastar_cli import load, level_from_text, level_from_array, Profile, check, path
+
+It is imported on first use, so the command line does not pay for it at start-up.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
 __version__ = "0.1.0"
+
+_API = ("CheckResult", "PathResult", "Profile", "check", "level_from_array", "level_from_text", "load", "path")
+__all__ = ["__version__", *_API]
+
+if TYPE_CHECKING:
+    from .api import CheckResult, PathResult, Profile, check, level_from_array, level_from_text, load, path
+
+
+def __getattr__(name: str) -> Any:
+    if name in _API:
+        from . import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'paastar_cli' has no attribute {name!r}")
