@@ -17,11 +17,44 @@ from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
-_API = ("CheckResult", "PathResult", "Profile", "check", "level_from_array", "level_from_text", "load", "path")
-__all__ = ["__version__", *_API]
+__all__ = [
+    "CheckResult",
+    "PathResult",
+    "Profile",
+    "__version__",
+    "check",
+    "level_from_array",
+    "level_from_text",
+    "load",
+    "path",
+]
+_API = frozenset(__all__) - {"__version__"}
 
 if TYPE_CHECKING:
-    from .api import CheckResult, PathResult, Profile, check, level_from_array, level_from_text, load, path
+    from .api import (
+        CheckResult as CheckResult,
+    )
+    from .api import (
+        PathResult as PathResult,
+    )
+    from .api import (
+        Profile as Profile,
+    )
+    from .api import (
+        check as check,
+    )
+    from .api import (
+        level_from_array as level_from_array,
+    )
+    from .api import (
+        level_from_text as level_from_text,
+    )
+    from .api import (
+        load as load,
+    )
+    from .api import (
+        path as path,
+    )
 
 
 def __getattr__(name: str) -> Any:

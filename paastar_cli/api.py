@@ -170,7 +170,7 @@ def load(level_file: str | Path, *, config: str | Path | None = None, no_config:
     ``config``, or none with ``no_config``) gives its legend and, for the level editors'
     formats, its layer, value and marker names. An LDtk world's level is
     ``"world.ldtk#Level_0"``; :func:`paastar_cli.levels.world_members` lists them."""
-    from .commands.common import load_configured, resolver
+    from .pipeline import load_configured, resolver
 
     cli = _command_line(None, settings)
     resolved = resolver(Path(config) if config is not None else None, no_config).resolve(Path(level_file), cli)
@@ -228,14 +228,12 @@ _PATH_OPTIONS = ("max_states", "trajectory", "margin", "verify")
 
 
 def _command_line(profile: Profile | str | None, settings: dict[str, Any]):
-    from .config import CommandLine
-
     if isinstance(profile, str):
         profile = Profile.named(profile)
     flags = profile.flags() if profile is not None else {}
     unknown = set(settings) - set(_PHYSICS) - {"tile_size", "legend", "fail_on", "profile"}
     if unknown:
-        raise UsageError(f"unknown setting {sorted(unknown)[0]!r} (settings: {', '.join(_PHYSICS)}, fail_on)")
+        raise UsageError(f"unknown setting {min(unknown)!r} (settings: {', '.join(_PHYSICS)}, fail_on)")
     flags.update({k: v for k, v in settings.items() if k in _PHYSICS or k == "tile_size"})
     fail_on = settings.get("fail_on")
     if isinstance(fail_on, str):
@@ -258,7 +256,7 @@ def _command_line(profile: Profile | str | None, settings: dict[str, Any]):
 
 
 def _settings(source: str, profile: Profile | str | None, settings: dict[str, Any], config: str | Path | None):
-    from .commands.common import resolver
+    from .pipeline import resolver
 
     cli = _command_line(profile, settings)
     return resolver(Path(config) if config is not None else None, config is None).resolve(Path(source), cli)
@@ -344,40 +342,24 @@ def path(
     )
 
 
-# --- the engine room: the same calls the commands make ---------------------------------------
+# --- the engine room: the pipeline the commands use --------------------------------------------
 
 
 def _run_check(level, settings, *, spawn, goal, all_pairs, engine, max_states, trajectory, margin, verify) -> CheckReport:
-    from .analysis.levelcheck import ENGINES, apply_fail_on, check_level
-    from .commands.common import problem_for
+    from .analysis.engines import ENGINES
+    from .pipeline import CheckOptions, check_loaded, prepare_level
 
     if engine not in ENGINES:
         raise UsageError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
-    problem = problem_for(level, settings, trajectory, margin)
-    report = check_level(
-        problem, spawn or level.spawn, goal or level.goal, all_pairs=all_pairs, engine=engine,
-        max_expansions=max_states,
+    options = CheckOptions(
+        spawn=spawn, goal=goal, all_pairs=all_pairs, engine=engine, max_states=max_states,
+        trajectory=trajectory, margin=margin, verify=verify,
     )
-    apply_fail_on(report, settings.fail_on)
-    if verify:
-        from .sim.verify import verify_check
-
-        real = problem if margin == 0 else problem_for(level, settings, trajectory, 0.0)
-        report.verify = verify_check(real, report)
-    return report
+    return check_loaded(prepare_level(level, settings, trajectory, margin), options)
 
 
 def _run_route(level, settings, start, goal, *, max_states, trajectory, margin, verify) -> RouteReport:
-    from dataclasses import replace
+    from .pipeline import RouteOptions, prepare_level, route_loaded
 
-    from .analysis.route import analyse_route
-    from .commands.common import problem_for
-
-    problem = problem_for(level, settings, trajectory, margin)
-    report = analyse_route(problem, start, goal, max_states)
-    if verify:
-        from .sim.verify import verify_path_json
-
-        real = problem if margin == 0 else problem_for(level, settings, trajectory, 0.0)
-        report = replace(report, verify=verify_path_json(real, report.paastar, trajectory=False))
-    return report
+    options = RouteOptions(max_states=max_states, trajectory=trajectory, margin=margin, verify=verify)
+    return route_loaded(prepare_level(level, settings, trajectory, margin), start, goal, options)

@@ -140,7 +140,17 @@ def prepare(
 ) -> Loaded:
     """Load ``path``, build its one collision grid and problem, and place its markers."""
     png = is_png(path)
-    level = load(path, settings)
+    return prepare_level(load(path, settings), settings, trajectory, margin, png)
+
+
+def prepare_level(
+    level: Level,
+    settings: Settings,
+    trajectory: str = DEFAULT_TRAJECTORY,
+    margin: float = 0.0,
+    png: bool = False,
+) -> Loaded:
+    """:func:`prepare` for a level already in memory (the Python API's way in)."""
     problem = problem_for(level, settings, trajectory, margin)
     return Loaded(settings, place_markers(level, settings, problem, png), problem, png)
 
@@ -219,28 +229,41 @@ def check_file(
         # A bad configuration is this file's error, like a bad level.
         settings = resolver(options.config, options.no_config).resolve(path, options.cli)
         loaded = prepare(path, settings, options.trajectory, options.margin)
-        level, problem = loaded.level, loaded.problem
-        spawn, goal = options.spawn or level.spawn, options.goal or level.goal
-        engine = make_engine(options.engine, problem, [goal] if goal is not None else [], options.max_states)
-        report = check_level(
-            problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
-            max_expansions=options.max_states, progress=progress,
-        )
-        report = with_fail_on(report, settings.fail_on)
-        if options.verify:
-            from .sim.verify import verify_paths
-
-            # The paths behind the verdicts, replayed under the real profile (--margin only
-            # shrinks the search's).
-            real = with_physics(problem, settings.physics)
-            report = replace(report, verify=verify_paths(real, report, engine.path))
-        if image is not None:
-            from .reporting.image import render_check, write_png_atomic
-
-            write_png_atomic(render_check(level, report), image)
-        return FileResult(str(path), report, None, level.warnings, settings.fail_on)
+        report = check_loaded(loaded, options, image, progress)
+        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on)
     except PaastarError as exc:
         return FileResult(str(path), None, str(exc))
+
+
+def check_loaded(
+    loaded: Loaded,
+    options: CheckOptions,
+    image: Path | None = None,
+    progress: Progress | None = None,
+) -> CheckReport:
+    """The check of a prepared level (:func:`prepare` / :func:`prepare_level`): engine,
+    findings under the settings' ``fail_on``, ``--verify`` replays, the picture. Raises
+    :class:`PaastarError` on bad input; :func:`check_file` and the Python API call it."""
+    level, problem, settings = loaded.level, loaded.problem, loaded.settings
+    spawn, goal = options.spawn or level.spawn, options.goal or level.goal
+    engine = make_engine(options.engine, problem, [goal] if goal is not None else [], options.max_states)
+    report = check_level(
+        problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
+        max_expansions=options.max_states, progress=progress,
+    )
+    report = with_fail_on(report, settings.fail_on)
+    if options.verify:
+        from .sim.verify import verify_paths
+
+        # The paths behind the verdicts, replayed under the real profile (--margin only
+        # shrinks the search's).
+        real = with_physics(problem, settings.physics)
+        report = replace(report, verify=verify_paths(real, report, engine.path))
+    if image is not None:
+        from .reporting.image import render_check, write_png_atomic
+
+        write_png_atomic(render_check(level, report), image)
+    return report
 
 
 # path -------------------------------------------------------------------------------------
@@ -286,18 +309,26 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
         raise UsageError(f"{path}: no spawn{marker_label(path, settings, 'spawn')} in the level; give --from X,Y")
     if goal is None:
         raise UsageError(f"{path}: no goal{marker_label(path, settings, 'goal')} in the level; give --to X,Y")
+    return RouteResult(str(path), route_loaded(loaded, start, goal, options, image), level.warnings)
+
+
+def route_loaded(
+    loaded: Loaded, start: Cell, goal: Cell, options: RouteOptions, image: Path | None = None
+) -> RouteReport:
+    """The route question on a prepared level, from ``start`` to ``goal``; :func:`route_file`
+    and the Python API call it."""
     report = analyse_route(loaded.problem, start, goal, options.max_states)
     if options.verify:
         from .sim.verify import verify_route
 
         # Replay and judge margins under the real profile: --margin only shrinks the search's.
-        real = with_physics(loaded.problem, settings.physics)
+        real = with_physics(loaded.problem, loaded.settings.physics)
         report = replace(report, verify=verify_route(real, report.paastar, trajectory=image is not None))
     if image is not None:
         from .reporting.image import render_route, write_png_atomic
 
-        write_png_atomic(render_route(level, report), image)
-    return RouteResult(str(path), report, level.warnings)
+        write_png_atomic(render_route(loaded.level, report), image)
+    return report
 
 
 # diff -------------------------------------------------------------------------------------

@@ -166,10 +166,11 @@ def test_the_docs_doctests() -> None:
 
 def test_the_docs_batch_example_runs(capsys) -> None:
     text = DOC.read_text()
-    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    blocks = re.findall(r"```python\n(.*?)```", text, re.DOTALL)
     batch = next(b for b in blocks if "levels/s" in b)
     assert "N = 1000" in batch
-    exec(compile(batch.replace("N = 1000", "N = 12"), str(DOC), "exec"), {"__name__": "__docs__"})
+    code = compile(batch.replace("N = 1000", "N = 12"), str(DOC), "exec")
+    exec(code, {"__name__": "__docs__"})  # noqa: S102 - running the documented example is the test
     out = capsys.readouterr().out
     m = re.search(r"checked (\d+) levels in [\d.]+ s: ([\d.]+) levels/s; (\d+) playable", out)
     assert m is not None, out
