@@ -59,10 +59,13 @@ def is_png(path: Path) -> bool:
 
 def load(path: Path, settings: Settings) -> Level:
     """Load a level with the legend of ``settings`` (the text legend, or for a PNG its
-    colour legend and tile size), markers as the file gives them."""
+    colour legend and tile size; for the level editors' formats their ``[ldtk]``,
+    ``[godot]``, ``[ogmo]`` names), markers as the file gives them."""
     if is_png(path):
         return load_png(path, settings.tile_size, settings.png_legend())
-    return load_level(path, tile_size=settings.tile_size, legend=settings.text_legend())
+    return load_level(
+        path, tile_size=settings.tile_size, legend=settings.text_legend(), editors=settings.editor_options()
+    )
 
 
 def problem_for(level: Level, settings: Settings, trajectory: str = "paper", margin: float = 0.0) -> Problem:

@@ -355,11 +355,11 @@ def test_top_level_legend_name_and_override_legend(tmp_path: Path) -> None:
     [
         (
             "jumpheight = 3\n",
-            "paastar.toml: jumpheight: unknown key (known: fail-on, profile, physics, profiles, legend, overrides)",
+            "paastar.toml: jumpheight: unknown key (known: fail-on, profile, physics, profiles, legend, ldtk, godot, ogmo, overrides)",
         ),
         (
             "agent = '1x1'\n",
-            "paastar.toml: agent: unknown key (known: fail-on, profile, physics, profiles, legend, overrides) — physics settings go in [physics]",
+            "paastar.toml: agent: unknown key (known: fail-on, profile, physics, profiles, legend, ldtk, godot, ogmo, overrides) — physics settings go in [physics]",
         ),
         (
             "[physics]\njump_hieght = 3\n",

@@ -16,7 +16,7 @@ from typing import Annotated, Optional, TextIO
 
 import typer
 
-from ..config import PHYSICS_KEYS, TILE_CLASSES, Settings, plain, show
+from ..config import EDITOR_FORMATS, EDITOR_KEYS, PHYSICS_KEYS, TILE_CLASSES, Settings, plain, show
 from ..errors import PaastarError, UsageError
 from ..exitcodes import EXIT_OK
 from .check import fail_on_categories
@@ -109,6 +109,11 @@ def write_table(settings: Settings, out: TextIO) -> None:
     line(f"# {PNG_NOTE}")
     for k in (*TILE_CLASSES, "spawn", "goal"):
         setting(f"legend.png.{k}", k)
+    for fmt in EDITOR_FORMATS:
+        line("")
+        line(f"[{fmt}]")
+        for k in EDITOR_KEYS:
+            setting(f"{fmt}.{k}", k)
 
     width = min(44, max((len(t) for t, src in rows if src), default=0))
     for text, source in rows:

@@ -18,13 +18,18 @@ from typing import Any
 from .. import presets
 from ..body import parse_agent
 from ..errors import UsageError
+from ..levels.editor import EditorOptions
 from ..levels.image import PngLegend
 from ..levels.text import TextLegend
 from ..physics import PhysicsProfile, resolve_profile
 from .legends import MarkerLegend, _char, _colour, _Legend
 from .reader import ConfigFile, Override
 from .schema import (
+    AUTO_LAYER,
     DEFAULT_PROFILE,
+    EDITOR_DEFAULTS,
+    EDITOR_FORMATS,
+    EDITOR_KEYS,
     FLAGS,
     MARKERS,
     PAIRS,
@@ -80,7 +85,7 @@ class _Physics:
 class Settings:
     """Everything a command needs for one level, each value with its source. Keys:
     ``profile``, ``physics.<key>``, ``legend``, ``legend.<class|marker>``,
-    ``legend.png.<class|marker>``, ``fail-on``."""
+    ``legend.png.<class|marker>``, ``fail-on``, ``<ldtk|godot|ogmo>.<layer|values|spawn|goal>``."""
 
     level: str
     config: str | None  # the configuration file, as displayed
@@ -135,6 +140,19 @@ class Settings:
             goal=_colour(self["legend.png.goal"]),
         )
 
+    def editor_options(self) -> dict[str, EditorOptions]:
+        """The ``[ldtk]``, ``[godot]`` and ``[ogmo]`` settings as the loaders' options."""
+        out = {}
+        for fmt in EDITOR_FORMATS:
+            layer = self[f"{fmt}.layer"]
+            out[fmt] = EditorOptions(
+                layer=None if layer == AUTO_LAYER else layer,
+                values=self[f"{fmt}.values"],
+                spawn=self[f"{fmt}.spawn"],
+                goal=self[f"{fmt}.goal"],
+            )
+        return out
+
     def placements(self, png: bool) -> tuple[str | None, str | None]:
         """The spawn and goal placements (``leftmost``, ...) the legend asks for, else ``None``."""
         prefix = "legend.png." if png else "legend."
@@ -149,7 +167,9 @@ def resolve(
 ) -> Settings:
     """Merge defaults, ``config`` and the command line into the settings for ``level``."""
     cli = cli or CommandLine()
-    level_path = Path(level)
+    from ..levels import split_level_name
+
+    level_path = split_level_name(level)[0]  # world.ldtk#Level_0: overrides match world.ldtk
     overrides: list[Override] = []
     if config is not None:
         try:
@@ -224,6 +244,11 @@ def resolve(
     values.update({f"legend.{k}": legend.text[k] for k in (*TILE_CLASSES, *MARKERS)})
     values.update({f"legend.png.{k}": legend.png[k] for k in (*TILE_CLASSES, *MARKERS)})
     values["fail-on"] = fail_on
+    for fmt in EDITOR_FORMATS:  # [ldtk], [godot], [ogmo]: file, then overrides
+        editor = {k: Sourced(v, "default") for k, v in EDITOR_DEFAULTS.items()}
+        for layer in ([config.editors] if config is not None else []) + [o.editors for o in overrides]:
+            editor.update(layer.get(fmt, {}))
+        values.update({f"{fmt}.{k}": editor[k] for k in EDITOR_KEYS})
     return Settings(
         level=str(level), config=config.display if config is not None else None, values=values
     )

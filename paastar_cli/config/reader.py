@@ -22,6 +22,8 @@ from .legends import legend_names
 from .schema import (
     DEFAULT_LEGEND_NAME,
     DEFAULT_PROFILE,
+    EDITOR_FORMATS,
+    EDITOR_KEYS,
     MARKERS,
     OVERRIDE_KEYS,
     PAIRS,
@@ -32,6 +34,7 @@ from .schema import (
     Sourced,
     _marker,
     _members,
+    check_editor_value,
     check_physics_value,
     parse_fail_on,
     show,
@@ -61,6 +64,7 @@ class Override:
     fail_on: Sourced | None = None
     physics: Mapping[str, Sourced] = field(default_factory=dict)
     legend: LegendTable | None = None
+    editors: Mapping[str, Mapping[str, Sourced]] = field(default_factory=dict)  # [ldtk] ...
 
     def matches(self, relative: str | None, name: str) -> bool:
         for p in self.patterns:
@@ -82,6 +86,7 @@ class ConfigFile:
     physics: PhysicsTable = field(default_factory=PhysicsTable)
     profiles: Mapping[str, PhysicsTable] = field(default_factory=dict)
     legend: LegendTable | None = None
+    editors: Mapping[str, Mapping[str, Sourced]] = field(default_factory=dict)  # format -> key
     overrides: tuple[Override, ...] = ()
 
     @property
@@ -147,6 +152,8 @@ class _Reader:
                 kw["legend"] = self.legend(v, k)
             elif c == "overrides":
                 kw["overrides"] = self.overrides(v, k, top)
+            elif c in EDITOR_FORMATS:
+                kw.setdefault("editors", {})[c] = self.editor_table(v, k)
             else:
                 hint = " — physics settings go in [physics]" if c in PHYSICS_KEYS else ""
                 raise self.unknown("", k, TOP_KEYS, hint)
@@ -220,6 +227,18 @@ class _Reader:
                     self.key(table, name), f"must be a table of physics settings, got {body!r}"
                 )
             out[name] = self.physics_table(body, f"{table}.{name}")
+        return out
+
+    def editor_table(self, value: Any, table: str, source: str | None = None) -> dict[str, Sourced]:
+        """``[ldtk]``, ``[godot]`` or ``[ogmo]``: layer, values, spawn, goal."""
+        out: dict[str, Sourced] = {}
+        for c, (k, v) in self.entries(value, table).items():
+            if c not in EDITOR_KEYS:
+                raise self.unknown(table, k, EDITOR_KEYS)
+            try:
+                out[c] = self.sourced(check_editor_value(c, v), table, k, source)
+            except ValueError as exc:
+                raise self.error(self.key(table, k), str(exc)) from None
         return out
 
     def legend(self, value: Any, table: str, source: str | None = None) -> LegendTable:
@@ -343,6 +362,8 @@ class _Reader:
                     kw["fail_on"] = self.sourced(self.fail_on(v, self.key(path, k)), path, k, label)
                 elif c == "legend":
                     kw["legend"] = self.legend(v, f"{path}.{k}", source=label)
+                elif c in EDITOR_FORMATS:
+                    kw.setdefault("editors", {})[c] = self.editor_table(v, f"{path}.{k}", label)
                 elif c in PHYSICS_KEYS:
                     physics[c] = (k, v)
                 else:

@@ -40,9 +40,16 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     solid = ["#000000"]
     spawn = "#00ff00"
 
+    [ldtk]                            # LDtk projects; [godot] and [ogmo] take the same keys
+    layer = "Collisions"              # the collision layer; "auto": named collision, else the
+                                      # format's fallback (LDtk: the first IntGrid layer)
+    values = {2 = "ladder", dirt = "solid"}   # tile value or identifier -> tile class
+    spawn = "Player"                  # the entity (Godot: node) that marks the spawn
+    goal = "Door"
+
     [[overrides]]                     # for the levels matching a glob, later ones win
     files = "levels/water/*.txt"      # or a list; relative to this file's folder
-    profile = "swim"                  # and/or physics keys, legend, fail-on
+    profile = "swim"                  # and/or physics keys, legend, fail-on, [ldtk] ...
 
 Precedence, lowest first: defaults; ``[physics]`` (after its preset); the selected profile
 (``--profile``, else the last matching override's ``profile``, else the top-level
@@ -63,6 +70,7 @@ are errors, never ignored (as yamllint's ``validate_rule_conf``).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
@@ -109,8 +117,13 @@ TILE_CLASSES: dict[str, Tile] = {
     "hazard": Tile.HAZARD,
 }
 MARKERS = ("spawn", "goal")
-TOP_KEYS = ("fail_on", "profile", "physics", "profiles", "legend", "overrides")
-OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on")
+# The level editors' tables: how their layers, values and entity names map to paastar's.
+EDITOR_FORMATS = ("ldtk", "godot", "ogmo")
+EDITOR_KEYS = ("layer", "values", "spawn", "goal")
+AUTO_LAYER = "auto"  # the format's own rule: the layer named collision, else its fallback
+EDITOR_DEFAULTS: dict[str, Any] = {"layer": AUTO_LAYER, "values": {}, "spawn": "spawn", "goal": "goal"}
+TOP_KEYS = ("fail_on", "profile", "physics", "profiles", "legend", *EDITOR_FORMATS, "overrides")
+OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on", *EDITOR_FORMATS)
 DEFAULT_PROFILE = "default"  # the name of the [physics] table as a profile
 DEFAULT_LEGEND_NAME = "default"  # the built-in default legend, as a legend name
 
@@ -189,6 +202,40 @@ def check_physics_value(key: str, value: Any) -> Any:
     raise KeyError(key)
 
 
+def check_editor_value(key: str, value: Any) -> Any:
+    """The value of an editor table's key (``layer``, ``values``, ``spawn``, ``goal``),
+    normalised; ``ValueError`` with a message that does not repeat the key otherwise.
+
+    >>> check_editor_value("values", {"2": "ladder", "Dirt": "solid"})
+    {'2': 'ladder', 'Dirt': 'solid'}
+    >>> check_editor_value("values", {"2": "lava"})  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: '2': unknown tile class 'lava' (classes: empty, solid, one_way, hazard, ...)
+    """
+    from ..levels.editor import class_names, resolve_class
+
+    if key in ("layer", "spawn", "goal"):
+        if not isinstance(value, str) or not value.strip():
+            raise ValueError(f"must be a name (a non-empty string), got {value!r}")
+        return value
+    if key == "values":
+        if not isinstance(value, dict):
+            raise ValueError(
+                'must be a table of value or identifier -> tile class, for example '
+                f'{{2 = "ladder", dirt = "solid"}}; got {value!r}'
+            )
+        for k, v in value.items():
+            if not isinstance(v, str):
+                raise ValueError(f"{k!r}: must be a tile class ({', '.join(class_names())}), got {v!r}")
+            try:
+                resolve_class(v)
+            except Exception as exc:  # LevelError: reworded for the configuration
+                raise ValueError(f"{k!r}: {str(exc).split(': ', 1)[-1]}") from None
+        return dict(value)
+    raise KeyError(key)
+
+
 def parse_fail_on(values: str | Iterable[str]) -> tuple[str, ...]:
     """``--fail-on`` categories from a list and/or comma-separated strings; ``ValueError``
     naming the bad one.
@@ -256,9 +303,16 @@ def show(value: Any) -> str:
 
     >>> show(4.0), show("1x1"), show(("#", "X")), show((0, 255, 0)), show(None)
     ('4.0', '"1x1"', '["#", "X"]', '"#00ff00"', 'unset')
+    >>> show({"2": "ladder", "Dirt Wall": "solid"})
+    '{2 = "ladder", "Dirt Wall" = "solid"}'
     """
     if value is None:
         return "unset"
+    if isinstance(value, dict):  # an inline table: {2 = "ladder", dirt = "solid"}
+        def key(k: str) -> str:
+            return k if re.fullmatch(r"[A-Za-z0-9_-]+", k) else show(k)
+
+        return "{" + ", ".join(f"{key(str(k))} = {show(v)}" for k, v in value.items()) + "}"
     if isinstance(value, bool):
         return "true" if value else "false"
     if (

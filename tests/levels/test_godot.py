@@ -312,3 +312,26 @@ def test_the_platformer_demo_checks() -> None:
     # platform.tscn has no tile map and is not a level; level.tscn is checked in all-pairs mode.
     assert [Path(f["path"]).name for f in files] == ["level.tscn"]
     assert files[0]["mode"] == "all-pairs" and files[0]["ok"]
+
+
+def test_the_godot_table_names_layer_and_nodes(tmp_path: Path) -> None:
+    from paastar_cli.pipeline import load_configured, resolver
+
+    d = project_dir(tmp_path)
+    nodes = (layer("Walls", tile_map_data(cells_of("0..0"))) + layer("Floor", tile_map_data(cells_of("....\n4444")))
+             + marker("PlayerStart", 24, 16) + marker("Exit", 40, 16))
+    p = write_scene(d, scene(nodes))
+    (d / "paastar.toml").write_text('[godot]\nlayer = "floor"\nspawn = "PlayerStart"\ngoal = "exit"\n')
+    level = load_configured(p, resolver(None, False).resolve(p, None))
+    assert level.tiles.tolist() == [[0] * 4, [2] * 4] and level.spawn == (1, 0) and level.goal == (2, 0)
+
+
+@needs_corpus
+def test_the_platformer_demo_checks_with_its_layer_named(tmp_path: Path) -> None:
+    config = tmp_path / "paastar.toml"
+    config.write_text('[godot]\nlayer = "TileMapLayer"\n')
+    target = CORPUS / "level" / "level.tscn"
+    r = runner.invoke(app, ["check", str(target), "--config", str(config), "--format", "json"], env=ENV)
+    assert r.exit_code in (EXIT_OK, EXIT_FAIL), r.output
+    (f,) = json.loads(r.stdout)["files"]
+    assert (f["width"], f["height"]) == (35, 24) and f["mode"] == "all-pairs"

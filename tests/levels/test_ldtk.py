@@ -326,6 +326,31 @@ def test_the_separate_files_sample_loads_through_its_project() -> None:
     assert single.source == f"{project_file}#World_Level_1"
 
 
+# The same, as the configuration the README documents (used with --config).
+SAMPLE_TOML = """\
+[ldtk]
+spawn = "Player"
+goal = "Door"
+values = {dirt = "solid", stone = "solid", ladder = "empty"}
+"""
+
+
+@needs_corpus
+def test_the_platformer_sample_checks_with_the_documented_configuration(tmp_path: Path) -> None:
+    config = tmp_path / "paastar.toml"
+    config.write_text(SAMPLE_TOML)
+    target = CORPUS / "Typical_2D_platformer_example.ldtk"
+    r = runner.invoke(app, ["check", str(target), "--config", str(config), "--format", "json"], env=ENV)
+    assert r.exit_code in (EXIT_OK, EXIT_FAIL), r.output
+    files = {f["path"].rsplit("#", 1)[1]: f for f in json.loads(r.stdout)["files"]}
+    assert list(files) == ["Your_typical_2D_platformer", "Top", "Bottom", "World_Level_3"]
+    first = files["Your_typical_2D_platformer"]
+    assert first["spawn"] == [11, 12] and first["goal"] == [27, 17] and first["mode"] == "spawn"
+    assert first["goal_status"] in ("reachable", "unreachable")
+    assert files["Bottom"]["mode"] == "all-pairs" and all(f["ok"] is not None for f in files.values())
+    assert "ladder" not in r.stderr  # mapped to empty explicitly: no stand-in warning
+
+
 @needs_corpus
 def test_every_sample_level_checks() -> None:
     r = runner.invoke(app, ["check", str(CORPUS), "--no-config", "--format", "json"], env=ENV)
@@ -350,3 +375,50 @@ def test_the_pre_commit_hooks_match_the_editor_formats() -> None:
     assert matches("paastar-check-godot", "levels/level.tscn")
     assert matches("paastar-check-ogmo", "levels/level.json")
     assert {h["entry"] for h in hooks.values()} == {"paastar check"}
+
+
+# --- configuration ----------------------------------------------------------------------------
+
+
+def test_the_ldtk_table_configures_the_loader(tmp_path: Path) -> None:
+    ents = [("Player", 8, 48), ("Door", 88, 48)]
+    p = write(tmp_path, project({"L": (LEVEL, ents)}))
+    (tmp_path / "paastar.toml").write_text(
+        '[ldtk]\nspawn = "player"\ngoal = "Door"\nvalues = {2 = "solid", hazard = "empty"}\n'
+    )
+    level = load_level_configured(f"{p}#L")
+    assert level.spawn == (0, 2) and level.goal == (5, 2)
+    assert level.tiles[1, 2] == Tile.SOLID and level.tiles[2, 4] == Tile.EMPTY
+    r = runner.invoke(app, ["config", f"{p}#L"], env=ENV)
+    assert r.exit_code == EXIT_OK, r.output
+    assert 'values = {2 = "solid", hazard = "empty"}' in r.stdout and "paastar.toml:[ldtk].values" in r.stdout
+
+
+def test_overrides_match_the_world_file_of_a_level(tmp_path: Path) -> None:
+    p = write(tmp_path, project({"L": (LEVEL, [("Hero", 8, 48)])}))
+    (tmp_path / "paastar.toml").write_text('[[overrides]]\nfiles = "*.ldtk"\nldtk = {spawn = "Hero"}\n')
+    assert load_level_configured(f"{p}#L").spawn == (0, 2)
+
+
+@pytest.mark.parametrize(
+    "toml, message",
+    [
+        ('[ldtk]\nvalues = {2 = "lava"}\n', "ldtk.values: '2': unknown tile class 'lava'"),
+        ('[ldtk]\nlayr = "x"\n', r"ldtk.layr: unknown key \(known: layer, values, spawn, goal\)"),
+        ("[godot]\nspawn = 3\n", "godot.spawn: must be a name"),
+        ('[ogmo]\nvalues = "solid"\n', "ogmo.values: must be a table"),
+    ],
+)
+def test_bad_format_tables_are_config_errors(tmp_path: Path, toml: str, message: str) -> None:
+    from paastar_cli.errors import ConfigError
+
+    (tmp_path / "paastar.toml").write_text(toml)
+    with pytest.raises(ConfigError, match=message):
+        load_level_configured(tmp_path / "x.ldtk")
+
+
+def load_level_configured(target):
+    from paastar_cli.pipeline import load_configured, resolver
+
+    target = Path(target)
+    return load_configured(target, resolver(None, False).resolve(target, None))

@@ -218,3 +218,32 @@ def test_the_sample_checks() -> None:
     assert r.exit_code in (EXIT_OK, EXIT_FAIL), r.output
     files = json.loads(r.stdout)["files"]
     assert [Path(f["path"]).name for f in files] == ["uno.json"] and files[0]["ok"]
+
+
+SAMPLE_TOML = """\
+[ogmo]
+layer = "grid_2D"
+spawn = "Dude"
+goal = "Grom"
+"""
+
+
+@needs_corpus
+def test_the_sample_checks_with_the_documented_configuration(tmp_path: Path) -> None:
+    config = tmp_path / "paastar.toml"
+    config.write_text(SAMPLE_TOML)
+    r = runner.invoke(app, ["check", str(CORPUS / "uno.json"), "--config", str(config), "--format", "json"], env=ENV)
+    assert r.exit_code in (EXIT_OK, EXIT_FAIL), r.output
+    (f,) = json.loads(r.stdout)["files"]
+    assert (f["width"], f["height"], f["spawn"], f["goal"]) == (40, 30, [15, 13], [18, 11])
+    assert f["mode"] == "spawn" and f["goal_status"] in ("reachable", "unreachable")
+
+
+def test_the_ogmo_table_maps_values_and_names(tmp_path: Path) -> None:
+    from paastar_cli.pipeline import load_configured, resolver
+
+    ents = [{"name": "Hero", "id": 0, "x": 0, "y": 32, "width": 16, "height": 16}]
+    p = write(tmp_path, level([grid_layer("walls", SKETCH), entity_layer(ents)]))
+    (tmp_path / "paastar.toml").write_text('[ogmo]\nlayer = "walls"\nspawn = "hero"\nvalues = {a = "one_way"}\n')
+    lv = load_configured(p, resolver(None, False).resolve(p, None))
+    assert lv.spawn == (0, 2) and lv.tiles[1, 2] == Tile.ONE_WAY
