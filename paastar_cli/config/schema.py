@@ -213,6 +213,7 @@ def check_editor_value(key: str, value: Any) -> Any:
     ...
     ValueError: '2': unknown tile class 'lava' (classes: empty, solid, one_way, hazard, ...)
     """
+    from ..errors import LevelError
     from ..levels.editor import class_names, resolve_class
 
     if key in ("layer", "spawn", "goal"):
@@ -230,7 +231,7 @@ def check_editor_value(key: str, value: Any) -> Any:
                 raise ValueError(f"{k!r}: must be a tile class ({', '.join(class_names())}), got {v!r}")
             try:
                 resolve_class(v)
-            except Exception as exc:  # LevelError: reworded for the configuration
+            except LevelError as exc:  # reworded for the configuration
                 raise ValueError(f"{k!r}: {str(exc).split(': ', 1)[-1]}") from None
         return dict(value)
     raise KeyError(key)
