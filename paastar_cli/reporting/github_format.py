@@ -52,6 +52,23 @@ def display_path(source: str) -> str:
     return p.as_posix()
 
 
+def level_location(source: str) -> tuple[str, str | None, bool]:
+    """``(file, level, cells_are_lines)``: the file a level lives in, its name inside that
+    file (``world.ldtk#Level_0`` -> ``Level_0``; else ``None``), and whether a cell's row and
+    column are a place in the file (not for the level editors' JSON and scene files, whose
+    annotations are on the file as a whole).
+
+    >>> level_location("maps/world.ldtk#Level_0")
+    ('maps/world.ldtk', 'Level_0', False)
+    >>> level_location("level.txt")
+    ('level.txt', None, True)
+    """
+    from ..levels import EDITOR_SUFFIXES, split_level_name
+
+    path, ident = split_level_name(source)
+    return display_path(str(path)), ident, path.suffix.lower() not in EDITOR_SUFFIXES
+
+
 def split_error(path: str, message: str) -> tuple[int | None, int | None, str]:
     """``(line, col, message)`` from a load error's one line, its ``path:line:col:`` prefix
     taken off (see :func:`paastar_cli.errors.located`).
@@ -107,16 +124,21 @@ def check(results, summary, out: TextIO) -> None:
         if res.report is None:
             continue
         r = res.report
-        file = display_path(r.source)
+        file, ident, cells_are_lines = level_location(r.source)
         for f in r.findings:
             lines.append((summary.position(r.source), annotation(
-                f.rule.level, file, f.message, line=f.cell[1] + 1, col=f.cell[0] + 1,
+                f.rule.level, file, f"{ident}: {f.message}" if ident else f.message,
+                line=f.cell[1] + 1 if cells_are_lines else None, col=f.cell[0] + 1,
                 title=f"{f.rule.id} {f.rule.name}",
             )))
     for res in results:
         if res.report is None:
             line, col, text = split_error(res.path, res.error)
-            lines.append((summary.position(res.path), annotation("error", display_path(res.path), text, line=line, col=col)))
+            file, ident, _ = level_location(res.path)
+            lines.append((summary.position(res.path), annotation(
+                "error", file, f"{ident}: {text}" if ident and not text.startswith(ident) else text,
+                line=line, col=col,
+            )))
     lines.sort(key=lambda item: item[0])  # stable: the user's file order, findings in order
     for _, text in lines:
         out.write(text + "\n")

@@ -63,7 +63,16 @@ def _location(
 
 
 def _cell_location(source: str, cell, message: str | None = None) -> dict[str, Any]:
-    return _location(source, int(cell[1]) + 1, int(cell[0]) + 1, message)
+    from .github_format import level_location
+
+    file, ident, cells_are_lines = level_location(source)
+    if cells_are_lines:
+        return _location(source, int(cell[1]) + 1, int(cell[0]) + 1, message)
+    # A level editor's file: the cell is no line of it; a world's level is named logically.
+    loc = _location(file, None, None, message)
+    name = f"{ident} cell {int(cell[0])},{int(cell[1])}" if ident else f"cell {int(cell[0])},{int(cell[1])}"
+    loc["logicalLocations"] = [{"name": name, "fullyQualifiedName": f"{source}:{int(cell[0])},{int(cell[1])}"}]
+    return loc
 
 
 def _rules() -> list[dict[str, Any]]:

@@ -422,3 +422,34 @@ def load_level_configured(target):
 
     target = Path(target)
     return load_configured(target, resolver(None, False).resolve(target, None))
+
+
+# --- CI formats -------------------------------------------------------------------------------
+
+
+def test_github_annotations_name_the_world_file_and_the_level() -> None:
+    r = runner.invoke(app, ["check", str(EXAMPLE), "--no-config", "--format", "github"], env=ENV)
+    import re
+
+    lines = r.stdout.splitlines()
+    assert len(lines) == 3, r.stdout
+    for ln in lines:  # the file property is the world file itself
+        assert re.search(r"file=([^,]*)", ln).group(1).endswith("examples/ldtk/world.ldtk"), ln
+    assert all(",line=" not in ln for ln in lines)  # cells are no lines of a JSON file
+    assert any(ln.endswith("::Level_1: goal 13,1 cannot be reached from the spawn 2,7") for ln in lines)
+
+
+def test_sarif_for_a_world_is_valid_and_names_the_level() -> None:
+    jsonschema = pytest.importorskip("jsonschema")
+    schema_file = ROOT.parent / "shared" / "schemas" / "sarif-schema-2.1.0.json"
+    r = runner.invoke(app, ["check", str(EXAMPLE), "--no-config", "--format", "sarif"], env=ENV)
+    doc = json.loads(r.stdout)
+    if schema_file.is_file():
+        jsonschema.Draft4Validator(json.loads(schema_file.read_text())).validate(doc)
+    results = doc["runs"][0]["results"]
+    assert results
+    for res in results:
+        loc = res["locations"][0]
+        assert "%23" not in loc["physicalLocation"]["artifactLocation"]["uri"]
+        assert "region" not in loc["physicalLocation"]
+        assert loc["logicalLocations"][0]["name"].startswith("Level_1 cell ")
