@@ -11,6 +11,7 @@ import typer
 
 from ..config import parse_fail_on
 from ..errors import PaastarError, UsageError
+from ..levels import split_level_name
 from ..pipeline import CheckOptions, FileResult, Summary, check_file, exit_code, summary_fail_on
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
@@ -82,10 +83,12 @@ def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) 
     out: dict[Path, Path] = {}
     used: set[str] = set()
     for f in files:
-        name = f"{f.stem}.png"
+        world, level = split_level_name(f)  # world.ldtk#Level_0 -> world-Level_0.png
+        stem = f"{world.stem}-{level}" if level else f.stem
+        name = f"{stem}.png"
         i = 2
         while name in used:  # the same stem in two folders: keep both pictures
-            name = f"{f.stem}-{i}.png"
+            name = f"{stem}-{i}.png"
             i += 1
         used.add(name)
         out[f] = image_dir / name

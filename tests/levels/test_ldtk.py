@@ -453,3 +453,9 @@ def test_sarif_for_a_world_is_valid_and_names_the_level() -> None:
         assert "%23" not in loc["physicalLocation"]["artifactLocation"]["uri"]
         assert "region" not in loc["physicalLocation"]
         assert loc["logicalLocations"][0]["name"].startswith("Level_1 cell ")
+
+
+def test_image_dir_names_each_level_of_a_world(tmp_path: Path) -> None:
+    r = runner.invoke(app, ["check", str(EXAMPLE), "--no-config", "--image-dir", str(tmp_path)], env=ENV)
+    assert r.exit_code == EXIT_FAIL, r.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["world-Level_0.png", "world-Level_1.png"]
