@@ -56,8 +56,21 @@ class EditorOptions:
         normal = {}
         for k, v in dict(self.values).items():
             resolve_class(str(v), f"value {k!r}")  # fail early on an unknown class name
-            normal[str(k).strip().lower()] = str(v)
+            normal[str(k).strip()] = str(v)
         object.__setattr__(self, "values", normal)
+
+    def value_class(self, key: str, identifier: str | None = None) -> str | None:
+        """The class name configured for a tile value ``key`` (matched exactly: Ogmo's grid
+        characters ``a`` and ``A`` differ), else for its ``identifier`` (LDtk's names, matched
+        case-insensitively), else ``None``."""
+        if key in self.values:
+            return self.values[key]
+        if identifier:
+            wanted = identifier.strip().lower()
+            for k, v in self.values.items():
+                if k.lower() == wanted:
+                    return v
+        return None
 
 
 DEFAULT_OPTIONS = EditorOptions()

@@ -25,6 +25,9 @@ properties, Godot's value syntax); nothing in the scene is executed, imported or
 * **Spawn and goal**: a node named ``spawn`` / ``goal`` (case-insensitive; configurable), a
   ``Marker2D`` or any ``Node2D``: its position (summed through its parents; rotation and scale
   are ignored) marks a cell by the foot rule of :mod:`~paastar_cli.levels.editor`.
+* **Configured values** (``[godot] values``) replace what the polygons say: ``"2"`` for every
+  tile of TileSet source 2, ``"2:0,1"`` for its atlas tile (0, 1), e.g. ``{"5" = "hazard"}``
+  for a spikes source.
 * **Resources**: ``res://`` paths resolve against the folder holding ``project.godot`` (looked
   for from the scene's folder upward), else the scene's folder; relative paths against the
   file that names them. A path that leaves that folder, or an absolute path, is an error.
@@ -57,6 +60,7 @@ from .editor import (
     decode_utf8,
     foot_cell,
     read_bytes,
+    resolve_class,
 )
 from .model import Level, Tile
 
@@ -541,6 +545,22 @@ class _Layer:
 # --- the loader -----------------------------------------------------------------------------
 
 
+def _value_overrides(label: str, options: EditorOptions) -> dict[tuple[int, ...], Tile]:
+    """``[godot] values``: ``"SOURCE"`` (every tile of a TileSet source) or ``"SOURCE:X,Y"``
+    (one atlas tile, any alternative) -> class, replacing what its polygons say."""
+    out: dict[tuple[int, ...], Tile] = {}
+    for key, name in options.values.items():
+        m = re.fullmatch(r"\s*(\d+)\s*(?::\s*(\d+)\s*,\s*(\d+)\s*)?", key)
+        if m is None:
+            raise LevelError(
+                f"{label}: values key {key!r} is not a TileSet source id or SOURCE:X,Y atlas "
+                'coordinates (for example "2" or "2:0,1")'
+            )
+        tile = resolve_class(name, f"{label}: values")[0]
+        out[tuple(int(g) for g in m.groups() if g is not None)] = tile
+    return out
+
+
 def _node_path(sec: Section) -> tuple[str, str | None]:
     name = str(sec.attrs.get("name", ""))
     parent = sec.attrs.get("parent")
@@ -688,6 +708,7 @@ def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Le
     width, height = hi_x - lo_x + 1, hi_y - lo_y + 1
     check_cells(label, width, height, "the tile map's bounding box")
 
+    overrides = _value_overrides(label, options)
     rank_of = {Tile.EMPTY: 0, Tile.ONE_WAY: 1, Tile.SOLID: 2, Tile.HAZARD: 3}
     tile_of = np.array([Tile.EMPTY, Tile.ONE_WAY, Tile.SOLID, Tile.HAZARD], dtype=np.uint8)
     rank = np.zeros((height, width), dtype=np.uint8)
@@ -701,6 +722,10 @@ def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Le
         for i, (src, ax, ay, alt) in enumerate(keys.tolist()):
             if src in ly.tile_set.scene_sources:
                 scenes += int((inverse.reshape(-1) == i).sum())
+                continue
+            forced = overrides.get((src, ax, ay), overrides.get((src,)))
+            if forced is not None:
+                ranks[i] = rank_of[forced]
                 continue
             if src not in ly.tile_set.sources:
                 unknown += int((inverse.reshape(-1) == i).sum())

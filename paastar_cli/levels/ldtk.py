@@ -166,7 +166,7 @@ def _int_grid_classes(
             continue
         value, ident = entry["value"], entry.get("identifier")
         ident_s = str(ident) if ident else ""
-        chosen = options.values.get(str(value)) or options.values.get(ident_s.strip().lower())
+        chosen = options.value_class(str(value), ident_s)
         if chosen is not None:
             tile, warn = resolve_class(chosen, f"{label}: values")
         else:
@@ -235,7 +235,7 @@ def _level(project: Path, data: dict[str, Any], lv: dict[str, Any], options: Edi
             warnings.append(stand_ins[value])
         tile = classes.get(value)
         if tile is None:
-            chosen = options.values.get(str(value))
+            chosen = options.value_class(str(value))
             tile = resolve_class(chosen, f"{label}: values")[0] if chosen else Tile.SOLID
         tiles[values == value] = tile
 

@@ -137,12 +137,12 @@ def _classify(
                 continue
             key = str(v)
         if key not in memo:
-            if kind == "grid" and legend is not None and key not in legend and key.lower() not in options.values:
+            if kind == "grid" and legend is not None and key not in legend and key not in options.values:
                 raise LevelError(
                     f"{label}: {what} cell ({i % w}, {i // w}) holds {key!r}, which is not in the project's "
                     f"legend for the layer (legend: {', '.join(map(repr, legend))})"
                 )
-            chosen = options.values.get(key.strip().lower())
+            chosen = options.value_class(key)
             memo[key] = resolve_class(chosen, f"{label}: values")[0] if chosen else Tile.SOLID
         out[i] = memo[key]
     return out

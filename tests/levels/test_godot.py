@@ -335,3 +335,13 @@ def test_the_platformer_demo_checks_with_its_layer_named(tmp_path: Path) -> None
     assert r.exit_code in (EXIT_OK, EXIT_FAIL), r.output
     (f,) = json.loads(r.stdout)["files"]
     assert (f["width"], f["height"]) == (35, 24) and f["mode"] == "all-pairs"
+
+
+def test_configured_values_replace_the_polygons(tmp_path: Path) -> None:
+    d = project_dir(tmp_path)
+    p = write_scene(d, scene(layer("L", tile_map_data(cells_of("0245")))))
+    level = load_godot(p, EditorOptions(values={"0:5,0": "hazard", "0:2,0": "solid"}))
+    assert level.tiles[0].tolist() == [Tile.SOLID, Tile.SOLID, Tile.ONE_WAY, Tile.HAZARD]
+    assert load_godot(p, EditorOptions(values={"0": "empty"})).tiles.sum() == 0
+    with pytest.raises(LevelError, match="values key 'spikes' is not a TileSet source id"):
+        load_godot(p, EditorOptions(values={"spikes": "hazard"}))
