@@ -1,0 +1,419 @@
+"""The repair search: for one finding, the smallest tile edits that remove it and add none.
+
+Each candidate (:mod:`.candidates`, from the finding's explanation first) goes through three
+gates, cheapest first:
+
+1. **screen** — a local PAA* search on the edited level, from the reachable cell nearest
+   the failing jump to the finding's target, capped at ``Budget.screen_states`` expanded
+   states. A candidate that does not open this route is dropped.
+2. **re-check** — the edited level is checked whole with the fast graph engine and the
+   same settings. The candidate is *accepted* only when the finding is gone and no new
+   finding appears (see :func:`same_finding`). PAA004 notes explain PAA003 findings and are
+   not counted on their own.
+3. **replay** — the route the screen found is replayed in the frame-stepped simulator;
+   ``verified`` says whether it executed.
+
+Edits are tried by size (1, 2, ... ``Budget.max_edits`` tiles); the search stops at the
+first size with an accepted candidate (no larger edit can rank above it) once
+``Budget.suggestions`` are accepted or that size's candidates run out, or when a budget
+runs out. Suggestions are ranked by edit count, then by how many ground cells elsewhere
+change reachability, verified first on a tie.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+
+from ..analysis.levelcheck import CheckReport, Finding, check_level
+from ..analysis.platforms import Platform
+from ..errors import PaastarError
+from ..levels.model import Cell, Level, Tile
+from ..search import astar as core
+from ..search.problem import PathResult, Problem
+from .candidates import Candidate, Focus, combine, extend, lower_landing, single_edits
+from .records import ClassNames, RepairResult, Suggestion, TileEdit, apply_edits
+
+# Findings a repair can answer: PAA004 notes ride with their PAA003 finding, and a PAA005
+# "unknown" is a search limit, not a defect of the level.
+REPAIRABLE = ("PAA001", "PAA002", "PAA003")
+
+
+@dataclass(frozen=True)
+class Budget:
+    """How far one finding's search may go (all counts per finding).
+
+    The defaults keep a one-tile fix of a Super Mario Bros.-size level (202 x 14 at factor
+    2) under about 2 s on one core; ``benchmarks/bench_repair.py`` measures it."""
+
+    max_edits: int = 3  # tiles per suggestion
+    max_screens: int = 300  # candidates tried with the local search
+    max_rechecks: int = 16  # candidates re-checked whole
+    near_misses: int = 3  # near misses of one size before the search widens to the next
+    screen_states: int = 6_000  # expanded states per local search
+    suggestions: int = 3  # accepted suggestions wanted
+
+
+def same_finding(a: Finding, b: Finding) -> bool:
+    """Whether ``b`` (a finding of the edited level) is ``a`` (one of the original's): the
+    same rule and category about the same thing — the goal, or a platform on the same row
+    sharing at least one cell (an edit may lengthen or shorten a platform)."""
+    if a.rule.id != b.rule.id or a.category != b.category:
+        return False
+    pa, pb = a.platform, b.platform
+    if pa is None or pb is None:
+        return pa is None and pb is None
+    return pa.y == pb.y and pa.x0 <= pb.x1 and pb.x0 <= pa.x1
+
+
+def repairable(report: CheckReport, categories: Sequence[str]) -> list[Finding]:
+    """The findings of ``report`` worth a repair search under ``categories`` (the
+    ``--fail-on`` categories, plus ``unreachable`` with ``--suggest-unreachable``)."""
+    return [f for f in report.findings if f.rule.id in REPAIRABLE and f.category in categories]
+
+
+@dataclass
+class _Question:
+    """What the edits must make possible: reach one of ``targets`` (file cells) from
+    ``sources`` (tried in order; the first the agent fits at in the edited level)."""
+
+    sources: list[Cell]
+    targets: list[Cell]
+    focus: Focus | None
+    platform: Platform | None  # the finding's own platform (kept out of reach_change)
+
+
+@dataclass
+class _Outcome:
+    accepted: Suggestion | None
+    new: list[Finding]  # findings the edit made (near misses)
+    report: CheckReport | None
+
+
+class Repairer:
+    """Repair searches for the findings of one checked level.
+
+    ``problem`` and ``report`` are the original check (fast engine); ``all_pairs`` its mode.
+    ``names`` names the edits (:class:`~.records.TextNames` for text levels, else class
+    names). ``replay`` builds the problem the simulator replays on (the real physics when
+    the check ran with ``--margin``); by default the check's own settings.
+    """
+
+    def __init__(
+        self,
+        problem: Problem,
+        report: CheckReport,
+        *,
+        all_pairs: bool = False,
+        names=None,
+        budget: Budget = Budget(),
+        replay: Callable[[Level], Problem] | None = None,
+    ) -> None:
+        self.problem = problem
+        self.level = problem.level
+        self.report = report
+        self.all_pairs = all_pairs
+        self.names = names or ClassNames()
+        self.budget = budget
+        self.replay = replay
+        self._memo: dict[frozenset, _Outcome] = {}
+        self.spawn, self.goal = report.spawn, report.goal
+        self.protected = {c for c in (self.spawn, self.goal) if c is not None}
+        # The agent's body at the spawn and goal must stay clear of new blocks.
+        aw, ah = problem.agent
+        for c in list(self.protected):
+            self.protected |= {(c[0] + i, c[1] - j) for i in range(aw) for j in range(ah)}
+        self.reach0 = self._reach_map(report)
+
+    # Building -----------------------------------------------------------------------------
+
+    def _problem(self, level: Level) -> Problem:
+        p = self.problem
+        return Problem(level, p.physics, p.agent, p.factor, p.bottom, chains=p.chains)
+
+    def _check(self, problem: Problem) -> CheckReport:
+        return check_level(problem, self.spawn, self.goal, all_pairs=self.all_pairs, engine="fast")
+
+    @staticmethod
+    def _reach_map(report: CheckReport) -> dict[Cell, tuple[bool | None, bool | None]]:
+        return {c: (ps.reachable, ps.softlock) for ps in report.platforms for c in ps.platform.cells}
+
+    def _writable(self, tile: Tile) -> bool:
+        can = getattr(self.names, "can_write", None)
+        return True if can is None else bool(can(tile))
+
+    # Questions ----------------------------------------------------------------------------
+
+    def _explain(self, problem: Problem, start: Cell, goal: Cell) -> tuple[Focus | None, list[Cell]]:
+        """The failing jump on plain A*'s route from ``start`` to ``goal``."""
+        try:
+            plain = problem.plain_astar(start, goal, self.budget.screen_states * 20)
+        except PaastarError:
+            return None, []
+        if not plain.found:
+            return Focus(start, goal, goal, enclosed=True), []
+        jumps = problem.validate(plain.fine_path)
+        if not jumps:
+            return None, [(s.x, s.y) for s in plain.steps]
+        j = jumps[0]
+        return Focus(j.take_off, j.landing, j.at), [(s.x, s.y) for s in plain.steps]
+
+    def _platform_of(self, report: CheckReport, cell: Cell) -> Platform | None:
+        for ps in report.platforms:
+            p = ps.platform
+            if p.y == cell[1] and p.x0 <= cell[0] <= p.x1:
+                return p
+        return None
+
+    def _question(self, finding: Finding, report: CheckReport, problem: Problem) -> _Question | None:
+        rid = finding.rule.id
+        if rid == "PAA003" and finding.platform is not None:
+            return self._reach_question(finding.platform.cells, finding, finding.platform, problem)
+        if rid == "PAA001" and self.goal is not None:
+            # The goal's platform carries the explanation when it has one.
+            for f in report.findings:
+                if f.rule.id == "PAA003" and f.platform is not None and self.goal in f.platform.cells:
+                    return self._reach_question([self.goal], f, f.platform, problem)
+            focus, _ = self._explain(problem, self.spawn, self.goal) if self.spawn else (None, [])
+            if focus is None:
+                return None
+            return _Question([focus.take_off, self.spawn], [self.goal], focus, self._platform_of(report, self.goal))
+        if rid == "PAA002" and finding.platform is not None:
+            p = finding.platform
+            start = p.ledges[0] if p.ledges else (p.x0, p.y)
+            target = self.goal if self.goal is not None else self.spawn
+            if target is None:
+                return None
+            focus, _ = self._explain(problem, start, target)
+            if focus is None:
+                return None
+            # Escaping onto the landing of the failing jump is the local question; the
+            # re-check decides whether the goal is then reachable.
+            landing = self._platform_of(report, focus.landing)
+            targets = [target] + (landing.cells if landing is not None else [focus.landing])
+            return _Question([focus.take_off, start], targets, focus, p)
+        return None
+
+    def _reach_question(self, targets: list[Cell], finding: Finding, platform: Platform, problem: Problem) -> _Question | None:
+        expl = finding.explanation
+        if expl is None:
+            return None
+        if expl.impossible_jumps:
+            j = expl.impossible_jumps[0]
+            focus = Focus(j.take_off, j.landing, j.at)
+            return _Question([j.take_off, expl.start], targets, focus, platform)
+        return _Question([expl.start], targets, Focus(expl.start, expl.target, expl.target, enclosed=True), platform)
+
+    # Gates --------------------------------------------------------------------------------
+
+    def _screen(self, problem: Problem, q: _Question) -> list | None:
+        """The local PAA* route from the first usable source to any target, or None."""
+        valid = problem.coarse_body.valid
+        hazard = problem.coarse_body.hazard
+        src = next((s for s in q.sources if valid[s[1], s[0]] and not hazard[s[1], s[0]]), None)
+        if src is None:
+            return None
+        n = problem.factor
+        goals = set()
+        for x, y in q.targets:
+            goals.update((x * n + i, y * n + n - 1) for i in range(n))
+        segs = [(gx, gy) for gx, gy in goals]
+        hypot = math.hypot
+
+        def heuristic(s) -> float:
+            return min(hypot(s[0] - gx, s[1] - gy) for gx, gy in segs)
+
+        if len(segs) > 24:  # many targets: the nearest of a sample keeps each step cheap
+            segs = sorted(segs)[:: max(1, len(segs) // 24)]
+
+        outcome = core.astar(
+            problem.start_state(problem.to_fine(src)),
+            lambda s: (s[0], s[1]) in goals,
+            problem.successors,
+            heuristic if len(segs) > 1 else (lambda s, g=segs[0]: hypot(s[0] - g[0], s[1] - g[1])),
+            self.budget.screen_states,
+        )
+        return outcome.path if outcome.found else None
+
+    def _edits(self, cand: Candidate) -> tuple[TileEdit, ...]:
+        return tuple(
+            TileEdit(x, y, self.names.current(self.level, (x, y)), self.names.new(t), Tile(t))
+            for x, y, t in cand.changes
+        )
+
+    def _evaluate(self, cand: Candidate, finding: Finding, q: _Question, stats: dict, also: Sequence[_Question] = ()) -> _Outcome | None:
+        """Screen, re-check and replay one candidate (re-checks are shared by all the
+        findings of the level). None when the screen drops it."""
+        edits = self._edits(cand)
+        edited = apply_edits(self.level, edits)
+        try:
+            problem = self._problem(edited)
+        except PaastarError:
+            return None
+        stats["screened"] += 1
+        path = self._screen(problem, q)
+        if path is None:
+            return None
+        # A near miss's child must also open the route its parent's new finding lacked.
+        if any(self._screen(problem, extra) is None for extra in also):
+            return None
+        key = cand.key
+        cached = self._memo.get(key)
+        if cached is None:
+            if stats["rechecked"] >= self.budget.max_rechecks:
+                stats["cut"] = True
+                return None
+            stats["rechecked"] += 1
+            try:
+                report = self._check(problem)
+            except PaastarError:  # an edit that makes the spawn or goal unusable
+                self._memo[key] = _Outcome(None, [], None)
+                return self._memo[key]
+            cached = _Outcome(None, [], report)
+            self._memo[key] = cached
+        report = cached.report
+        if report is None:
+            return cached
+        if any(same_finding(finding, g) for g in report.findings):
+            return _Outcome(None, [], report)
+        new = [
+            g for g in report.findings
+            if g.rule.id != "PAA004" and not any(same_finding(f, g) for f in self.report.findings)
+        ]
+        if new:
+            return _Outcome(None, new, report)
+        fixed = [
+            f for f in self.report.findings
+            if f.rule.id != "PAA004" and not any(same_finding(f, g) for g in report.findings)
+        ]
+        fixed_platforms = [f.platform for f in fixed if f.platform is not None]
+        if q.platform is not None:
+            fixed_platforms.append(q.platform)
+        fixes = {f.rule.id for f in fixed}
+        if any(f.rule.id == "PAA004" and any(f.platform is p for p in fixed_platforms) for f in self.report.findings):
+            fixes.add("PAA004")
+        ordered = [finding.rule.id] + sorted(fixes - {finding.rule.id})
+        verified = self._verify(edited, problem, path)
+        sug = Suggestion(
+            edits=edits,
+            fixes=tuple(ordered),
+            cost=len(edits),
+            verified=verified,
+            reach_change=self._reach_change(report, fixed_platforms),
+            route=self._route(problem, path),
+            kind=cand.kind,
+        )
+        return _Outcome(sug, [], report)
+
+    def _reach_change(self, report: CheckReport, fixed: list[Platform]) -> int:
+        skip = {c for p in fixed for c in p.cells}
+        after = self._reach_map(report)
+        return sum(1 for c, v in after.items() if c in self.reach0 and c not in skip and self.reach0[c] != v)
+
+    def _verify(self, edited: Level, problem: Problem, path: list) -> bool:
+        from ..sim.controller import verify_path
+
+        replay = problem if self.replay is None else self.replay(edited)
+        try:
+            return bool(verify_path(replay, PathResult("found", fine_path=list(path))).executed)
+        except (PaastarError, ValueError, IndexError):
+            return False
+
+    @staticmethod
+    def _route(problem: Problem, path: list) -> tuple[Cell, ...]:
+        out: list[Cell] = []
+        for s in path:
+            c = problem.to_coarse((s[0], s[1]))
+            if not out or out[-1] != c:
+                out.append(c)
+        return tuple(out)
+
+    # The search ---------------------------------------------------------------------------
+
+    def _singles(self, focus: Focus, level: Level, question_platform: Platform | None, max_edits: int) -> list[Candidate]:
+        ph = self.problem.physics
+        singles = [
+            c for c in single_edits(level, focus, ph.jump_height, self.problem.agent, self.protected)
+            if all(self._writable(t) for _, _, t in c.changes)
+        ]
+        return singles
+
+    def suggest(self, finding: Finding) -> RepairResult:
+        """The ranked suggestions for one finding of the original report."""
+        t0 = time.perf_counter()
+        b = self.budget
+        stats = {"screened": 0, "rechecked": 0, "cut": False}
+        q = self._question(finding, self.report, self.problem)
+        accepted: list[Suggestion] = []
+        exhausted = True
+        if q is not None and q.focus is not None:
+            singles = self._singles(q.focus, self.level, q.platform, b.max_edits)
+            lowered: list[Candidate] = []
+            if q.platform is not None and finding.rule.id in ("PAA003", "PAA001"):
+                lowered = lower_landing(self.level, q.platform.y, q.platform.x0, q.platform.x1, q.focus, self.protected, b.max_edits)
+            near: list[tuple[Candidate, list[Finding]]] = []
+            also: dict[frozenset, list[_Question]] = {}
+            tier: list[Candidate] = list(singles)
+            for size in range(1, b.max_edits + 1):
+                if size > 1:
+                    tier = []
+                    for base, new in near:
+                        if base.size != size - 1:
+                            continue
+                        base_report = self._memo[base.key].report
+                        base_problem = self._problem(apply_edits(self.level, self._edits(base)))
+                        for g in new[:2]:
+                            gq = self._question(g, base_report, base_problem)
+                            if gq is None or gq.focus is None:
+                                continue
+                            for child in extend(base, self._singles(gq.focus, self.level, gq.platform, b.max_edits), limit=40):
+                                also.setdefault(child.key, [*also.get(base.key, [])]).append(gq)
+                                tier.append(child)
+                    tier.extend(combine(singles, self.level, size))
+                tier.extend(c for c in lowered if c.size == size)
+                seen: set = set()
+                misses = 0
+                for cand in tier:
+                    if cand.key in seen:
+                        continue
+                    seen.add(cand.key)
+                    if stats["screened"] >= b.max_screens or stats["cut"]:
+                        exhausted = False
+                        break
+                    out = self._evaluate(cand, finding, q, stats, also.get(cand.key, ()))
+                    if out is None:
+                        continue
+                    if out.accepted is not None:
+                        if not any(s.edits == out.accepted.edits for s in accepted):
+                            accepted.append(out.accepted)
+                        if len(accepted) >= b.suggestions:
+                            break
+                    elif out.new:
+                        near.append((cand, out.new))
+                        misses += 1
+                        if misses >= b.near_misses and not accepted and size < b.max_edits:
+                            break  # the next size extends these near misses
+                if accepted or not exhausted:
+                    break
+        # Stable sort: on a full tie the search order (the candidates' scores) decides.
+        accepted.sort(key=lambda s: (s.cost, s.reach_change, not s.verified))
+        return RepairResult(
+            rule=finding.rule.id,
+            cell=finding.cell,
+            suggestions=tuple(accepted[: b.suggestions]),
+            screened=stats["screened"],
+            rechecked=stats["rechecked"],
+            max_edits=b.max_edits,
+            exhausted=exhausted,
+            elapsed_ms=(time.perf_counter() - t0) * 1e3,
+        )
+
+    def suggest_all(self, findings: Iterable[Finding]) -> list[tuple[Finding, RepairResult]]:
+        return [(f, self.suggest(f)) for f in findings]
+
+
+def suggest(problem: Problem, report: CheckReport, finding: Finding, **kwargs) -> RepairResult:
+    """One finding's repair search (see :class:`Repairer`)."""
+    return Repairer(problem, report, **kwargs).suggest(finding)
