@@ -197,3 +197,32 @@ def extend(base: Candidate, singles: Iterable[Candidate], limit: int = 12) -> li
         if len(out) >= limit:
             break
     return out
+
+
+def staircase(level: Level, focus: Focus, jump_height: float, agent: tuple[int, int], protected: set[Cell], size: int) -> list[Candidate]:
+    """``size`` floating blocks that split a climb too high for one jump into ``size + 1``
+    equal rises, laid out diagonally from the take-off (toward or away from the landing) or
+    zig-zagging beside it. Only climbs: a drop or a gap is answered by single edits."""
+    tiles = level.tiles
+    h, w = tiles.shape
+    (tx, ty), (lx, ly) = focus.take_off, focus.landing
+    climb = ty - ly
+    if climb <= 0 or climb / (size + 1) >= jump_height:
+        return []
+    side = 1 if lx >= tx else -1
+    out: list[Candidate] = []
+    stands = [round(ty - climb * i / (size + 1)) for i in range(1, size + 1)]
+    layouts = {
+        "toward": [tx + side * i for i in range(1, size + 1)],
+        "away": [tx - side * i for i in range(1, size + 1)],
+        "zig-zag": [tx + (-side if i % 2 else side) for i in range(1, size + 1)],
+        "zig-zag wide": [tx + 2 * (-side if i % 2 else side) for i in range(1, size + 1)],
+    }
+    for n, (name, xs) in enumerate(layouts.items()):
+        cells = [(x, s + 1) for x, s in zip(xs, stands)]
+        if any(not (0 <= x < w and 0 <= y < h) or tiles[y, x] != Tile.EMPTY or (x, y) in protected for x, y in cells):
+            continue
+        c = make([(x, y, Tile.SOLID) for x, y in cells], "staircase", 0.5 + n)
+        if c is not None and c.size == size:
+            out.append(c)
+    return out

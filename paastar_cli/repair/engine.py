@@ -33,7 +33,7 @@ from ..errors import PaastarError
 from ..levels.model import Cell, Level, Tile
 from ..search import astar as core
 from ..search.problem import PathResult, Problem
-from .candidates import Candidate, Focus, combine, extend, lower_landing, single_edits
+from .candidates import Candidate, Focus, combine, extend, lower_landing, single_edits, staircase
 from .records import ClassNames, RepairResult, Suggestion, TileEdit, apply_edits
 
 # Findings a repair can answer: PAA004 notes ride with their PAA003 finding, and a PAA005
@@ -208,6 +208,24 @@ class Repairer:
 
     # Gates --------------------------------------------------------------------------------
 
+    def _window(self, q: _Question, src: Cell) -> tuple[int, int, int, list[Cell]]:
+        """The columns ``x0..x1`` and the top row ``y0`` a local search stays within (file
+        cells), and the targets inside them: a jump's reach around the focus and the source,
+        so a screen that cannot succeed ends in a few thousand states."""
+        ph, (aw, ah) = self.problem.physics, self.problem.agent
+        f = q.focus
+        pts = [src] + ([f.take_off, f.landing, f.at] if f is not None else [])
+        mx = math.ceil(ph.jump_distance) + aw + 2
+        my = math.ceil(ph.jump_height) + ah + 2
+        x0, x1 = min(p[0] for p in pts) - mx, max(p[0] for p in pts) + mx
+        inside = [t for t in q.targets if x0 <= t[0] <= x1]
+        if not inside:
+            near = min(q.targets, key=lambda t: abs(t[0] - pts[-1][0]) + abs(t[1] - pts[-1][1]))
+            inside = [near]
+            x0, x1 = min(x0, near[0] - mx), max(x1, near[0] + mx)
+        y0 = min(p[1] for p in pts + inside) - my
+        return x0, x1, y0, inside
+
     def _screen(self, problem: Problem, q: _Question) -> list | None:
         """The local PAA* route from the first usable source to any target, or None."""
         valid = problem.coarse_body.valid
@@ -216,23 +234,28 @@ class Repairer:
         if src is None:
             return None
         n = problem.factor
+        x0, x1, y0, targets = self._window(q, src)
+        fx0, fx1, fy0 = x0 * n, x1 * n + n - 1, y0 * n
         goals = set()
-        for x, y in q.targets:
+        for x, y in targets:
             goals.update((x * n + i, y * n + n - 1) for i in range(n))
-        segs = [(gx, gy) for gx, gy in goals]
+        sample = sorted(goals)
+        if len(sample) > 24:  # many targets: the nearest of a sample keeps each step cheap
+            sample = sample[:: max(1, len(sample) // 24)] + [sample[-1]]
         hypot = math.hypot
+        successors = problem.successors
 
         def heuristic(s) -> float:
-            return min(hypot(s[0] - gx, s[1] - gy) for gx, gy in segs)
+            return min(hypot(s[0] - gx, s[1] - gy) for gx, gy in sample)
 
-        if len(segs) > 24:  # many targets: the nearest of a sample keeps each step cheap
-            segs = sorted(segs)[:: max(1, len(segs) // 24)]
+        def local(s):
+            return [(m, c) for m, c in successors(s) if fx0 <= m[0] <= fx1 and m[1] >= fy0]
 
         outcome = core.astar(
             problem.start_state(problem.to_fine(src)),
             lambda s: (s[0], s[1]) in goals,
-            problem.successors,
-            heuristic if len(segs) > 1 else (lambda s, g=segs[0]: hypot(s[0] - g[0], s[1] - g[1])),
+            local,
+            heuristic,
             self.budget.screen_states,
         )
         return outcome.path if outcome.found else None
@@ -371,15 +394,22 @@ class Repairer:
                             for child in extend(base, self._singles(gq.focus, self.level, gq.platform, b.max_edits), limit=40):
                                 also.setdefault(child.key, [*also.get(base.key, [])]).append(gq)
                                 tier.append(child)
+                    ph = self.problem.physics
+                    tier.extend(staircase(self.level, q.focus, ph.jump_height, self.problem.agent, self.protected, size))
                     tier.extend(combine(singles, self.level, size))
                 tier.extend(c for c in lowered if c.size == size)
                 seen: set = set()
                 misses = 0
+                # Each size gets its share of the screens, so many one-tile candidates
+                # cannot crowd out the two-tile staircase a tall climb needs.
+                cap = min(b.max_screens, stats["screened"] + b.max_screens // b.max_edits)
+                if size == b.max_edits:
+                    cap = b.max_screens
                 for cand in tier:
                     if cand.key in seen:
                         continue
                     seen.add(cand.key)
-                    if stats["screened"] >= b.max_screens or stats["cut"]:
+                    if stats["screened"] >= cap or stats["cut"]:
                         exhausted = False
                         break
                     out = self._evaluate(cand, finding, q, stats, also.get(cand.key, ()))
@@ -395,7 +425,7 @@ class Repairer:
                         misses += 1
                         if misses >= b.near_misses and not accepted and size < b.max_edits:
                             break  # the next size extends these near misses
-                if accepted or not exhausted:
+                if accepted or stats["cut"] or stats["screened"] >= b.max_screens:
                     break
         # Stable sort: on a full tie the search order (the candidates' scores) decides.
         accepted.sort(key=lambda s: (s.cost, s.reach_change, not s.verified))
