@@ -52,7 +52,7 @@ class Budget:
     max_screens: int = 300  # candidates tried with the local search
     max_rechecks: int = 16  # candidates re-checked whole
     near_misses: int = 3  # near misses of one size before the search widens to the next
-    screen_states: int = 6_000  # expanded states per local search
+    screen_states: int = 1_200  # expanded states per local search (opening routes took <= 420 on the examples)
     suggestions: int = 3  # accepted suggestions wanted
 
 
@@ -119,6 +119,7 @@ class Repairer:
         self.budget = budget
         self.replay = replay
         self._memo: dict[frozenset, _Outcome] = {}
+        self.screen_log: list[tuple[bool, int]] = []  # (found, expanded) of every local search
         self.spawn, self.goal = report.spawn, report.goal
         self.protected = {c for c in (self.spawn, self.goal) if c is not None}
         # The agent's body at the spawn and goal must stay clear of new blocks.
@@ -258,6 +259,7 @@ class Repairer:
             heuristic,
             self.budget.screen_states,
         )
+        self.screen_log.append((outcome.found, outcome.expanded))
         return outcome.path if outcome.found else None
 
     def _edits(self, cand: Candidate) -> tuple[TileEdit, ...]:
@@ -275,16 +277,18 @@ class Repairer:
             problem = self._problem(edited)
         except PaastarError:
             return None
-        stats["screened"] += 1
-        path = self._screen(problem, q)
-        if path is None:
-            return None
-        # A near miss's child must also open the route its parent's new finding lacked.
-        if any(self._screen(problem, extra) is None for extra in also):
-            return None
         key = cand.key
         cached = self._memo.get(key)
+        path = None
         if cached is None:
+            # Not re-checked yet: the local searches decide whether it is worth it.
+            stats["screened"] += 1
+            path = self._screen(problem, q)
+            if path is None:
+                return None
+            # A near miss's child must also open the route its parent's new finding lacked.
+            if any(self._screen(problem, extra) is None for extra in also):
+                return None
             if stats["rechecked"] >= self.budget.max_rechecks:
                 stats["cut"] = True
                 return None
@@ -318,14 +322,16 @@ class Repairer:
         if any(f.rule.id == "PAA004" and any(f.platform is p for p in fixed_platforms) for f in self.report.findings):
             fixes.add("PAA004")
         ordered = [finding.rule.id] + sorted(fixes - {finding.rule.id})
-        verified = self._verify(edited, problem, path)
+        if path is None:  # re-checked for another finding: this finding's route
+            path = self._screen(problem, q)
+        verified = path is not None and self._verify(edited, problem, path)
         sug = Suggestion(
             edits=edits,
             fixes=tuple(ordered),
             cost=len(edits),
             verified=verified,
             reach_change=self._reach_change(report, fixed_platforms),
-            route=self._route(problem, path),
+            route=self._route(problem, path) if path is not None else (),
             kind=cand.kind,
         )
         return _Outcome(sug, [], report)
