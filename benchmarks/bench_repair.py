@@ -47,7 +47,7 @@ from rich.console import Console  # noqa: E402
 from rich.table import Table  # noqa: E402
 
 from paastar_cli.analysis.levelcheck import check_level  # noqa: E402
-from paastar_cli.commands.common import load_configured, problem_for, resolver  # noqa: E402
+from paastar_cli.pipeline import load_configured, problem_for, resolver  # noqa: E402
 from paastar_cli.config import CommandLine  # noqa: E402
 from paastar_cli.levels import Level, Tile  # noqa: E402
 from paastar_cli.levels.generate import generate  # noqa: E402

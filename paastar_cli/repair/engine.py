@@ -27,7 +27,8 @@ import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
-from ..analysis.levelcheck import CheckReport, Finding, check_level
+from ..analysis.findings import Finding
+from ..analysis.levelcheck import CheckReport, check_level
 from ..analysis.platforms import Platform
 from ..errors import PaastarError
 from ..levels.model import Cell, Level, Tile

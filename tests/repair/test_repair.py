@@ -11,8 +11,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from paastar_cli.analysis.levelcheck import CheckReport, Finding, check_level
-from paastar_cli.commands.common import load_configured, problem_for, resolver
+from paastar_cli.analysis.findings import Finding
+from paastar_cli.analysis.levelcheck import CheckReport, check_level
+from paastar_cli.pipeline import load_configured, problem_for, resolver
 from paastar_cli.config import CommandLine
 from paastar_cli.levels import Level, parse_text
 from paastar_cli.levels.generate import generate
