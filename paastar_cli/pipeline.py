@@ -188,6 +188,8 @@ class CheckOptions:
     trajectory: str = DEFAULT_TRAJECTORY
     margin: float = 0.0
     verify: bool = False
+    suggest: bool = False  # --suggest: repair the findings that fail the run
+    suggest_unreachable: bool = False  # --suggest-unreachable: and every unreachable platform
 
 
 @dataclass(frozen=True)
@@ -227,6 +229,8 @@ def check_file(
             max_expansions=options.max_states, progress=progress,
         )
         report = with_fail_on(report, settings.fail_on)
+        if options.suggest or options.suggest_unreachable:
+            report = replace(report, repairs=suggest_repairs(path, loaded, report, options))
         if options.verify:
             from .sim.verify import verify_paths
 
@@ -241,6 +245,44 @@ def check_file(
         return FileResult(str(path), report, None, level.warnings, settings.fail_on)
     except PaastarError as exc:
         return FileResult(str(path), None, str(exc))
+
+
+def repair_names(path: Path, loaded: Loaded):
+    """How edits are named: a text level's own characters, else tile class names."""
+    from .repair import ClassNames, TextNames
+
+    if loaded.png or path.suffix.lower() in (".tmx", ".tmj"):
+        return ClassNames()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return ClassNames()
+    return TextNames(text, loaded.settings.text_legend().tiles)
+
+
+def repair_categories(settings_fail_on: Sequence[str], unreachable: bool) -> tuple[str, ...]:
+    """The finding categories a repair is searched for: those that fail the run, plus
+    ``unreachable`` with ``--suggest-unreachable``."""
+    cats = tuple(c for c in settings_fail_on if c != "none")
+    return (*cats, "unreachable") if unreachable and "unreachable" not in cats else cats
+
+
+def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: CheckOptions) -> tuple:
+    """``--suggest``: one repair search per finding that fails the run (and per unreachable
+    platform with ``--suggest-unreachable``), None for the others, in finding order. The
+    re-checks use the fast engine and this file's settings; the replays the real profile."""
+    from .repair import Repairer, repairable
+
+    settings, problem = loaded.settings, loaded.problem
+    replay = None
+    if options.margin:
+        def replay(level: Level) -> Problem:
+            edited = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains)
+            return with_physics(edited, settings.physics)
+
+    repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay)
+    wanted = repairable(report, repair_categories(settings.fail_on, options.suggest_unreachable))
+    return tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
 
 
 # path -------------------------------------------------------------------------------------

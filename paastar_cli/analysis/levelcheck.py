@@ -43,6 +43,9 @@ class CheckReport:
     stats: dict = field(default_factory=dict)
     failing: bool = False  # set by :func:`with_fail_on`
     verify: object | None = None  # --verify: a :class:`~paastar_cli.sim.verify.CheckVerification`
+    # --suggest: one :class:`~paastar_cli.repair.RepairResult` (or None: not searched) per
+    # finding, in the order of ``findings``; empty without --suggest.
+    repairs: tuple = ()
 
     @property
     def ledges(self) -> list[Cell]:
@@ -52,6 +55,10 @@ class CheckReport:
     def count(self, rule_id: str) -> int:
         """How many findings of rule ``rule_id``."""
         return sum(1 for f in self.findings if f.rule.id == rule_id)
+
+    def repair_of(self, index: int):
+        """The repair search of ``findings[index]``, or None (not asked, or not searched)."""
+        return self.repairs[index] if index < len(self.repairs) else None
 
     @property
     def unknown(self) -> bool:

@@ -148,6 +148,18 @@ def check(
     trajectory: Trajectory = DEFAULT_TRAJECTORY,
     margin: Margin = 0.0,
     verify: Verify = False,
+    suggest: Annotated[
+        bool,
+        typer.Option(
+            "--suggest",
+            help="For each finding that fails the run, up to three ranked repairs: the fewest tile "
+            "edits that remove it and make no new finding, re-checked and replayed in the simulator.",
+        ),
+    ] = False,
+    suggest_unreachable: Annotated[
+        bool,
+        typer.Option("--suggest-unreachable", help="--suggest, also for every unreachable platform."),
+    ] = False,
     jobs: Annotated[
         int,
         typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
@@ -185,6 +197,7 @@ def check(
     options = CheckOptions(
         cli=cli, config=config, no_config=no_config, spawn=spawn_cell, goal=goal_cell, all_pairs=all_pairs,
         engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
+        suggest=suggest, suggest_unreachable=suggest_unreachable,
     )
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []

@@ -35,7 +35,7 @@ from ..levels.model import Cell, Level, Tile
 from ..search import astar as core
 from ..search.problem import PathResult, Problem
 from .candidates import Candidate, Focus, combine, extend, lower_landing, single_edits, staircase
-from .records import ClassNames, RepairResult, Suggestion, TileEdit, apply_edits
+from .records import ClassNames, RepairResult, Suggestion, TextNames, TileEdit, apply_edits
 
 # Findings a repair can answer: PAA004 notes ride with their PAA003 finding, and a PAA005
 # "unknown" is a search limit, not a defect of the level.
@@ -334,6 +334,7 @@ class Repairer:
             reach_change=self._reach_change(report, fixed_platforms),
             route=self._route(problem, path) if path is not None else (),
             kind=cand.kind,
+            rows=self.names.rows(edits) if isinstance(self.names, TextNames) else (),
         )
         return _Outcome(sug, [], report)
 
@@ -445,6 +446,7 @@ class Repairer:
             max_edits=b.max_edits,
             exhausted=exhausted,
             elapsed_ms=(time.perf_counter() - t0) * 1e3,
+            in_characters=isinstance(self.names, TextNames),
         )
 
     def suggest_all(self, findings: Iterable[Finding]) -> list[tuple[Finding, RepairResult]]:

@@ -60,6 +60,9 @@ class Suggestion:
     reach_change: int = 0
     route: tuple[Cell, ...] = ()
     kind: str = ""  # how the candidate was made: step, remove, one-way, lower, ...
+    # Text levels: each edited row as it reads with the edits applied, (row, text), so a
+    # reporter can show the suggested change as lines of the file.
+    rows: tuple[tuple[int, str], ...] = ()
 
     def describe(self) -> str:
         return ", ".join(e.describe() for e in self.edits)
@@ -89,6 +92,7 @@ class RepairResult:
     max_edits: int
     exhausted: bool  # every candidate up to max_edits was tried (no budget cut the search)
     elapsed_ms: float = 0.0
+    in_characters: bool = False  # edits are named in the text level's own characters
 
     @property
     def message(self) -> str:
@@ -140,3 +144,15 @@ class TextNames:
 
     def can_write(self, tile: Tile) -> bool:
         return int(tile) in self.chars
+
+    def rows(self, edits: Iterable[TileEdit]) -> tuple[tuple[int, str], ...]:
+        """The edited rows with the edits applied (a short row padded with the legend's
+        empty character up to an edited column)."""
+        pad = self.chars.get(int(Tile.EMPTY), ".")
+        by_row: dict[int, list[str]] = {}
+        for e in edits:
+            line = by_row.setdefault(e.y, list(self.lines[e.y] if e.y < len(self.lines) else ""))
+            if len(line) <= e.x:
+                line.extend(pad * (e.x + 1 - len(line)))
+            line[e.x] = e.to
+        return tuple((y, "".join(chars)) for y, chars in sorted(by_row.items()))

@@ -108,9 +108,9 @@ def check(results, summary, out: TextIO) -> None:
             continue
         r = res.report
         file = display_path(r.source)
-        for f in r.findings:
+        for i, f in enumerate(r.findings):
             lines.append((summary.position(r.source), annotation(
-                f.rule.level, file, f.message, line=f.cell[1] + 1, col=f.cell[0] + 1,
+                f.rule.level, file, f.message + suggested_change(r.repair_of(i)), line=f.cell[1] + 1, col=f.cell[0] + 1,
                 title=f"{f.rule.id} {f.rule.name}",
             )))
     for res in results:
@@ -120,6 +120,23 @@ def check(results, summary, out: TextIO) -> None:
     lines.sort(key=lambda item: item[0])  # stable: the user's file order, findings in order
     for _, text in lines:
         out.write(text + "\n")
+
+
+def suggested_change(repair) -> str:
+    """``--suggest``: the first suggestion as a suggested change appended to the finding's
+    message — the edits, and for a text level each edited line as it would read (a
+    ```` ```suggestion ```` block, the form GitHub shows as a change to apply)."""
+    if repair is None:
+        return ""
+    if not repair.suggestions:
+        return f"\nrepair: {repair.message}"
+    s = repair.suggestions[0]
+    head = (f"\nsuggested change ({s.cost} tile(s), fixes {', '.join(s.fixes)}, "
+            f"{'verified in the simulator' if s.verified else 'not verified'}): {s.describe()}")
+    if not s.rows:
+        return head
+    blocks = "".join(f"\nline {y + 1}:\n```suggestion\n{text}\n```" for y, text in s.rows)
+    return head + blocks
 
 
 def diff(result, out: TextIO) -> None:

@@ -84,7 +84,19 @@ def _platform(ps) -> dict[str, Any]:
     }
 
 
-def _finding(f) -> dict[str, Any]:
+def repair_dict(res) -> dict[str, Any]:
+    """A finding's repair search: the outcome line and how far it went."""
+    return {
+        "message": res.message,
+        "screened": res.screened,
+        "rechecked": res.rechecked,
+        "max_edits": res.max_edits,
+        "exhausted": res.exhausted,
+        "time_ms": round(res.elapsed_ms, 3),
+    }
+
+
+def _finding(f, repair=None) -> dict[str, Any]:
     out: dict[str, Any] = {
         "rule": f.rule.id,
         "name": f.rule.name,
@@ -102,6 +114,9 @@ def _finding(f) -> dict[str, Any]:
             "route": [_cell(c) for c in e.route],
             "impossible_jumps": [impossible_jump(j) for j in e.impossible_jumps],
         }
+    if repair is not None:
+        out["suggestions"] = [s.to_json() for s in repair.suggestions]
+        out["repair"] = repair_dict(repair)
     return out
 
 
@@ -133,7 +148,7 @@ def check_file_dict(r) -> dict[str, Any]:
         "softlocks": [_platform(ps) for ps in r.platforms if ps.softlock],
         "platforms": [_platform(ps) for ps in r.platforms],
         "impossible_jumps": jumps,
-        "findings": [_finding(f) for f in r.findings],
+        "findings": [_finding(f, r.repair_of(i)) for i, f in enumerate(r.findings)],
         "stats": {k: (round(v, 3) if isinstance(v, float) else v) for k, v in r.stats.items()},
     }
     if r.verify is not None:

@@ -131,14 +131,52 @@ def route(report: RouteReport, exit_code: int) -> dict[str, Any]:
     return _log(results, exit_code)
 
 
+def fixes(source: str, repair) -> list[dict[str, Any]]:
+    """``--suggest`` on a text level: each suggestion as a SARIF ``fix`` whose
+    ``artifactChanges`` replace the edited characters (1-based row and column, one
+    character each), so code-scanning tools can offer it. Other levels have no text to
+    replace: their suggestions are in the result's ``properties`` only."""
+    if repair is None or not repair.in_characters:
+        return []
+    out = []
+    for sug in repair.suggestions:
+        if any(len(e.from_) != 1 for e in sug.edits):
+            continue  # a cell past the end of a short row: no character to replace
+        out.append({
+            "description": {"text": f"{sug.describe()} (fixes {', '.join(sug.fixes)}; "
+                                    f"{'verified in the simulator' if sug.verified else 'not verified'})"},
+            "artifactChanges": [{
+                "artifactLocation": {"uri": artifact_uri(source)},
+                "replacements": [
+                    {
+                        "deletedRegion": {"startLine": e.y + 1, "startColumn": e.x + 1, "endColumn": e.x + 2},
+                        "insertedContent": {"text": e.to},
+                    }
+                    for e in sug.edits
+                ],
+            }],
+        })
+    return out
+
+
+def _check_result(r, i: int, f) -> dict[str, Any]:
+    repair = r.repair_of(i)
+    extra: dict[str, Any] = {}
+    if repair is not None:
+        fx = fixes(r.source, repair)
+        if fx:
+            extra["fixes"] = fx
+        extra["properties"] = {
+            "repair": repair.message,
+            "suggestions": [s.to_json() for s in repair.suggestions],
+        }
+    return _result(f.rule.id, f.message, [_cell_location(r.source, f.cell)], **extra)
+
+
 def check(results, summary) -> dict[str, Any]:
     """``paastar check``: one result per finding, one notification per file not checked."""
     reports = [r.report for r in results if r.report is not None]
-    out = [
-        _result(f.rule.id, f.message, [_cell_location(r.source, f.cell)])
-        for r in reports
-        for f in r.findings
-    ]
+    out = [_check_result(r, i, f) for r in reports for i, f in enumerate(r.findings)]
     notifications = []
     for res in results:
         if res.report is None:

@@ -127,6 +127,8 @@ def check(results, summary, out: TextIO) -> None:
         if r.reachable_pairs is not None:
             con.print(f"{len(r.reachable_pairs)} ordered ledge pairs reachable of {len(r.ledges) * (len(r.ledges) - 1)}")
     for r in reports:
+        _suggestions(con, r)
+    for r in reports:
         v = r.verify
         if v is None:
             continue
@@ -144,6 +146,36 @@ def check(results, summary, out: TextIO) -> None:
                   f"(--fail-on {fail_on}); {len(errors)} could not be checked[/]")
     else:
         con.print(f"[bold green]all {len(reports)} file(s) pass (--fail-on {fail_on})[/]")
+
+
+def _route_text(route) -> str:
+    """``11,7 -> 12,5 -> 13,2`` (long routes keep their ends)."""
+    cells = [f"{x},{y}" for x, y in route]
+    if len(cells) > 8:
+        cells = cells[:4] + ["..."] + cells[-3:]
+    return " -> ".join(cells)
+
+
+def _suggestions(con: Console, r) -> None:
+    """``--suggest``: per searched finding its ranked edits, what they fix, the route they
+    open and whether the simulator flew it; or how far the search went."""
+    searched = [(f, r.repair_of(i)) for i, f in enumerate(r.findings) if r.repair_of(i) is not None]
+    if not searched:
+        return
+    t = Table(title=f"suggested repairs in {r.source}", title_justify="left")
+    for c in ("finding", "#", "edits (x,y from -> to)", "fixes", "route it opens", "verified"):
+        t.add_column(c)
+    for f, res in searched:
+        name = f"{f.rule.id} {f.cell[0]},{f.cell[1]}"
+        if not res.suggestions:
+            t.add_row(name, "", f"[yellow]{res.message}[/]", "", "", "")
+            continue
+        for k, sug in enumerate(res.suggestions, 1):
+            t.add_row(
+                name if k == 1 else "", str(k), sug.describe(), ", ".join(sug.fixes), _route_text(sug.route),
+                "[green]yes[/]" if sug.verified else "[red]no[/]",
+            )
+    con.print(t)
 
 
 def diff(result, out: TextIO) -> None:
