@@ -16,6 +16,7 @@ from .commands import bench as bench_cmd
 from .commands import check as check_cmd
 from .commands import config as config_cmd
 from .commands import diff as diff_cmd
+from .commands import fix as fix_cmd
 from .commands import path as path_cmd
 from .exitcodes import EXIT_OK
 
@@ -50,6 +51,7 @@ app.command("path")(path_cmd.path)
 app.command("check")(check_cmd.check)
 app.command("config")(config_cmd.config)
 app.command("diff")(diff_cmd.diff)
+app.command("fix")(fix_cmd.fix)
 app.command("bench")(bench_cmd.bench)
 
 

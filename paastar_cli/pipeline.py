@@ -433,3 +433,121 @@ def summary_fail_on(results: Sequence[FileResult], given: tuple[str, ...] | None
     for cats in per_file:
         out.extend(c for c in cats if c != "none" and c not in out)
     return tuple(out) if out else ("none",)
+
+
+# fix --------------------------------------------------------------------------------------
+
+FIX_ROUNDS = 8  # findings repaired one after another, at most
+
+
+@dataclass(frozen=True)
+class FixResult:
+    """``paastar fix``: the edits applied (in order, each with the finding it was for),
+    the check of the edited level, and the findings left without a repair."""
+
+    path: str
+    applied: tuple[tuple[str, Any], ...]  # (finding message, Suggestion)
+    report: CheckReport
+    unfixed: tuple[tuple[str, str], ...]  # (finding message, why: "no edit of <= 3 tiles found")
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def edits(self) -> tuple:
+        """Every tile edit, in the order applied."""
+        return tuple(e for _, s in self.applied for e in s.edits)
+
+    @property
+    def failing(self) -> bool:
+        """The edited level still fails the run."""
+        return self.report.failing
+
+
+def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None]:
+    """Repair ``path`` greedily: check, apply the first suggestion of the first finding
+    that fails the run (and, with ``options.suggest_unreachable``, of each unreachable
+    platform), check again, up to :data:`FIX_ROUNDS` times. Returns the result and the
+    edited file's bytes (None when nothing was edited). Text levels keep every other
+    character and line ending; PNG levels keep every other pixel and have each edited
+    tile repainted in its new class's first legend colour. Raises PaastarError."""
+    from .repair import Repairer, TextNames, apply_edits, repairable
+
+    if path.suffix.lower() in (".tmx", ".tmj"):
+        raise UsageError(f"{path}: paastar fix writes text and PNG levels; Tiled maps are not written yet")
+    settings = resolver(options.config, options.no_config).resolve(path, options.cli)
+    loaded = prepare(path, settings, options.trajectory, options.margin)
+    level, problem = loaded.level, loaded.problem
+    spawn, goal = options.spawn or level.spawn, options.goal or level.goal
+    cats = repair_categories(settings.fail_on, options.suggest_unreachable)
+    raw = path.read_bytes()
+    text = None if loaded.png else raw.decode("utf-8")
+    applied: list[tuple[str, Any]] = []
+    unfixed: list[tuple[str, str]] = []
+    skipped: set[tuple] = set()
+    report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+    for _ in range(FIX_ROUNDS):
+        todo = [f for f in repairable(report, cats) if (f.rule.id, f.cell) not in skipped]
+        if not todo:
+            break
+        names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles) if text is not None else None
+        repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names)
+        f = todo[0]
+        res = repairer.suggest(f)
+        if not res.suggestions:
+            unfixed.append((f.message, res.message))
+            skipped.add((f.rule.id, f.cell))
+            continue
+        best = res.suggestions[0]
+        applied.append((f.message, best))
+        level = apply_edits(level, best.edits)
+        problem = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains)
+        report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+    for f in repairable(report, cats):
+        if (f.rule.id, f.cell) not in skipped:
+            unfixed.append((f.message, f"not repaired within {FIX_ROUNDS} rounds"))
+    edits = [e for _, s in applied for e in s.edits]
+    data = None
+    if edits:
+        data = _text_after(text, edits).encode("utf-8") if text is not None else _png_after(path, settings, edits)
+    return FixResult(str(path), tuple(applied), report, tuple(unfixed), loaded.level.warnings), data
+
+
+def _text_after(text: str, edits) -> str:
+    """``text`` with each edit's character replaced in place (line endings kept; a short
+    row is padded with "." up to the edited column)."""
+    lines = text.splitlines(keepends=True)
+    for e in edits:
+        line = lines[e.y]
+        body = line.rstrip("\r\n")
+        end = line[len(body):]
+        if len(body) <= e.x:
+            body = body + "." * (e.x + 1 - len(body))
+        lines[e.y] = body[: e.x] + e.to + body[e.x + 1 :] + end
+    return "".join(lines)
+
+
+def _png_after(path: Path, settings: Settings, edits) -> bytes:
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    from .levels.model import Tile
+
+    legend = settings.png_legend()
+    colours: dict[int, tuple[int, int, int]] = {int(Tile.SOLID): (0, 0, 0), int(Tile.EMPTY): (255, 255, 255)}
+    firsts: dict[int, tuple[int, int, int]] = {}
+    for rgb, tile in legend.tiles.items():
+        firsts.setdefault(int(tile), rgb)
+    colours.update(firsts)
+    with Image.open(path) as img:
+        alpha = "A" in img.getbands()
+        pixels = np.array(img.convert("RGBA"))
+    n = settings.tile_size
+    for e in edits:
+        if int(e.tile) not in colours:
+            raise UsageError(f"{path}: the PNG legend has no colour for {e.to} tiles; cannot write the fix")
+        pixels[e.y * n : (e.y + 1) * n, e.x * n : (e.x + 1) * n, :3] = colours[int(e.tile)]
+        pixels[e.y * n : (e.y + 1) * n, e.x * n : (e.x + 1) * n, 3] = 255
+    out = io.BytesIO()
+    Image.fromarray(pixels if alpha else np.ascontiguousarray(pixels[..., :3])).save(out, format="PNG")
+    return out.getvalue()

@@ -1,0 +1,103 @@
+"""``paastar fix``: write a repaired copy of a level (issue 16)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from ..errors import PaastarError, UsageError
+from ..exitcodes import EXIT_FAIL, EXIT_OK
+from ..pipeline import CheckOptions, fix_file
+from ..search.filters import DEFAULT_TRAJECTORY
+from .check import fail_on_categories
+from .common import (
+    Agent,
+    Bottom,
+    ConfigFileOpt,
+    Factor,
+    Gravity,
+    JumpDistance,
+    JumpHeight,
+    JumpSpeed,
+    LegendName,
+    Margin,
+    NoConfig,
+    Profile,
+    RunSpeed,
+    TileSize,
+    Trajectory,
+    echo_warnings,
+    fail,
+    shared_options,
+)
+
+
+def fix(
+    level_file: Annotated[Path, typer.Argument(metavar="LEVEL", help="A text or PNG level.", show_default=False)],
+    write: Annotated[
+        Optional[Path], typer.Option("--write", "-o", help="Write the repaired level here (never over LEVEL).")
+    ] = None,
+    in_place: Annotated[bool, typer.Option("--in-place", help="Overwrite LEVEL itself with the repaired level.")] = False,
+    unreachable: Annotated[
+        bool, typer.Option("--unreachable", help="Also repair every unreachable platform, not only what fails the run.")
+    ] = False,
+    fail_on: Annotated[
+        Optional[list[str]],
+        typer.Option("--fail-on", help="Findings to repair: goal, softlock, unreachable [default: the configuration's, else goal,softlock]."),
+    ] = None,
+    profile: Profile = None,
+    legend: LegendName = None,
+    agent: Agent = None,
+    jump_height: JumpHeight = None,
+    jump_distance: JumpDistance = None,
+    gravity: Gravity = None,
+    run_speed: RunSpeed = None,
+    jump_speed: JumpSpeed = None,
+    factor: Factor = None,
+    bottom: Bottom = None,
+    tile_size: TileSize = None,
+    config: ConfigFileOpt = None,
+    no_config: NoConfig = False,
+    trajectory: Trajectory = DEFAULT_TRAJECTORY,
+    margin: Margin = 0.0,
+) -> None:
+    """Repair a level: apply, one finding after another, the first suggestion of `check
+    --suggest` (the fewest tile edits that remove the finding and make no new one), and
+    write the result to --write OUT (or over LEVEL with --in-place), whole or not at all.
+
+    Exit code 0 when the written level passes, 1 when some finding is left (the edits that
+    were found are still written), 2 for usage errors and bad input. Nothing is written when
+    no edit was found.
+    """
+    from ..atomic import write_bytes_atomic
+
+    try:
+        if in_place and write is not None and write.resolve() != level_file.resolve():
+            raise UsageError("give --write OUT or --in-place, not both")
+        if not in_place and write is None:
+            raise UsageError("give --write OUT (or --in-place to overwrite LEVEL)")
+        out = level_file if in_place else write
+        assert out is not None
+        if not in_place and level_file.exists() and out.resolve() == level_file.resolve():
+            raise UsageError(f"{out}: refusing to overwrite the input level (give --in-place to do that)")
+        cli = shared_options(locals(), fail_on=fail_on_categories(fail_on))
+        options = CheckOptions(cli=cli, config=config, no_config=no_config, trajectory=trajectory, margin=margin,
+                               suggest=True, suggest_unreachable=unreachable)
+        result, data = fix_file(level_file, options)
+        echo_warnings(result.warnings)
+        for message, sug in result.applied:
+            typer.echo(f"{level_file}: {sug.describe()}  ({sug.cost} tile(s), fixes {', '.join(sug.fixes)}; "
+                       f"{'verified' if sug.verified else 'not verified'} in the simulator) for: {message}")
+        for message, why in result.unfixed:
+            typer.echo(f"{level_file}: not repaired: {message}: {why}")
+        if data is None:
+            typer.echo(f"{level_file}: nothing to write" + (" (no edit found)" if result.unfixed else " (nothing to repair)"))
+        else:
+            write_bytes_atomic(out, data, what="the repaired level")
+            left = "passes" if not result.failing else "still fails"
+            typer.echo(f"wrote {out}: {len(result.edits)} tile edit(s); the repaired level {left}")
+    except PaastarError as exc:
+        raise fail(exc) from None
+    raise typer.Exit(EXIT_FAIL if result.failing or result.unfixed else EXIT_OK)
