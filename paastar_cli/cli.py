@@ -26,6 +26,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "check": ("paastar_cli.commands.check", "check"),
     "config": ("paastar_cli.commands.config", "config"),
     "diff": ("paastar_cli.commands.diff", "diff"),
+    "fix": ("paastar_cli.commands.fix", "fix"),
     "bench": ("paastar_cli.commands.bench", "bench"),
 }
 _SETTINGS: dict[str, Any] = dict(
