@@ -459,3 +459,13 @@ def test_image_dir_names_each_level_of_a_world(tmp_path: Path) -> None:
     r = runner.invoke(app, ["check", str(EXAMPLE), "--no-config", "--image-dir", str(tmp_path)], env=ENV)
     assert r.exit_code == EXIT_FAIL, r.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["world-Level_0.png", "world-Level_1.png"]
+
+
+def test_multi_world_projects_read_every_world(tmp_path: Path) -> None:
+    data = project({"A": (LEVEL, []), "B": (LEVEL, [])})
+    data["worlds"] = [{"identifier": "W1", "levels": data["levels"][:1]},
+                      {"identifier": "W2", "levels": data["levels"][1:]}]
+    data["levels"] = []
+    p = write(tmp_path, data)
+    assert world_members(p) == [f"{p}#A", f"{p}#B"]
+    assert load_level(f"{p}#B").tiles[3].all()
