@@ -42,10 +42,12 @@ import numpy as np
 from . import presets
 from .analysis.levelcheck import CheckReport, Finding, PlatformStatus
 from .analysis.route import RouteReport
+from .config import CommandLine, Settings
 from .errors import LevelError, UsageError
 from .levels import Level, Tile, parse_text
 from .levels.model import Cell
 from .levels.text import DEFAULT_LEGEND, MAX_CELLS, TextLegend
+from .physics import PhysicsProfile
 from .search.filters import DEFAULT_TRAJECTORY
 from .search.problem import DEFAULT_MAX_EXPANSIONS
 
@@ -101,7 +103,7 @@ class Profile:
         """The profile as command-line flags (only the fields that are set)."""
         return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "preset" and getattr(self, f.name) is not None}
 
-    def physics(self):  # -> PhysicsProfile
+    def physics(self) -> PhysicsProfile:
         """The kinematic constants this profile gives (cells and seconds)."""
         return _settings("<profile>", self, {}, None).physics
 
@@ -227,7 +229,7 @@ _CHECK_OPTIONS = ("spawn", "goal", "all_pairs", "engine", "max_states", "traject
 _PATH_OPTIONS = ("max_states", "trajectory", "margin", "verify")
 
 
-def _command_line(profile: Profile | str | None, settings: dict[str, Any]):
+def _command_line(profile: Profile | str | None, settings: dict[str, Any]) -> CommandLine:
     if isinstance(profile, str):
         profile = Profile.named(profile)
     flags = profile.flags() if profile is not None else {}
@@ -255,7 +257,9 @@ def _command_line(profile: Profile | str | None, settings: dict[str, Any]):
     )
 
 
-def _settings(source: str, profile: Profile | str | None, settings: dict[str, Any], config: str | Path | None):
+def _settings(
+    source: str, profile: Profile | str | None, settings: dict[str, Any], config: str | Path | None
+) -> Settings:
     from .pipeline import resolver
 
     cli = _command_line(profile, settings)
@@ -345,7 +349,19 @@ def path(
 # --- the engine room: the pipeline the commands use --------------------------------------------
 
 
-def _run_check(level, settings, *, spawn, goal, all_pairs, engine, max_states, trajectory, margin, verify) -> CheckReport:
+def _run_check(
+    level: Level,
+    settings: Settings,
+    *,
+    spawn: Cell | None,
+    goal: Cell | None,
+    all_pairs: bool,
+    engine: str,
+    max_states: int,
+    trajectory: str,
+    margin: float,
+    verify: bool,
+) -> CheckReport:
     from .analysis.engines import ENGINES
     from .pipeline import CheckOptions, check_loaded, prepare_level
 
@@ -358,7 +374,17 @@ def _run_check(level, settings, *, spawn, goal, all_pairs, engine, max_states, t
     return check_loaded(prepare_level(level, settings, trajectory, margin), options)
 
 
-def _run_route(level, settings, start, goal, *, max_states, trajectory, margin, verify) -> RouteReport:
+def _run_route(
+    level: Level,
+    settings: Settings,
+    start: Cell,
+    goal: Cell,
+    *,
+    max_states: int,
+    trajectory: str,
+    margin: float,
+    verify: bool,
+) -> RouteReport:
     from .pipeline import RouteOptions, prepare_level, route_loaded
 
     options = RouteOptions(max_states=max_states, trajectory=trajectory, margin=margin, verify=verify)
