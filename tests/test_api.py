@@ -175,3 +175,15 @@ def test_the_docs_batch_example_runs(capsys) -> None:
     m = re.search(r"checked (\d+) levels in [\d.]+ s: ([\d.]+) levels/s; (\d+) playable", out)
     assert m is not None, out
     assert int(m.group(1)) == 12 and float(m.group(2)) > 0 and 0 < int(m.group(3)) <= 12
+
+
+def test_path_and_check_agree_on_playability() -> None:
+    found = 0
+    for seed in range(16):
+        level = generate(36, 12, seed=seed)
+        assert level.spawn is not None and level.goal is not None
+        for bottom in ("floor", "pit"):
+            answer = path(level, bottom=bottom)
+            assert answer.found == check(level, bottom=bottom).goal_reachable, (seed, bottom)
+            found += answer.found
+    assert 4 <= found <= 28  # a mix of playable and unplayable levels, not one kind
