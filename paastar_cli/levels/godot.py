@@ -20,7 +20,8 @@ properties, Godot's value syntax); nothing in the scene is executed, imported or
   by the cell's flip/transpose bits as Godot does). **Partial polygons**: the tile is SOLID
   when its non-one-way polygons cover at least half of the tile's area or at least half of its
   top edge (measured on a 16 x 16 grid of sample points); a tile whose one-way polygons
-  (``one_way = true``) cover any of it is ONE_WAY; otherwise EMPTY. So a slab 54 px thick in a
+  (``one_way = true``) cover any of it is ONE_WAY; otherwise EMPTY. A tile whose custom data
+  layer named ``hazard`` (a bool layer of the TileSet) is true is HAZARD, whatever its polygons. So a slab 54 px thick in a
   64 px tile is solid, a 10 px bump on the floor of a tile is not.
 * **Spawn and goal**: a node named ``spawn`` / ``goal`` (case-insensitive; configurable), a
   ``Marker2D`` or any ``Node2D``: its position (summed through its parents; rotation and scale
@@ -349,10 +350,12 @@ class _TileSet:
     polygons: dict[tuple[int, int, int, int], list[tuple[np.ndarray, bool]]]
     sources: set[int]
     scene_sources: set[int]
+    # (source, atlas x, atlas y, alternative) whose custom data layer "hazard" is true
+    hazards: set[tuple[int, int, int, int]] = field(default_factory=set)
     cache: dict[tuple[int, int, int, int], int] = field(default_factory=dict)
 
     def has_physics(self) -> bool:
-        return any(self.polygons.values())
+        return any(self.polygons.values()) or bool(self.hazards)
 
     def classify(self, source: int, ax: int, ay: int, alt: int) -> int:
         key = (source, ax, ay, alt)
@@ -361,6 +364,8 @@ class _TileSet:
         return self.cache[key]
 
     def _classify(self, source: int, ax: int, ay: int, alt: int) -> int:
+        if (source, ax, ay, alt & 0x0FFF) in self.hazards:
+            return Tile.HAZARD
         polys = self.polygons.get((source, ax, ay, alt & 0x0FFF), [])
         if not polys:
             return Tile.EMPTY
@@ -402,6 +407,7 @@ def _inside(pts: np.ndarray, px: np.ndarray, py: np.ndarray) -> np.ndarray:
     return inside
 
 
+_CUSTOM_KEY = re.compile(r"^(\d+):(\d+)/(\d+)/custom_data_(\d+)$")
 _TILE_KEY = re.compile(r"^(\d+):(\d+)/(\d+)/physics_layer_(\d+)/polygon_(\d+)/(points|one_way)$")
 
 
@@ -425,6 +431,14 @@ def _tile_set(res: _Resource, section: Section, root: Path, label: str) -> _Tile
     polygons: dict[tuple[int, int, int, int], list[tuple[np.ndarray, bool]]] = {}
     sources: set[int] = set()
     scene_sources: set[int] = set()
+    hazards: set[tuple[int, int, int, int]] = set()
+    # A custom data layer named "hazard" (any case): tiles where it is true are hazards.
+    hazard_layers = {
+        int(m.group(1))
+        for key, (value, _, _) in section.props.items()
+        if (m := re.fullmatch(r"custom_data_layer_(\d+)/name", key))
+        and isinstance(value, str) and value.strip().lower() == "hazard"
+    }
     for key, (value, line, col) in section.props.items():
         m = re.fullmatch(r"sources/(\d+)", key)
         if m is None:
@@ -438,6 +452,9 @@ def _tile_set(res: _Resource, section: Section, root: Path, label: str) -> _Tile
         sources.add(sid)
         shapes: dict[tuple[int, int, int, int, int], dict[str, Any]] = {}
         for pkey, (pvalue, pline, pcol) in src.props.items():
+            hm = _CUSTOM_KEY.match(pkey)
+            if hm is not None and int(hm.group(4)) in hazard_layers and pvalue is True:
+                hazards.add((sid, int(hm.group(1)), int(hm.group(2)), int(hm.group(3))))
             pm = _TILE_KEY.match(pkey)
             if pm is None:
                 continue
@@ -457,7 +474,7 @@ def _tile_set(res: _Resource, section: Section, root: Path, label: str) -> _Tile
             pts = np.array(nums, dtype=float).reshape(-1, 2)
             one_way = bool(props.get("one_way", (False,))[0] is True)
             polygons.setdefault((sid, ax, ay, alt), []).append((pts, one_way))
-    return _TileSet(size, polygons, sources, scene_sources)
+    return _TileSet(size, polygons, sources, scene_sources, hazards)
 
 
 def _lookup(res: _Resource, ref: Any, root: Path, label: str, line: int, col: int) -> tuple[_Resource, Section]:

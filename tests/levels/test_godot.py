@@ -345,3 +345,13 @@ def test_configured_values_replace_the_polygons(tmp_path: Path) -> None:
     assert load_godot(p, EditorOptions(values={"0": "empty"})).tiles.sum() == 0
     with pytest.raises(LevelError, match="values key 'spikes' is not a TileSet source id"):
         load_godot(p, EditorOptions(values={"spikes": "hazard"}))
+
+
+def test_a_hazard_custom_data_layer_makes_hazards(tmp_path: Path) -> None:
+    d = project_dir(tmp_path)
+    text = tileset_text().replace('[resource]\n', '[resource]\ncustom_data_layer_0/name = "Hazard"\ncustom_data_layer_0/type = 1\n')
+    text = text.replace("5:0/0 = 0\n", "5:0/0 = 0\n5:0/0/custom_data_0 = true\n")
+    text = text.replace("0:0/0 = 0\n", "0:0/0 = 0\n0:0/0/custom_data_0 = false\n")
+    (d / "tiles.tres").write_text(text)
+    level = load_godot(write_scene(d, scene(layer("L", tile_map_data(cells_of("05"))))))
+    assert level.tiles[0].tolist() == [Tile.SOLID, Tile.HAZARD]
