@@ -12,6 +12,7 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import PaastarError, UsageError
+from ..levels import split_level_name
 from ..pipeline import DIFF_FAIL_ON, CheckOptions, Summary, diff_files, exit_code
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
@@ -51,7 +52,12 @@ def _git(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
 
 def old_version(level: Path, rev: str, into: Path) -> Path | None:
     """Write ``level`` as it was at ``rev`` into the folder ``into``; None if it did not
-    exist there (a new level)."""
+    exist there (a new level). A world's level (``world.ldtk#Level_0``) is the world file at
+    ``rev``, named the same way."""
+    level, ident = split_level_name(level)
+    if ident is not None:
+        old = old_version(level, rev, into)
+        return None if old is None else Path(f"{old}#{ident}")
     folder = level.resolve().parent
     top = _git(["rev-parse", "--show-toplevel"], folder)
     if top.returncode != 0:
@@ -112,7 +118,7 @@ def diff(
                 if len(levels) != 1:
                     raise UsageError("--rev takes one LEVEL")
                 new_path = levels[0]
-                if not new_path.exists():
+                if not split_level_name(new_path)[0].exists():
                     raise UsageError(f"{new_path}: no such file")
                 old_path = old_version(new_path, rev, Path(tmp))
                 old_label = f"{new_path}@{rev}"

@@ -469,3 +469,24 @@ def test_multi_world_projects_read_every_world(tmp_path: Path) -> None:
     p = write(tmp_path, data)
     assert world_members(p) == [f"{p}#A", f"{p}#B"]
     assert load_level(f"{p}#B").tiles[3].all()
+
+
+def test_diff_compares_a_world_level_with_its_committed_version(tmp_path: Path) -> None:
+    import shutil
+    import subprocess
+
+    if shutil.which("git") is None:
+        pytest.skip("git is not installed")
+    p = write(tmp_path, project({"L": (LEVEL, [("Spawn", 8, 48), ("Goal", 88, 16)])}))
+    env = {"GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@t", "GIT_COMMITTER_NAME": "t",
+           "GIT_COMMITTER_EMAIL": "t@t", "HOME": str(tmp_path), "PATH": "/usr/bin:/bin"}
+    for args in (["init", "-q"], ["add", "."], ["commit", "-qm", "level"]):
+        subprocess.run(["git", *args], cwd=tmp_path, check=True, env=env)
+    # Wall the spawn in (a wall up to the top edge): the goal is no longer reachable.
+    walled = ".#....\n.#=...\n.#..^.\n######"
+    data = project({"L": (walled, [("Spawn", 8, 48), ("Goal", 88, 16)])})
+    write(tmp_path, data)
+    r = runner.invoke(app, ["diff", "--rev", "HEAD", f"{p}#L", "--no-config", "--format", "json"], env=ENV)
+    assert r.exit_code == EXIT_FAIL, r.output
+    doc = json.loads(r.stdout)
+    assert doc["old"] == f"{p}#L@HEAD" and "PAA001" in {c["rule"] for c in doc["regressions"]}
