@@ -159,7 +159,8 @@ def test_load_reads_the_configuration_like_the_cli(tmp_path: Path) -> None:
 # --- docs/api.md ----------------------------------------------------------------------------
 
 
-def test_the_docs_doctests() -> None:
+def test_the_docs_doctests(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(ROOT)  # the examples are named relative to the checkout, as in the docs
     result = doctest.testfile(str(DOC), module_relative=False, optionflags=doctest.ELLIPSIS)
     assert result.attempted >= 5 and result.failed == 0
 
