@@ -24,7 +24,8 @@ properties, Godot's value syntax); nothing in the scene is executed, imported or
   layer named ``hazard`` (a bool layer of the TileSet) is true is HAZARD, whatever its polygons. So a slab 54 px thick in a
   64 px tile is solid, a 10 px bump on the floor of a tile is not.
 * **Spawn and goal**: a node named ``spawn`` / ``goal`` (case-insensitive; configurable), a
-  ``Marker2D`` or any ``Node2D``: its position (summed through its parents; rotation and scale
+  ``Marker2D`` or any ``Node2D`` (a type ending in ``2D``, or an instanced scene; a plain
+  ``Node`` or ``Control`` of that name is not a marker): its position (summed through its parents; rotation and scale
   are ignored) marks a cell by the foot rule of :mod:`~paastar_cli.levels.editor`.
 * **Configured values** (``[godot] values``) replace what the polygons say: ``"2"`` for every
   tile of TileSet source 2, ``"2:0,1"`` for its atlas tile (0, 1), e.g. ``{"5" = "hazard"}``
@@ -708,7 +709,10 @@ def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Le
     mark_px: list[tuple[str, float, float, str]] = []
     for sec, npath in nodes:
         role = marks.role(sec.attrs.get("name"))
-        if role is None:
+        node_type = str(sec.attrs.get("type", ""))
+        # A 2-D node (Marker2D, Node2D, Area2D, ...) or an instanced scene; a plain Node or a
+        # Control has no place in the level.
+        if role is None or (node_type and not node_type.endswith("2D")):
             continue
         x, y = positions[npath]
         if npath in odd_transform:

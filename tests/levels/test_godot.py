@@ -355,3 +355,11 @@ def test_a_hazard_custom_data_layer_makes_hazards(tmp_path: Path) -> None:
     (d / "tiles.tres").write_text(text)
     level = load_godot(write_scene(d, scene(layer("L", tile_map_data(cells_of("05"))))))
     assert level.tiles[0].tolist() == [Tile.SOLID, Tile.HAZARD]
+
+
+def test_only_2d_nodes_are_markers(tmp_path: Path) -> None:
+    d = project_dir(tmp_path)
+    nodes = (layer("L", tile_map_data(cells_of(GROUND))) + '[node name="Goal" type="Node" parent="."]\n\n'
+             + '[node name="Spawn" parent="." instance=ExtResource("1")]\nposition = Vector2(8, 32)\n\n')
+    level = load_godot(write_scene(d, scene(nodes)))
+    assert level.goal is None and level.spawn == (0, 0)
