@@ -150,6 +150,17 @@ def read_json(path: Path, label: str | None = None) -> Any:
         raise LevelError(f"{label}: malformed JSON (nested too deeply)") from None
 
 
+def as_list(value: Any) -> list[Any]:
+    """``value`` when it is a list, else an empty list: optional arrays of a file that may
+    hold anything (``null``, a number) are read as absent rather than trusted."""
+    return value if isinstance(value, list) else []
+
+
+def as_dict(value: Any) -> dict[str, Any]:
+    """``value`` when it is an object, else an empty one (see :func:`as_list`)."""
+    return value if isinstance(value, dict) else {}
+
+
 def check_cells(label: str, width: int, height: int, what: str = "level") -> None:
     if width < 1 or height < 1:
         raise LevelError(f"{label}: empty {what} ({width} x {height} cells)")

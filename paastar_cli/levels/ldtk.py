@@ -34,6 +34,8 @@ import numpy as np
 from ..errors import LevelError
 from .editor import (
     DEFAULT_OPTIONS,
+    as_dict,
+    as_list,
     EditorOptions,
     Markers,
     check_cells,
@@ -79,7 +81,7 @@ def _levels(label: str, data: dict[str, Any]) -> list[dict[str, Any]]:
     worlds = data.get("worlds") or []
     if not isinstance(worlds, list):
         raise LevelError(f"{label}: 'worlds' is not a list")
-    raw = [lv for w in worlds if isinstance(w, dict) for lv in (w.get("levels") or [])] if worlds else data.get("levels")
+    raw = [lv for w in worlds if isinstance(w, dict) for lv in as_list(w.get("levels"))] if worlds else data.get("levels")
     if not isinstance(raw, list) or not all(isinstance(lv, dict) for lv in raw):
         raise LevelError(f"{label}: 'levels' is not a list of levels")
     if not raw:
@@ -160,8 +162,7 @@ def _int_grid_classes(
     """Value -> class for the values the layer's definition names; others are resolved lazily.
     ``warnings`` gets a warning per value whose class is only a stand-in (``ladder``)."""
     out: dict[int, Tile] = {}
-    values = (layer_def or {}).get("intGridValues") or []
-    for entry in values if isinstance(values, list) else []:
+    for entry in as_list((layer_def or {}).get("intGridValues")):
         if not isinstance(entry, dict) or isinstance(entry.get("value"), bool) or not isinstance(entry.get("value"), int):
             continue
         value, ident = entry["value"], entry.get("identifier")
@@ -220,9 +221,12 @@ def _level(project: Path, data: dict[str, Any], lv: dict[str, Any], options: Edi
         raise LevelError(f"{label}: {what} has a negative value {int(values.min())}")
 
     warnings: list[str] = []
-    defs = data.get("defs") or {}
-    layer_defs = {d.get("uid"): d for d in (defs.get("layers") or []) if isinstance(d, dict)}
-    layer_def = layer_defs.get(layer.get("layerDefUid"))
+    defs = as_dict(data.get("defs"))
+    layer_defs = {
+        d["uid"]: d for d in as_list(defs.get("layers")) if isinstance(d, dict) and isinstance(d.get("uid"), int)
+    }
+    uid = layer.get("layerDefUid")
+    layer_def = layer_defs.get(uid) if isinstance(uid, int) else None
     if layer_def is None:  # older files: match by identifier
         layer_def = next((d for d in layer_defs.values() if d.get("identifier") == lname), None)
     stand_ins: dict[int, str] = {}
@@ -247,7 +251,7 @@ def _level(project: Path, data: dict[str, Any], lv: dict[str, Any], options: Edi
             continue
         ex = number(label, li.get("__pxTotalOffsetX", 0), "entity layer __pxTotalOffsetX")
         ey = number(label, li.get("__pxTotalOffsetY", 0), "entity layer __pxTotalOffsetY")
-        for ent in li.get("entityInstances") or []:
+        for ent in as_list(li.get("entityInstances")):
             if not isinstance(ent, dict):
                 continue
             role = marks.role(ent.get("__identifier"))

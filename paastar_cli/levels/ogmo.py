@@ -35,6 +35,8 @@ from .editor import (
     DEFAULT_OPTIONS,
     EditorOptions,
     Markers,
+    as_dict,
+    as_list,
     check_cells,
     foot_cell,
     number,
@@ -63,7 +65,7 @@ def _find_project(level: Path) -> Path | None:
                 data = read_json(project)
             except LevelError:
                 continue
-            for rel in (data.get("levelPaths") or []) if isinstance(data, dict) else []:
+            for rel in as_list(data.get("levelPaths")) if isinstance(data, dict) else []:
                 if isinstance(rel, str) and target.is_relative_to((project.parent / rel).resolve()):
                     return project
     return nearest
@@ -170,8 +172,8 @@ def load_ogmo(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Lev
     if project_path is not None:
         pdata = read_json(project_path, f"{label}: project {project_path}")
         project = pdata if isinstance(pdata, dict) else {}
-    layer_defs = {str(d.get("name")): d for d in project.get("layers") or [] if isinstance(d, dict)}
-    entity_defs = {str(d.get("name")): d for d in project.get("entities") or [] if isinstance(d, dict)}
+    layer_defs = {str(d.get("name")): d for d in as_list(project.get("layers")) if isinstance(d, dict)}
+    entity_defs = {str(d.get("name")): d for d in as_list(project.get("entities")) if isinstance(d, dict)}
 
     kinds = [(ly, _kind(ly)) for ly in layers]
     wanted = (options.layer or DEFAULT_LAYER).strip().lower()
@@ -199,7 +201,7 @@ def load_ogmo(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Lev
             f"{label}: {what} is {w} x {h} cells of {cw:g} x {ch:g} px, but the level is {lw:g} x {lh:g} px"
         )
     cells = _cells_1d(label, what, layer, w, h, warnings)
-    legend_def = layer_defs.get(lname, {}).get("legend") if kind == "grid" else None
+    legend_def = as_dict(layer_defs.get(lname)).get("legend") if kind == "grid" else None
     legend = legend_def if isinstance(legend_def, dict) else None
     tiles = _classify(label, what, kind, cells, legend, options, w).reshape(h, w)
 
@@ -211,7 +213,7 @@ def load_ogmo(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Lev
             continue
         ex = number(label, ly.get("offsetX", 0), "entity layer offsetX")
         ey = number(label, ly.get("offsetY", 0), "entity layer offsetY")
-        for ent in ly.get("entities") or []:
+        for ent in as_list(ly.get("entities")):
             if not isinstance(ent, dict):
                 continue
             role = marks.role(ent.get("name"))
@@ -219,7 +221,7 @@ def load_ogmo(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Lev
                 continue
             name = str(ent.get("name"))
             d = entity_defs.get(name, {})
-            size, origin = d.get("size") or {}, d.get("origin") or {}
+            size, origin = as_dict(d.get("size")), as_dict(d.get("origin"))
             x = number(label, ent.get("x"), f"entity {name!r} x")
             y = number(label, ent.get("y"), f"entity {name!r} y")
             ew = number(label, ent.get("width", size.get("x", 0)), f"entity {name!r} width")

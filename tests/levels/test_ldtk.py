@@ -490,3 +490,28 @@ def test_diff_compares_a_world_level_with_its_committed_version(tmp_path: Path) 
     assert r.exit_code == EXIT_FAIL, r.output
     doc = json.loads(r.stdout)
     assert doc["old"] == f"{p}#L@HEAD" and "PAA001" in {c["rule"] for c in doc["regressions"]}
+
+
+@pytest.mark.parametrize(
+    "path, junk",
+    [
+        (("defs",), []),
+        (("defs", "layers"), 5),
+        (("levels", 0, "layerInstances", 0, "entityInstances"), 3.5),
+        (("levels", 0, "layerInstances", 1, "layerDefUid"), [1]),
+        (("worlds",), [{"levels": 7}]),
+    ],
+)
+def test_wrongly_typed_parts_never_crash(tmp_path: Path, path, junk) -> None:
+    # Found by fuzzing the example with values of the wrong type: each is read as absent or
+    # is a one-line LevelError, never a traceback.
+    data = project({"L": (LEVEL, [("Spawn", 8, 48)])})
+    target = data
+    for k in path[:-1]:
+        target = target[k]
+    target[path[-1]] = junk
+    p = write(tmp_path, data)
+    try:
+        load_level(f"{p}#L")
+    except LevelError as exc:
+        assert "\n" not in str(exc)

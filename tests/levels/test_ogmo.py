@@ -247,3 +247,11 @@ def test_the_ogmo_table_maps_values_and_names(tmp_path: Path) -> None:
     (tmp_path / "paastar.toml").write_text('[ogmo]\nlayer = "walls"\nspawn = "hero"\nvalues = {a = "one_way"}\n')
     lv = load_configured(p, resolver(None, False).resolve(p, None))
     assert lv.spawn == (0, 2) and lv.tiles[1, 2] == Tile.ONE_WAY
+
+
+def test_wrongly_typed_parts_never_crash(tmp_path: Path) -> None:
+    # Found by fuzzing: optional arrays of the wrong type are read as absent.
+    (tmp_path / "p.ogmo").write_text(json.dumps({"ogmoVersion": "3.4.0", "layers": 5, "entities": {"a": 1}}))
+    data = level([grid_layer("collision", SKETCH), entity_layer([])])
+    data["layers"][1]["entities"] = 3
+    assert load_ogmo(write(tmp_path, data)).tiles[3].all()
