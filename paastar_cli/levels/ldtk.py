@@ -34,10 +34,10 @@ import numpy as np
 from ..errors import LevelError
 from .editor import (
     DEFAULT_OPTIONS,
-    as_dict,
-    as_list,
     EditorOptions,
     Markers,
+    as_dict,
+    as_list,
     check_cells,
     foot_cell,
     identifier_class,
