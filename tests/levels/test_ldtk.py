@@ -459,3 +459,59 @@ def test_image_dir_names_each_level_of_a_world(tmp_path: Path) -> None:
     r = runner.invoke(app, ["check", str(EXAMPLE), "--no-config", "--image-dir", str(tmp_path)], env=ENV)
     assert r.exit_code == EXIT_FAIL, r.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["world-Level_0.png", "world-Level_1.png"]
+
+
+def test_multi_world_projects_read_every_world(tmp_path: Path) -> None:
+    data = project({"A": (LEVEL, []), "B": (LEVEL, [])})
+    data["worlds"] = [{"identifier": "W1", "levels": data["levels"][:1]},
+                      {"identifier": "W2", "levels": data["levels"][1:]}]
+    data["levels"] = []
+    p = write(tmp_path, data)
+    assert world_members(p) == [f"{p}#A", f"{p}#B"]
+    assert load_level(f"{p}#B").tiles[3].all()
+
+
+def test_diff_compares_a_world_level_with_its_committed_version(tmp_path: Path) -> None:
+    import shutil
+    import subprocess
+
+    if shutil.which("git") is None:
+        pytest.skip("git is not installed")
+    p = write(tmp_path, project({"L": (LEVEL, [("Spawn", 8, 48), ("Goal", 88, 16)])}))
+    env = {"GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@t", "GIT_COMMITTER_NAME": "t",
+           "GIT_COMMITTER_EMAIL": "t@t", "HOME": str(tmp_path), "PATH": "/usr/bin:/bin"}
+    for args in (["init", "-q"], ["add", "."], ["commit", "-qm", "level"]):
+        subprocess.run(["git", *args], cwd=tmp_path, check=True, env=env)
+    # Wall the spawn in (a wall up to the top edge): the goal is no longer reachable.
+    walled = ".#....\n.#=...\n.#..^.\n######"
+    data = project({"L": (walled, [("Spawn", 8, 48), ("Goal", 88, 16)])})
+    write(tmp_path, data)
+    r = runner.invoke(app, ["diff", "--rev", "HEAD", f"{p}#L", "--no-config", "--format", "json"], env=ENV)
+    assert r.exit_code == EXIT_FAIL, r.output
+    doc = json.loads(r.stdout)
+    assert doc["old"] == f"{p}#L@HEAD" and "PAA001" in {c["rule"] for c in doc["regressions"]}
+
+
+@pytest.mark.parametrize(
+    "path, junk",
+    [
+        (("defs",), []),
+        (("defs", "layers"), 5),
+        (("levels", 0, "layerInstances", 0, "entityInstances"), 3.5),
+        (("levels", 0, "layerInstances", 1, "layerDefUid"), [1]),
+        (("worlds",), [{"levels": 7}]),
+    ],
+)
+def test_wrongly_typed_parts_never_crash(tmp_path: Path, path, junk) -> None:
+    # Found by fuzzing the example with values of the wrong type: each is read as absent or
+    # is a one-line LevelError, never a traceback.
+    data = project({"L": (LEVEL, [("Spawn", 8, 48)])})
+    target = data
+    for k in path[:-1]:
+        target = target[k]
+    target[path[-1]] = junk
+    p = write(tmp_path, data)
+    try:
+        load_level(f"{p}#L")
+    except LevelError as exc:
+        assert "\n" not in str(exc)
