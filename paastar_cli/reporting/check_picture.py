@@ -53,6 +53,8 @@ STATUS_RGB = {
     "unknown": UNKNOWN_RGB,
 }
 
+EDIT_RGB = (0xE6, 0x9F, 0x00)  # a suggested tile edit (--suggest): Okabe-Ito orange outline
+
 ARC_APEX_CELLS = 1.5  # the arc's top is this many cells above its higher end
 
 
@@ -174,7 +176,7 @@ def check_summary(report: CheckReport) -> str:
     return "; ".join(parts)
 
 
-_CHECK_SWATCHES = ("reachable", "unreachable", "softlock", "unknown", "ledge", "route", "arc", "goal_x")
+_CHECK_SWATCHES = ("reachable", "unreachable", "softlock", "unknown", "ledge", "route", "arc", "goal_x", "edit")
 
 
 def _draw_check_swatch(draw: ImageDraw.ImageDraw, kind: str, x: int, y: int) -> None:
@@ -196,6 +198,8 @@ def _draw_check_swatch(draw: ImageDraw.ImageDraw, kind: str, x: int, y: int) -> 
         draw.line(points, fill=ARC_RGB, width=w, joint="curve")
         draw_arrow_head(draw, p2, points[-4], 7, ARC_RGB, ARC_RGB)
         draw_cross(draw, (x + s, y + s // 2 + 1), s, JUMP_X_RGB, s * 0.28)
+    elif kind == "edit":
+        draw.rectangle((x + s // 2, y + 1, x + s // 2 + s - 3, y + s - 2), outline=EDIT_RGB, width=max(2, s // 7))
     elif kind == "goal_x":
         mark_goal(draw, (x + s, cy), s)
         draw_cross(draw, (x + s, cy), s, GOAL_CROSS_RGB, s * 0.62, max(2, round(s / 14)))
@@ -219,6 +223,9 @@ def _check_legend_entries(report: CheckReport, n_jumps: int) -> list[tuple[str, 
         ("route", "plain A* route to an unreachable platform"),
         ("arc", f"failed jump ({n_jumps}), X = rejected move"),
     ]
+    edits = suggested_edits(report)
+    if edits:
+        entries.append(("edit", f"suggested edit ({len(edits)} tile(s), the first suggestion per finding)"))
     if report.spawn is not None:
         entries.append(("start", f"spawn {report.spawn[0]},{report.spawn[1]}"))
     if report.goal is not None:
@@ -228,6 +235,17 @@ def _check_legend_entries(report: CheckReport, n_jumps: int) -> list[tuple[str, 
         else:
             entries.append(("goal", label))
     return entries
+
+
+def suggested_edits(report: CheckReport) -> list:
+    """``--suggest``: the tiles the first suggestion of each searched finding edits."""
+    cells: dict = {}
+    for i in range(len(report.findings)):
+        res = report.repair_of(i)
+        if res is not None and res.suggestions:
+            for e in res.suggestions[0].edits:
+                cells.setdefault(e.cell, e)
+    return list(cells.values())
 
 
 def check_canvas(level: Level, report: CheckReport, scale: int | None = None) -> Canvas:
@@ -283,6 +301,10 @@ def check_canvas(level: Level, report: CheckReport, scale: int | None = None) ->
         _draw_jump_arc(draw, canvas, j)
     for j in jumps:
         draw_x(draw, canvas.center(tuple(j.at)), s)
+
+    # Suggested edits: each tile outlined (the level underneath still shows what it is now).
+    for e in suggested_edits(report):
+        draw.rectangle(canvas.box(e.cell), outline=EDIT_RGB, width=max(2, s // 7))
 
     mark_endpoints(draw, canvas, report.spawn, report.goal)
     if report.goal is not None and report.goal_status == "unreachable":
