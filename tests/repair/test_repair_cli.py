@@ -1,0 +1,149 @@
+"""``paastar check --suggest`` and ``paastar fix`` end to end: every output format carries
+the suggestions, and the written level really passes."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+from PIL import Image
+
+from paastar_cli.levels import load_level, parse_text
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+SCHEMA = Path(__file__).resolve().parents[3] / "shared" / "schemas" / "sarif-schema-2.1.0.json"
+
+
+def test_json_has_suggestions_on_the_failing_finding_only(cli) -> None:
+    r = cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest", "-f", "json")
+    [f] = json.loads(r.stdout)["files"][0]["findings"]
+    assert f["rule"] == "PAA002"
+    first = f["suggestions"][0]
+    assert set(first) >= {"edits", "fixes", "cost", "verified"}
+    assert first["fixes"][0] == "PAA002" and first["cost"] == len(first["edits"]) == 1 and first["verified"]
+    e = first["edits"][0]
+    assert (e["from"], e["to"]) == (".", "#")
+    assert f["repair"]["message"].endswith("suggestion(s)")
+
+
+def test_unreachable_platforms_only_with_suggest_unreachable(cli) -> None:
+    path = EXAMPLES / "unreachable_platform.txt"
+    plain = json.loads(cli.expect(0, "check", path, "--suggest", "-f", "json").stdout)["files"][0]["findings"]
+    assert all("suggestions" not in f for f in plain)  # PAA003 does not fail the run by default
+    asked = json.loads(cli.expect(0, "check", path, "--suggest-unreachable", "-f", "json").stdout)["files"][0]["findings"]
+    [f] = [f for f in asked if f["rule"] == "PAA003"]
+    assert f["suggestions"] and f["suggestions"][0]["fixes"][:2] == ["PAA003", "PAA004"]
+    assert all("suggestions" not in g for g in asked if g["rule"] == "PAA004")
+
+
+def test_table_lists_the_edits_and_the_route(cli) -> None:
+    r = cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest")
+    assert "suggested repairs in" in r.stdout
+    assert "'.' -> '#'" in r.stdout and " -> 11,6" in r.stdout
+
+
+def test_sarif_fixes_replace_the_character_and_validate(cli, monkeypatch) -> None:
+    monkeypatch.chdir(EXAMPLES)
+    doc = json.loads(cli.expect(1, "check", "softlock_pit.txt", "too_high.png", "--suggest", "-f", "sarif").stdout)
+    results = doc["runs"][0]["results"]
+    text = [r for r in results if r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"] == "softlock_pit.txt"]
+    [fix, *_] = text[0]["fixes"]
+    change = fix["artifactChanges"][0]
+    rep = change["replacements"][0]
+    region = rep["deletedRegion"]
+    assert region["endColumn"] == region["startColumn"] + 1
+    # Applying the replacement to the file gives a level the check passes.
+    lines = (EXAMPLES / "softlock_pit.txt").read_text().splitlines()
+    row = lines[region["startLine"] - 1]
+    lines[region["startLine"] - 1] = row[: region["startColumn"] - 1] + rep["insertedContent"]["text"] + row[region["startColumn"]:]
+    fixed = parse_text("\n".join(lines) + "\n")
+    assert fixed.tiles[region["startLine"] - 1, region["startColumn"] - 1] == 1
+    # A PNG has no characters to replace: the suggestions are properties only.
+    png = [r for r in results if r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"] == "too_high.png"]
+    assert png and all("fixes" not in r for r in png)
+    assert any(r.get("properties", {}).get("suggestions") for r in png)
+    if SCHEMA.is_file():
+        schema = json.loads(SCHEMA.read_text(encoding="utf-8"))
+        cls = jsonschema.validators.validator_for(schema)
+        errors = list(cls(schema, format_checker=jsonschema.FormatChecker()).iter_errors(doc))
+        assert not errors, errors[:3]
+
+
+def test_github_annotation_carries_a_suggestion_block(cli) -> None:
+    r = cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest", "-f", "github")
+    [line] = r.stdout.splitlines()
+    assert line.startswith("::error ")
+    assert "suggested change (1 tile(s)" in line and "```suggestion%0A" in line
+    # The suggested line is the file's row with one character changed.
+    block = line.split("```suggestion%0A", 1)[1].split("%0A```", 1)[0]
+    rows = (EXAMPLES / "softlock_pit.txt").read_text().splitlines()
+    assert any(len(block) == len(row) and sum(a != b for a, b in zip(block, row)) == 1 for row in rows)
+
+
+def test_fix_writes_a_text_level_that_passes_and_keeps_everything_else(cli, tmp_path) -> None:
+    src = tmp_path / "too_high.txt"
+    shutil.copy(EXAMPLES / "too_high.txt", src)
+    out = tmp_path / "fixed.txt"
+    r = cli.expect(0, "fix", src, "--write", out)
+    assert "the repaired level passes" in r.stdout
+    before, after = src.read_text().splitlines(), out.read_text().splitlines()
+    changed = [(y, x) for y, (a, b) in enumerate(zip(before, after)) for x, (p, q) in enumerate(zip(a, b)) if p != q]
+    assert 1 <= len(changed) <= 3 and len(before) == len(after)
+    assert "S" in out.read_text() and "G" in out.read_text()
+    cli.expect(0, "check", out)
+    assert src.read_text() == (EXAMPLES / "too_high.txt").read_text()  # the input is untouched
+
+
+def test_fix_never_overwrites_its_input_without_in_place(cli, tmp_path) -> None:
+    src = tmp_path / "pit.txt"
+    shutil.copy(EXAMPLES / "softlock_pit.txt", src)
+    r = cli.expect(2, "fix", src, "--write", src)
+    assert "refusing to overwrite the input level" in r.output
+    cli.expect(2, "fix", src)  # neither --write nor --in-place
+    assert src.read_text() == (EXAMPLES / "softlock_pit.txt").read_text()
+    cli.expect(0, "fix", src, "--in-place")
+    assert src.read_text() != (EXAMPLES / "softlock_pit.txt").read_text()
+    cli.expect(0, "check", src)
+
+
+def test_fix_writes_a_png_level_repainting_only_the_edited_tiles(cli, tmp_path) -> None:
+    out = tmp_path / "fixed.png"
+    cli.expect(0, "fix", EXAMPLES / "softlock_pit.png", "--write", out)
+    a = np.array(Image.open(EXAMPLES / "softlock_pit.png").convert("RGB"))
+    b = np.array(Image.open(out).convert("RGB"))
+    assert a.shape == b.shape
+    diff = np.argwhere((a != b).any(axis=2))
+    assert 0 < len(diff) <= 3  # tile size 1: one pixel per edited tile
+    assert (load_level(out).tiles != load_level(EXAMPLES / "softlock_pit.png").tiles).sum() == len(diff)
+    cli.expect(0, "check", out)
+    assert oct(os.stat(out).st_mode & 0o777) != "0o600"  # the atomic writer's normal mode
+
+
+def test_fix_with_nothing_to_repair_writes_nothing(cli, tmp_path) -> None:
+    out = tmp_path / "clean.txt"
+    r = cli.expect(0, "fix", EXAMPLES / "clean.txt", "--write", out)
+    assert "nothing to write" in r.stdout and not out.exists()
+
+
+def test_check_image_outlines_the_edited_tiles(cli, tmp_path) -> None:
+    from paastar_cli.reporting.check_picture import EDIT_RGB
+
+    plain, suggested = tmp_path / "plain.png", tmp_path / "suggested.png"
+    cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--image", plain)
+    cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest", "--image", suggested)
+    level = load_level(EXAMPLES / "softlock_pit.txt")
+    a, b = np.array(Image.open(plain).convert("RGB")), np.array(Image.open(suggested).convert("RGB"))
+    s = a.shape[1] // level.width  # pixels per cell; the level is drawn above the legend
+    grid_a, grid_b = a[: level.height * s], b[: level.height * s]
+    assert not (grid_a == EDIT_RGB).all(axis=2).any()
+    ys, xs = np.nonzero((grid_b == EDIT_RGB).all(axis=2))
+    assert len(ys) > 4 * s
+    # The outline is around the first suggestion's tiles and nowhere else.
+    doc = json.loads(cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest", "-f", "json").stdout)
+    first = doc["files"][0]["findings"][0]["suggestions"][0]
+    assert {(x // s, y // s) for x, y in zip(xs, ys)} == {(e["x"], e["y"]) for e in first["edits"]}
