@@ -23,7 +23,9 @@ Sections:
 
 Times are the repair search alone (``Repairer.suggest``: local searches, whole re-checks with
 the fast engine, simulator replays), per failing level, summed over its failing findings;
-the original check is timed apart (``check s``). Medians over levels.
+the original check is timed apart (``check s``). Medians over levels. ``repair s`` is wall
+time, ``cpu s`` this process's CPU time (``time.process_time``): on a shared, overloaded
+machine the second is the fairer measure of the search's own cost; both are printed.
 
     python benchmarks/bench_repair.py
     python benchmarks/bench_repair.py --seeds 20 --json repair.json
@@ -42,20 +44,20 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(1, str(Path(__file__).resolve().parent.parent))  # this checkout's package
 
-from _common import EXAMPLES, ROOT, fmt, machine_info, median, print_machine_info  # noqa: E402
-from rich.console import Console  # noqa: E402
-from rich.table import Table  # noqa: E402
+from _common import EXAMPLES, ROOT, fmt, machine_info, median, print_machine_info
+from rich.console import Console
+from rich.table import Table
 
-from paastar_cli.analysis.levelcheck import check_level  # noqa: E402
-from paastar_cli.pipeline import load_configured, problem_for, resolver  # noqa: E402
-from paastar_cli.config import CommandLine  # noqa: E402
-from paastar_cli.levels import Level, Tile  # noqa: E402
-from paastar_cli.levels.generate import generate  # noqa: E402
-from paastar_cli.physics import resolve_profile  # noqa: E402
-from paastar_cli.presets import PROFILES  # noqa: E402
-from paastar_cli.repair import Repairer, TextNames, repairable, same_finding  # noqa: E402
-from paastar_cli.search.filters import chains_for  # noqa: E402
-from paastar_cli.search.problem import Problem  # noqa: E402
+from paastar_cli.analysis.levelcheck import check_level
+from paastar_cli.config import CommandLine
+from paastar_cli.levels import Level, Tile
+from paastar_cli.levels.generate import generate
+from paastar_cli.physics import resolve_profile
+from paastar_cli.pipeline import load_configured, problem_for, resolver
+from paastar_cli.presets import PROFILES
+from paastar_cli.repair import Repairer, TextNames, repairable, same_finding
+from paastar_cli.search.filters import chains_for
+from paastar_cli.search.problem import Problem
 
 VGLC = ROOT.parent / "shared" / "corpus" / "vglc" / "smb"
 TARGET_S = 2.0
@@ -75,24 +77,25 @@ def repair_level(name: str, problem: Problem, report, check_s: float, categories
     repairer = Repairer(problem, report, names=names)
     findings = repairable(report, categories) if only is None else only
     rows = []
-    total = 0.0
+    total = total_cpu = 0.0
     for f in findings:
         gc.collect()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = repairer.suggest(f)
-        dt = time.perf_counter() - t0
+        dt, cpu = time.perf_counter() - t0, time.process_time() - c0
         total += dt
+        total_cpu += cpu
         first = res.suggestions[0] if res.suggestions else None
         rows.append({
             "rule": f.rule.id, "cell": list(f.cell), "found": first is not None,
             "edits": first.cost if first else None, "verified": bool(first and first.verified),
-            "suggestions": len(res.suggestions), "seconds": dt, "screened": res.screened,
+            "suggestions": len(res.suggestions), "seconds": dt, "cpu_s": cpu, "screened": res.screened,
             "rechecked": res.rechecked, "message": res.message,
             "first": first.describe() if first else None,
         })
     return {
         "level": name, "size": f"{problem.level.width}x{problem.level.height}", "factor": problem.factor,
-        "check_s": check_s, "repair_s": total, "findings": rows,
+        "check_s": check_s, "repair_s": total, "repair_cpu_s": total_cpu, "findings": rows,
         "fixed": bool(rows) and all(r["found"] for r in rows),
         "max_edits": max((r["edits"] or 0) for r in rows) if rows else 0,
     }
@@ -160,12 +163,12 @@ def vglc(console: Console, tries: int, seed: int, limit: int | None) -> list[dic
         cli = CommandLine.from_flags(legend="vglc-smb", profile="smb-small-mario")
         settings = resolver(None, False).resolve(path, cli)
         level = load_configured(path, settings)
-        got = break_by_removal(lambda lv: problem_for(lv, settings, "exact"), level, random.Random(f"{seed}:{path.stem}"), tries)
+        got = break_by_removal(lambda lv, s=settings: problem_for(lv, s, "exact"), level, random.Random(f"{seed}:{path.stem}"), tries)
         if got is None:
             out.append({"level": path.stem, "broken": False})
             console.print(f"  {path.stem}: no removal of {tries} broke it", highlight=False)
             continue
-        cell, broken, problem, report, check_s, new = got
+        cell, _broken, problem, report, check_s, new = got
         row = repair_level(path.stem, problem, report, check_s, ALL, only=new)
         row.update(broken=True, removed=list(cell))
         out.append(row)
@@ -192,8 +195,8 @@ def generated(console: Console, seeds: int, width: int) -> list[dict]:
 
 def table(console: Console, title: str, rows: list[dict]) -> None:
     t = Table(title=title)
-    for c in ("level", "size", "f", "finding", "found", "edits", "verified", "repair s", "screens", "re-checks", "first suggestion"):
-        t.add_column(c, justify="right" if c in ("f", "edits", "repair s", "screens", "re-checks") else "left")
+    for c in ("level", "size", "f", "finding", "found", "edits", "verified", "repair s", "cpu s", "screens", "re-checks", "first suggestion"):
+        t.add_column(c, justify="right" if c in ("f", "edits", "repair s", "cpu s", "screens", "re-checks") else "left")
     for r in rows:
         if not r.get("findings"):
             continue
@@ -202,14 +205,14 @@ def table(console: Console, title: str, rows: list[dict]) -> None:
                 r["level"] if i == 0 else "", r["size"] if i == 0 else "", str(r["factor"]) if i == 0 else "",
                 f"{f['rule']} {f['cell'][0]},{f['cell'][1]}", "yes" if f["found"] else "no",
                 "-" if f["edits"] is None else str(f["edits"]), "yes" if f["verified"] else "no",
-                fmt(f["seconds"]), str(f["screened"]), str(f["rechecked"]), f["first"] or f["message"],
+                fmt(f["seconds"]), fmt(f["cpu_s"]), str(f["screened"]), str(f["rechecked"]), f["first"] or f["message"],
             )
     console.print(t)
 
 
 def summary(console: Console, sections: dict[str, list[dict]]) -> None:
     t = Table(title="summary (per failing level; times are medians)")
-    for c in ("set", "levels", "all fixed", "findings", "found", "verified", "median edits", "median repair s", "max repair s", "median check s", f"1-tile fixes < {TARGET_S:g} s"):
+    for c in ("set", "levels", "all fixed", "findings", "found", "verified", "median edits", "median repair s", "median cpu s", "max repair s", "median check s", f"1-tile fixes < {TARGET_S:g} s (cpu)"):
         t.add_column(c, justify="right" if c != "set" else "left")
     for name, rows in sections.items():
         rows = [r for r in rows if r.get("findings")]
@@ -219,8 +222,9 @@ def summary(console: Console, sections: dict[str, list[dict]]) -> None:
             name, str(len(rows)), str(sum(r["fixed"] for r in rows)), str(len(fs)),
             str(sum(f["found"] for f in fs)), str(sum(f["verified"] for f in fs)),
             fmt(median(f["edits"] for f in fs if f["edits"])), fmt(median(r["repair_s"] for r in rows)),
+            fmt(median(r["repair_cpu_s"] for r in rows)),
             fmt(max((r["repair_s"] for r in rows), default=float("nan"))), fmt(median(r["check_s"] for r in rows)),
-            f"{sum(r['repair_s'] < TARGET_S for r in one)}/{len(one)}",
+            f"{sum(r['repair_s'] < TARGET_S for r in one)}/{len(one)} ({sum(r['repair_cpu_s'] < TARGET_S for r in one)}/{len(one)})",
         )
     console.print(t)
 

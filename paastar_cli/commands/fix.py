@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 
@@ -37,14 +37,14 @@ from .common import (
 def fix(
     level_file: Annotated[Path, typer.Argument(metavar="LEVEL", help="A text or PNG level.", show_default=False)],
     write: Annotated[
-        Optional[Path], typer.Option("--write", "-o", help="Write the repaired level here (never over LEVEL).")
+        Path | None, typer.Option("--write", "-o", help="Write the repaired level here (never over LEVEL).")
     ] = None,
     in_place: Annotated[bool, typer.Option("--in-place", help="Overwrite LEVEL itself with the repaired level.")] = False,
     unreachable: Annotated[
         bool, typer.Option("--unreachable", help="Also repair every unreachable platform, not only what fails the run.")
     ] = False,
     fail_on: Annotated[
-        Optional[list[str]],
+        list[str] | None,
         typer.Option("--fail-on", help="Findings to repair: goal, softlock, unreachable [default: the configuration's, else goal,softlock]."),
     ] = None,
     profile: Profile = None,

@@ -67,7 +67,7 @@ def make(changes: Iterable[Change], kind: str, score: float) -> Candidate | None
     return Candidate(ch, kind, score)
 
 
-def _dist(a: Cell, b: Cell) -> float:
+def _dist(a: tuple[float, float], b: tuple[float, float]) -> float:
     return math.hypot(a[0] - b[0], a[1] - b[1])
 
 

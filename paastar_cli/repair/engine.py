@@ -181,7 +181,8 @@ class Repairer:
             focus, _ = self._explain(problem, self.spawn, self.goal) if self.spawn else (None, [])
             if focus is None:
                 return None
-            return _Question([focus.take_off, self.spawn], [self.goal], focus, self._platform_of(report, self.goal))
+            sources = [focus.take_off] + ([self.spawn] if self.spawn is not None else [])
+            return _Question(sources, [self.goal], focus, self._platform_of(report, self.goal))
         if rid == "PAA002" and finding.platform is not None:
             p = finding.platform
             start = p.ledges[0] if p.ledges else (p.x0, p.y)
@@ -238,7 +239,7 @@ class Repairer:
         n = problem.factor
         x0, x1, y0, targets = self._window(q, src)
         fx0, fx1, fy0 = x0 * n, x1 * n + n - 1, y0 * n
-        goals = set()
+        goals: set[tuple[int, int]] = set()
         for x, y in targets:
             goals.update((x * n + i, y * n + n - 1) for i in range(n))
         sample = sorted(goals)
@@ -301,9 +302,9 @@ class Repairer:
                 return self._memo[key]
             cached = _Outcome(None, [], report)
             self._memo[key] = cached
-        report = cached.report
-        if report is None:
+        if cached.report is None:
             return cached
+        report = cached.report
         if any(same_finding(finding, g) for g in report.findings):
             return _Outcome(None, [], report)
         new = [
@@ -394,6 +395,8 @@ class Repairer:
                         if base.size != size - 1:
                             continue
                         base_report = self._memo[base.key].report
+                        if base_report is None:
+                            continue
                         base_problem = self._problem(apply_edits(self.level, self._edits(base)))
                         for g in new[:2]:
                             gq = self._question(g, base_report, base_problem)

@@ -13,12 +13,12 @@ from hypothesis import strategies as st
 
 from paastar_cli.analysis.findings import Finding
 from paastar_cli.analysis.levelcheck import CheckReport, check_level
-from paastar_cli.pipeline import load_configured, problem_for, resolver
 from paastar_cli.config import CommandLine
 from paastar_cli.levels import Level, parse_text
 from paastar_cli.levels.generate import generate
 from paastar_cli.levels.text import DEFAULT_LEGEND
 from paastar_cli.physics import PhysicsProfile
+from paastar_cli.pipeline import load_configured, problem_for, resolver
 from paastar_cli.repair import Budget, Repairer, TextNames, repairable
 from paastar_cli.search.filters import chains_for
 from paastar_cli.search.problem import Problem
@@ -87,7 +87,7 @@ SMALL = sorted(EXAMPLES.glob("*.txt")) + sorted(EXAMPLES.glob("*.png"))
 
 @pytest.mark.parametrize("path", SMALL, ids=lambda p: p.name)
 def test_first_suggestion_on_every_example_fixes_its_finding(path: Path) -> None:
-    level, problem, report, repairer = _setup(path)
+    _level, problem, report, repairer = _setup(path)
     findings = repairable(report, ALL)
     if not findings:
         assert not [f for f in report.findings if f.rule.id != "PAA004"], "a finding with no repair target"
@@ -109,7 +109,7 @@ def test_the_examples_with_findings_are_covered() -> None:
 def test_paper_smb_example_tall_climb_gets_a_two_block_staircase() -> None:
     """11 cells of climb with a 4.5-cell jump: no single tile helps, two floating blocks do."""
     path = EXAMPLES / "paper" / "smb_1_3_like.txt"
-    level, problem, report, repairer = _setup(path)
+    _level, problem, report, repairer = _setup(path)
     f = next(f for f in repairable(report, ALL) if f.platform is not None and f.platform.label == "142..145,6")
     result = repairer.suggest(f)
     assert result.suggestions, result.message
@@ -163,7 +163,7 @@ def test_no_fix_within_the_budget_says_so() -> None:
         .S...####.
         ##########
     """
-    level, problem, report = _small(text)
+    _level, problem, report = _small(text)
     [goal] = [f for f in report.findings if f.rule.id == "PAA001"]
     result = Repairer(problem, report, budget=Budget(max_edits=1)).suggest(goal)
     assert not result.suggestions
@@ -177,7 +177,7 @@ def test_an_enclosed_goal_gets_a_wall_opened() -> None:
         .S....#G#.
         ##########
     """
-    level, problem, report = _small(text)
+    _level, problem, report = _small(text)
     [goal] = [f for f in report.findings if f.rule.id == "PAA001"]
     result = Repairer(problem, report).suggest(goal)
     assert result.suggestions, result.message

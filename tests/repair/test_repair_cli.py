@@ -10,7 +10,6 @@ from pathlib import Path
 
 import jsonschema
 import numpy as np
-import pytest
 from PIL import Image
 
 from paastar_cli.levels import load_level, parse_text
