@@ -38,6 +38,11 @@ class Focus:
     landing: Cell
     at: Cell
     enclosed: bool = False
+    # The finding's target and the reachable cell nearest it: walls on the straight line
+    # between them are the first blocks to remove (a wall between a floor and the platform
+    # behind it is answered by opening it, not by climbing over it).
+    target: Cell | None = None
+    start: Cell | None = None
 
 
 # An edit before it is named: (x, y, new tile class).
@@ -121,7 +126,36 @@ def single_edits(
                 out.append(Candidate(((x, y, Tile.EMPTY),), "remove", 1.0 + _dist((x, y), at)))
             elif t == Tile.ONE_WAY:
                 out.append(Candidate(((x, y, Tile.SOLID),), "step", 3.0 + _dist((x, y), at)))
+    if focus.target is not None and focus.start is not None:
+        out.extend(_walls_between(level, focus.start, focus.target, agent, protected))
     out.sort(key=lambda c: (c.score, c.changes))
+    # One edit per cell and tile class: the line-of-sight removals may repeat a removal.
+    unique: dict = {}
+    for c in out:
+        unique.setdefault(c.changes, c)
+    return list(unique.values())
+
+
+def _walls_between(level: Level, a: Cell, b: Cell, agent: tuple[int, int], protected: set[Cell]) -> list[Candidate]:
+    """Removals of the solid cells the agent's body meets on the straight line from ``a``
+    to ``b`` (scored just after the best steps)."""
+    tiles = level.tiles
+    h, w = tiles.shape
+    aw, ah = agent
+    n = max(abs(b[0] - a[0]), abs(b[1] - a[1]), 1)
+    out: list[Candidate] = []
+    seen: set[Cell] = set()
+    for i in range(n + 1):
+        x = round(a[0] + (b[0] - a[0]) * i / n)
+        y = round(a[1] + (b[1] - a[1]) * i / n)
+        for dx in range(aw):
+            for dy in range(ah):
+                c = (x + dx, y - dy)
+                if c in seen or c in protected or not (0 <= c[0] < w and 0 <= c[1] < h):
+                    continue
+                seen.add(c)
+                if tiles[c[1], c[0]] == Tile.SOLID:
+                    out.append(Candidate(((c[0], c[1], Tile.EMPTY),), "remove", 1.2 + 0.05 * len(out)))
     return out
 
 

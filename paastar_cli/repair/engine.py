@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..analysis.findings import Finding
 from ..analysis.levelcheck import CheckReport, check_level
@@ -52,7 +52,6 @@ class Budget:
     max_edits: int = 3  # tiles per suggestion
     max_screens: int = 300  # candidates tried with the local search
     max_rechecks: int = 16  # candidates re-checked whole
-    near_misses: int = 3  # near misses of one size before the search widens to the next
     screen_states: int = 1_200  # expanded states per local search (opening routes took <= 420 on the examples)
     suggestions: int = 3  # accepted suggestions wanted
 
@@ -91,6 +90,8 @@ class _Outcome:
     accepted: Suggestion | None
     new: list[Finding]  # findings the edit made (near misses)
     report: CheckReport | None
+    # A near miss: the questions of the findings it made (what a second edit must answer).
+    questions: list[_Question] = field(default_factory=list)
 
 
 class Repairer:
@@ -121,6 +122,9 @@ class Repairer:
         self.replay = replay
         self._memo: dict[frozenset, _Outcome] = {}
         self.screen_log: list[tuple[bool, int]] = []  # (found, expanded) of every local search
+        # Candidates accepted for earlier findings: tried first at their size for the next
+        # finding (one edit often fixes several findings: a goal and its platform).
+        self._accepted: list[Candidate] = []
         self.spawn, self.goal = report.spawn, report.goal
         self.protected = {c for c in (self.spawn, self.goal) if c is not None}
         # The agent's body at the spawn and goal must stay clear of new blocks.
@@ -205,7 +209,7 @@ class Repairer:
             return None
         if expl.impossible_jumps:
             j = expl.impossible_jumps[0]
-            focus = Focus(j.take_off, j.landing, j.at)
+            focus = Focus(j.take_off, j.landing, j.at, target=expl.target, start=expl.start)
             return _Question([j.take_off, expl.start], targets, focus, platform)
         return _Question([expl.start], targets, Focus(expl.start, expl.target, expl.target, enclosed=True), platform)
 
@@ -270,9 +274,18 @@ class Repairer:
             for x, y, t in cand.changes
         )
 
-    def _evaluate(self, cand: Candidate, finding: Finding, q: _Question, stats: dict, also: Sequence[_Question] = ()) -> _Outcome | None:
+    def _evaluate(
+        self, cand: Candidate, finding: Finding, q: _Question, stats: dict,
+        also: Sequence[_Question] = (), near: Sequence[_Question] = (),
+    ) -> _Outcome | None:
         """Screen, re-check and replay one candidate (re-checks are shared by all the
-        findings of the level). None when the screen drops it."""
+        findings of the level). None when the screen drops it.
+
+        ``also``: questions the candidate must answer too (a near miss's child must open
+        the route its parent's new finding lacked). ``near``: the questions of this search's
+        near misses so far; a candidate that opens the route but leaves one of them
+        unanswered is taken for the same near miss without a re-check (it is most likely
+        to make the same new finding), and extended like one."""
         edits = self._edits(cand)
         edited = apply_edits(self.level, edits)
         try:
@@ -288,9 +301,11 @@ class Repairer:
             path = self._screen(problem, q)
             if path is None:
                 return None
-            # A near miss's child must also open the route its parent's new finding lacked.
             if any(self._screen(problem, extra) is None for extra in also):
                 return None
+            for nq in near:
+                if nq not in also and self._screen(problem, nq) is None:
+                    return _Outcome(None, [], None, [nq])
             if stats["rechecked"] >= self.budget.max_rechecks:
                 stats["cut"] = True
                 return None
@@ -312,7 +327,8 @@ class Repairer:
             if g.rule.id != "PAA004" and not any(same_finding(f, g) for f in self.report.findings)
         ]
         if new:
-            return _Outcome(None, new, report)
+            questions = [gq for g in new[:2] if (gq := self._question(g, report, problem)) is not None and gq.focus is not None]
+            return _Outcome(None, new, report, questions)
         fixed = [
             f for f in self.report.findings
             if f.rule.id != "PAA004" and not any(same_finding(f, g) for g in report.findings)
@@ -385,23 +401,18 @@ class Repairer:
             lowered: list[Candidate] = []
             if q.platform is not None and finding.rule.id in ("PAA003", "PAA001"):
                 lowered = lower_landing(self.level, q.platform.y, q.platform.x0, q.platform.x1, q.focus, self.protected, b.max_edits)
-            near: list[tuple[Candidate, list[Finding]]] = []
+            near: list[tuple[Candidate, list[_Question]]] = []
+            near_questions: list[_Question] = []
             also: dict[frozenset, list[_Question]] = {}
             tier: list[Candidate] = list(singles)
             for size in range(1, b.max_edits + 1):
                 if size > 1:
                     tier = []
-                    for base, new in near:
+                    for base, questions in near:
                         if base.size != size - 1:
                             continue
-                        base_report = self._memo[base.key].report
-                        if base_report is None:
-                            continue
-                        base_problem = self._problem(apply_edits(self.level, self._edits(base)))
-                        for g in new[:2]:
-                            gq = self._question(g, base_report, base_problem)
-                            if gq is None or gq.focus is None:
-                                continue
+                        for gq in questions:
+                            assert gq.focus is not None
                             for child in extend(base, self._singles(gq.focus, self.level, gq.platform, b.max_edits), limit=40):
                                 also.setdefault(child.key, [*also.get(base.key, [])]).append(gq)
                                 tier.append(child)
@@ -409,8 +420,8 @@ class Repairer:
                     tier.extend(staircase(self.level, q.focus, ph.jump_height, self.problem.agent, self.protected, size))
                     tier.extend(combine(singles, self.level, size))
                 tier.extend(c for c in lowered if c.size == size)
+                tier[:0] = [c for c in self._accepted if c.size == size]
                 seen: set = set()
-                misses = 0
                 # Each size gets its share of the screens, so many one-tile candidates
                 # cannot crowd out the two-tile staircase a tall climb needs.
                 cap = min(b.max_screens, stats["screened"] + b.max_screens // b.max_edits)
@@ -423,19 +434,19 @@ class Repairer:
                     if stats["screened"] >= cap or stats["cut"]:
                         exhausted = False
                         break
-                    out = self._evaluate(cand, finding, q, stats, also.get(cand.key, ()))
+                    out = self._evaluate(cand, finding, q, stats, also.get(cand.key, ()), near_questions)
                     if out is None:
                         continue
                     if out.accepted is not None:
                         if not any(s.edits == out.accepted.edits for s in accepted):
                             accepted.append(out.accepted)
+                        if all(c.key != cand.key for c in self._accepted):
+                            self._accepted.append(cand)
                         if len(accepted) >= b.suggestions:
                             break
-                    elif out.new:
-                        near.append((cand, out.new))
-                        misses += 1
-                        if misses >= b.near_misses and not accepted and size < b.max_edits:
-                            break  # the next size extends these near misses
+                    elif out.questions:
+                        near.append((cand, out.questions))
+                        near_questions.extend(nq for nq in out.questions if nq not in near_questions)
                 if accepted or stats["cut"] or stats["screened"] >= b.max_screens:
                     break
         # Stable sort: on a full tie the search order (the candidates' scores) decides.
