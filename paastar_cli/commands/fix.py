@@ -82,6 +82,8 @@ def fix(
         assert out is not None
         if not in_place and level_file.exists() and out.resolve() == level_file.resolve():
             raise UsageError(f"{out}: refusing to overwrite the input level (give --in-place to do that)")
+        if not out.parent.is_dir():  # before the search, not after it
+            raise UsageError(f"{out}: cannot write the repaired level: directory {out.parent} does not exist")
         cli = shared_options(locals(), fail_on=fail_on_categories(fail_on))
         options = CheckOptions(cli=cli, config=config, no_config=no_config, trajectory=trajectory, margin=margin,
                                suggest=True, suggest_unreachable=unreachable)

@@ -146,3 +146,13 @@ def test_check_image_outlines_the_edited_tiles(cli, tmp_path) -> None:
     doc = json.loads(cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest", "-f", "json").stdout)
     first = doc["files"][0]["findings"][0]["suggestions"][0]
     assert {(x // s, y // s) for x, y in zip(xs, ys)} == {(e["x"], e["y"]) for e in first["edits"]}
+
+
+def test_fix_bad_input_is_one_error_line(cli, tmp_path) -> None:
+    bad = tmp_path / "bad.txt"
+    bad.write_text("..S..\n##Z##\n")
+    r = cli.expect(2, "fix", bad, "--write", tmp_path / "out.txt")
+    assert r.output.strip().splitlines()[-1].startswith(f"error: {bad}:2:3: unknown character 'Z'")
+    assert "Traceback" not in r.output and not (tmp_path / "out.txt").exists()
+    r = cli.expect(2, "fix", EXAMPLES / "too_high.txt", "--write", tmp_path / "no" / "such" / "dir.txt")
+    assert "does not exist" in r.output
