@@ -154,13 +154,13 @@ def _break(problem_of, level: Level, rng: random.Random, tries: int, intact):
     return None
 
 
-def vglc(console: Console, tries: int, seed: int, limit: int | None) -> list[dict]:
+def vglc(console: Console, tries: int, seed: int, limit: int | None, factor: int | None = None) -> list[dict]:
     if not VGLC.is_dir():
         console.print(f"  no VGLC corpus at {VGLC}: skipped")
         return []
     out = []
     for path in sorted((VGLC / "levels").glob("*.txt"))[:limit]:
-        cli = CommandLine.from_flags(legend="vglc-smb", profile="smb-small-mario")
+        cli = CommandLine.from_flags(legend="vglc-smb", profile="smb-small-mario", factor=factor)
         settings = resolver(None, False).resolve(path, cli)
         level = load_configured(path, settings)
         got = break_by_removal(lambda lv, s=settings: problem_for(lv, s, "exact"), level, random.Random(f"{seed}:{path.stem}"), tries)
@@ -236,6 +236,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tries", type=int, default=8, help="removals tried per VGLC level")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--vglc-levels", type=int, default=None, help="only the first N VGLC SMB levels")
+    ap.add_argument("--vglc-factor", type=int, default=None, help="VGLC at this --factor [default: the preset's 2]")
     ap.add_argument("--skip", nargs="*", default=(), choices=("examples", "vglc", "generated"))
     ap.add_argument("--json", type=Path)
     args = ap.parse_args(argv)
@@ -249,7 +250,7 @@ def main(argv: list[str] | None = None) -> int:
         table(console, "1. shipped examples, every repairable finding", sections["examples"])
     if "vglc" not in args.skip:
         console.print("VGLC SMB, one tile removed:")
-        sections["vglc-smb"] = vglc(console, args.tries, args.seed, args.vglc_levels)
+        sections["vglc-smb"] = vglc(console, args.tries, args.seed, args.vglc_levels, args.vglc_factor)
         table(console, "2. VGLC SMB with a tile removed (the findings the removal made)", sections["vglc-smb"])
     if "generated" not in args.skip:
         console.print("generated:")
