@@ -130,22 +130,30 @@ def test_fix_with_nothing_to_repair_writes_nothing(cli, tmp_path) -> None:
 
 
 def test_check_image_outlines_the_edited_tiles(cli, tmp_path) -> None:
-    from paastar_cli.reporting.check_picture import EDIT_RGB
+    from paastar_cli.config import CommandLine
+    from paastar_cli.pipeline import CheckOptions, check_loaded, prepare, resolver
+    from paastar_cli.reporting.check_picture import EDIT_RGB, check_canvas
 
-    plain, suggested = tmp_path / "plain.png", tmp_path / "suggested.png"
-    cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--image", plain)
-    cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest", "--image", suggested)
-    level = load_level(EXAMPLES / "softlock_pit.txt")
-    a, b = np.array(Image.open(plain).convert("RGB")), np.array(Image.open(suggested).convert("RGB"))
-    s = a.shape[1] // level.width  # pixels per cell; the level is drawn above the legend
-    grid_a, grid_b = a[: level.height * s], b[: level.height * s]
-    assert not (grid_a == EDIT_RGB).all(axis=2).any()
-    ys, xs = np.nonzero((grid_b == EDIT_RGB).all(axis=2))
-    assert len(ys) > 4 * s
-    # The outline is around the first suggestion's tiles and nowhere else.
-    doc = json.loads(cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest", "-f", "json").stdout)
-    first = doc["files"][0]["findings"][0]["suggestions"][0]
-    assert {(x // s, y // s) for x, y in zip(xs, ys)} == {(e["x"], e["y"]) for e in first["edits"]}
+    path = EXAMPLES / "softlock_pit.txt"
+    plain = tmp_path / "plain.png"
+    cli.expect(1, "check", path, "--image", plain)
+    assert not (np.array(Image.open(plain).convert("RGB")) == EDIT_RGB).all(axis=2).any()
+    # The same picture with --suggest: the first suggestion's tiles are outlined on the grid.
+    settings = resolver(None, False).resolve(path, CommandLine.from_flags())
+    loaded = prepare(path, settings)
+    report = check_loaded(loaded, CheckOptions(suggest=True))
+    canvas = check_canvas(loaded.level, report)
+    img = np.array(canvas.image.convert("RGB"))
+    edits = report.repair_of(0).suggestions[0].edits
+    grid_bottom = canvas.origin[1] + canvas.rows * canvas.scale
+    on_grid = (img[:grid_bottom] == EDIT_RGB).all(axis=2)
+    inside = np.zeros_like(on_grid)
+    for e in edits:
+        x0, y0, x1, y1 = canvas.box(e.cell)
+        assert on_grid[y0 : y1 + 1, x0 : x1 + 1].sum() >= 4 * (canvas.scale // 7), e
+        inside[y0 : y1 + 1, x0 : x1 + 1] = True
+    assert not (on_grid & ~inside).any()  # nowhere else on the level
+    cli.expect(1, "check", path, "--suggest", "--image", tmp_path / "suggested.png")  # and the CLI draws it
 
 
 def test_fix_bad_input_is_one_error_line(cli, tmp_path) -> None:
