@@ -54,6 +54,7 @@ STATUS_RGB = {
     "softlock": SOFTLOCK_RGB,
     "unknown": UNKNOWN_RGB,
 }
+EDIT_RGB = (0xE6, 0x9F, 0x00)  # a suggested tile edit (--suggest): Okabe-Ito orange outline
 
 
 
@@ -135,7 +136,7 @@ def check_summary(report: CheckReport) -> str:
     return "; ".join(parts)
 
 
-_CHECK_SWATCHES = ("reachable", "unreachable", "softlock", "unknown", "ledge", "route", "goal_x")
+_CHECK_SWATCHES = ("reachable", "unreachable", "softlock", "unknown", "ledge", "route", "goal_x", "edit")
 
 
 def _draw_check_swatch(draw: ImageDraw.ImageDraw, kind: str, x: int, y: int) -> None:
@@ -150,6 +151,8 @@ def _draw_check_swatch(draw: ImageDraw.ImageDraw, kind: str, x: int, y: int) -> 
             _draw_ledge_tick(draw, (x + s, y + 1, x + 2 * s - 2, y + s - 2), "right", s)
     elif kind == "route":
         dashed_polyline(draw, [(x + 2, cy), (x + 2 * s - 2, cy)], ROUTE_FAINT_RGB, 3, 6, 4)
+    elif kind == "edit":
+        draw.rectangle((x + s // 2, y + 1, x + s // 2 + s - 3, y + s - 2), outline=EDIT_RGB, width=max(2, s // 7))
     elif kind == "goal_x":
         mark_goal(draw, (x + s, cy), s)
         draw_cross(draw, (x + s, cy), s, GOAL_CROSS_RGB, s * 0.62, max(2, round(s / 14)))
@@ -181,6 +184,9 @@ def _check_legend_entries(level: Level, report: CheckReport, stats: OverlayStats
         entries.append(("arc", failed_jump_label(stats)))
     if stats.replays_failed:
         entries.append(("replay", f"--verify replay failed ({stats.replays_failed}), where it left the plan"))
+    edits = suggested_edits(report)
+    if edits:
+        entries.append(("edit", f"suggested edit ({len(edits)} tile(s), the first suggestion per finding)"))
     if report.spawn is not None:
         entries.append(("start", f"spawn {report.spawn[0]},{report.spawn[1]}"))
     if report.goal is not None:
@@ -190,6 +196,17 @@ def _check_legend_entries(level: Level, report: CheckReport, stats: OverlayStats
         else:
             entries.append(("goal", label))
     return entries
+
+
+def suggested_edits(report: CheckReport) -> list:
+    """``--suggest``: the tiles the first suggestion of each searched finding edits."""
+    cells: dict = {}
+    for i in range(len(report.findings)):
+        res = report.repair_of(i)
+        if res is not None and res.suggestions:
+            for e in res.suggestions[0].edits:
+                cells.setdefault(e.cell, e)
+    return list(cells.values())
 
 
 def check_canvas(
@@ -251,6 +268,9 @@ def check_canvas(
     draw_replay_failures(image, canvas, report.verify, stats)
 
     draw = ImageDraw.Draw(image)
+    # Suggested edits: each tile outlined (the level underneath still shows what it is now).
+    for e in suggested_edits(report):
+        draw.rectangle(canvas.box(e.cell), outline=EDIT_RGB, width=max(2, s // 7))
     mark_endpoints(draw, canvas, report.spawn, report.goal)
     if report.goal is not None and report.goal_status == "unreachable":
         # Thinner than the jump X and reaching past the star's points, so the star shows.
