@@ -27,8 +27,8 @@ from .analysis.levelcheck import CheckReport, check_level, with_fail_on
 from .analysis.route import RouteReport, analyse_route
 from .analysis.rules import DEFAULT_FAIL_ON
 from .config import CommandLine, Resolver, Settings, show
-from .errors import LevelError, PaastarError, UsageError
-from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from .errors import LevelError, PaastarError, UsageError, internal_error_line
+from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
 from .levels import Level, load_level
 from .levels.image import PNG_SIGNATURE, load_png
 from .levels.model import Cell
@@ -80,6 +80,7 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
     check_physics_fits(level, settings)
+    check_memory(level, settings.factor)
     try:
         return Problem(level, physics, settings.agent, settings.factor, settings.bottom, chains=chains)
     except ValueError as exc:
@@ -95,6 +96,36 @@ def check_physics_fits(level: Level, settings: Settings) -> None:
     problem = level_bound_error(settings.physics, level.height, level.width)
     if problem is not None:
         raise UsageError(f"{level.source or 'level'}: {problem} ({physics_sources(settings)})")
+
+
+def check_memory(level: Level, factor: int) -> None:
+    """Refuse a level whose search cells alone would exceed the --max-memory budget
+    (:mod:`paastar_cli.memory`, step 1), before anything is allocated for them."""
+    from . import memory
+
+    what = f"{level.source or 'level'}: {level.width} x {level.height} cells at factor {factor}"
+    refusal = memory.over_budget(what, memory.grid_estimate(level.width, level.height, factor), memory.budget())
+    if refusal is not None:
+        raise LevelError(refusal)
+
+
+def check_graph_memory(path: Path, problem: Problem) -> None:
+    """Step 2 of the estimate, before the fast engine builds its ground graph."""
+    from . import memory
+
+    refusal = memory.over_budget(f"{path}: the ground graph", memory.reach_estimate(problem), memory.budget())
+    if refusal is not None:
+        raise LevelError(refusal)
+
+
+def out_of_memory(path: Path | str) -> str:
+    """The error for a level whose search ran out of the --max-memory budget anyway."""
+    from . import memory
+
+    return (
+        f"{path}: out of memory within the --max-memory budget of {memory.show_size(memory.budget())} "
+        "(the estimate was too low); raise --max-memory, or lower --factor"
+    )
 
 
 def physics_sources(settings: Settings) -> str:
@@ -216,6 +247,10 @@ class FileResult:
     error: str | None = None
     warnings: tuple[str, ...] = ()
     fail_on: tuple[str, ...] = ()
+    # An unexpected exception (a bug, exit code 3): ``error`` is then the one
+    # ``internal error: ...`` line and ``traceback`` the text ``--debug`` shows.
+    internal: bool = False
+    traceback: str | None = None
 
     @property
     def failing(self) -> bool:
@@ -238,6 +273,15 @@ def check_file(
         return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on)
     except PaastarError as exc:
         return FileResult(str(path), None, str(exc))
+    except MemoryError:  # past --max-memory's address-space cap: this file only, never a kill
+        return FileResult(str(path), None, out_of_memory(path))
+    except Exception as exc:  # noqa: BLE001 - a bug in one file never stops the others
+        import traceback
+
+        return FileResult(
+            str(path), None, internal_error_line(exc, f"checking {path}"), internal=True,
+            traceback="".join(traceback.format_exception(exc)),
+        )
 
 
 def check_loaded(
@@ -251,6 +295,8 @@ def check_loaded(
     :class:`PaastarError` on bad input; :func:`check_file` and the Python API call it."""
     level, problem, settings = loaded.level, loaded.problem, loaded.settings
     spawn, goal = options.spawn or level.spawn, options.goal or level.goal
+    if options.engine == "fast":
+        check_graph_memory(Path(level.source), problem)
     engine = make_engine(options.engine, problem, [goal] if goal is not None else [], options.max_states)
     report = check_level(
         problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
@@ -442,6 +488,10 @@ class Summary:
     exit_code: int
     fail_on: tuple[str, ...] = ()
     order: dict[str, int] = field(default_factory=dict)
+    # False under --no-timings: reporters leave out every measured duration (the only part
+    # of an output that differs between runs and --jobs values), so the output is
+    # byte-identical for the same inputs.
+    timings: bool = True
 
     def position(self, path: str) -> int:
         """Where ``path`` came in the user's arguments (0 when unknown)."""
@@ -449,7 +499,10 @@ class Summary:
 
 
 def exit_code(results: Sequence[Any]) -> int:
-    """2 when some file could not be checked, else 1 when some result fails the run, else 0."""
+    """3 when paastar failed on some file (a bug), else 2 when some file could not be
+    checked, else 1 when some result fails the run, else 0."""
+    if any(getattr(r, "internal", False) for r in results):
+        return EXIT_INTERNAL
     if any(getattr(r, "error", None) is not None for r in results):
         return EXIT_ERROR
     return EXIT_FAIL if any(r.failing for r in results) else EXIT_OK

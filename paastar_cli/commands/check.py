@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Optional
 import typer
 
 from ..defaults import DEFAULT_MAX_EXPANSIONS, DEFAULT_TRAJECTORY
-from ..errors import PaastarError, UsageError
+from ..errors import PaastarError, UsageError, debug_enabled
 from .common import (
     Agent,
     Bottom,
@@ -172,6 +172,14 @@ def check(
         int,
         typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
     ] = 1,
+    no_timings: Annotated[
+        bool,
+        typer.Option(
+            "--no-timings",
+            help="Leave measured durations out of the output: the same inputs then give "
+            "byte-identical output on every run and for every --jobs.",
+        ),
+    ] = False,
 ) -> None:
     """Validate whole levels: goal reachability, unreachable platforms, soft-locks, and the
     exact jump that physics forbids.
@@ -181,7 +189,7 @@ def check(
 
     Exit code 0 when nothing fails the run, 1 when a finding does (see --fail-on), 2 for
     usage errors or when a file could not be loaded or configured (the other files are
-    still checked). A LEVEL may be a file, a directory (its level files, recursively) or a
+    still checked), 3 when paastar itself failed on a file (a bug: please report it). A LEVEL may be a file, a directory (its level files, recursively) or a
     quoted glob such as 'levels/**/*.txt'.
     """
     from ..analysis.engines import ENGINES
@@ -222,7 +230,11 @@ def check(
             outcomes = (_check_one(job, progress(str(job.path))) for job in work)
         for outcome in outcomes:
             echo_warnings(outcome.warnings)
-            if outcome.error is not None:
+            if outcome.internal:
+                if debug_enabled() and outcome.traceback:
+                    typer.echo(outcome.traceback.rstrip(), err=True)
+                typer.echo(outcome.error, err=True)
+            elif outcome.error is not None:
                 typer.echo(f"error: {outcome.error}", err=True)
             results.append(outcome)
     summary = Summary(
@@ -230,6 +242,7 @@ def check(
         exit_code=exit_code(results),
         fail_on=summary_fail_on(results, categories),
         order={str(f): i for i, f in enumerate(level_files)},
+        timings=not no_timings,
     )
     reporter.write(results, summary, sys.stdout)
     raise typer.Exit(summary.exit_code)
