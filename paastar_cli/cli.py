@@ -189,7 +189,10 @@ class PaastarGroup(LazyGroup):
 app = typer.Typer(
     cls=PaastarGroup,
     name="paastar",
-    help="Physics-aware level validator for 2D platformers (Physics-Aware A*).",
+    help="Physics-aware level validator for 2D platformers (Physics-Aware A*).\n\n"
+    "--max-memory SIZE (anywhere on the command line): memory budget per process beyond "
+    "start-up, e.g. 2G or 1500M [default: half the machine's memory]. A level estimated over "
+    "it is refused with the estimate; the address space is capped at it.",
     context_settings={"help_option_names": ["-h", "--help"]},
     no_args_is_help=True,
     **_SETTINGS,
@@ -204,22 +207,14 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
-    # Plain bool and str, not Optional[...]: Typer coerces an Optional default through
-    # pydantic, whose import alone costs more than the rest of `paastar check --help` (issue 13).
+    # Plain bools, not Optional[...] or str: Typer coerces those defaults through pydantic,
+    # whose import alone costs more than the rest of `paastar check --help` (issue 13). That is
+    # also why --max-memory is no Typer option: PaastarGroup takes it off the command line
+    # before Click parses it, and the group's help text documents it.
     version: Annotated[
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Show the version and exit."),
     ] = False,
-    max_memory: Annotated[
-        str,
-        typer.Option(
-            MAX_MEMORY_FLAG,
-            metavar="SIZE",
-            help="Memory budget per process beyond start-up, e.g. 2G or 1500M [default: half "
-            "the machine's memory]. A level estimated over it is refused with the estimate; "
-            "the address space is capped at it. Accepted anywhere on the command line.",
-        ),
-    ] = "",
     debug: Annotated[
         bool,
         typer.Option(
