@@ -14,20 +14,17 @@ exception is a bug and gives one ``internal error: ...`` line and exit code 3
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
 import traceback
-from typing import Annotated, Any, Optional
+from typing import Annotated, Any
 
 import typer
+import typer.main
 from typer.core import TyperGroup
 
 from . import __version__, memory
-from .commands import bench as bench_cmd
-from .commands import check as check_cmd
-from .commands import config as config_cmd
-from .commands import diff as diff_cmd
-from .commands import path as path_cmd
 from .errors import DEBUG_ENV, debug_enabled, internal_error_line
 from .exitcodes import EXIT_ERROR, EXIT_INTERNAL, EXIT_OK
 
@@ -78,7 +75,57 @@ def _take_max_memory(argv: list[str], cut: int) -> tuple[list[str], str | None]:
     return out, value
 
 
-class PaastarGroup(TyperGroup):
+# The commands, by name: (module, function). A command's module is imported only when that
+# command runs or shows its help, so ``paastar --version`` and ``paastar check --help`` do
+# not load the search, the pictures or the bench harness (start-up time, issue 13; the
+# test is tests/test_startup.py). The order is the order ``paastar --help`` lists them in.
+COMMANDS: dict[str, tuple[str, str]] = {
+    "path": ("paastar_cli.commands.path", "path"),
+    "check": ("paastar_cli.commands.check", "check"),
+    "config": ("paastar_cli.commands.config", "config"),
+    "diff": ("paastar_cli.commands.diff", "diff"),
+    "fix": ("paastar_cli.commands.fix", "fix"),
+    "bench": ("paastar_cli.commands.bench", "bench"),
+}
+_SETTINGS: dict[str, Any] = dict(
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # plain click errors: "Error: ..." lines, as linters print them
+)
+
+
+def command_function(name: str):
+    """The function behind command ``name`` (importing its module)."""
+    module, attr = COMMANDS[name]
+    return getattr(importlib.import_module(module), attr)
+
+
+class LazyGroup(TyperGroup):
+    """The root group: lists every command, builds a command's click object on first use."""
+
+    def list_commands(self, ctx) -> list[str]:
+        return [*COMMANDS, *(n for n in super().list_commands(ctx) if n not in COMMANDS)]
+
+    def get_help_option(self, ctx):
+        # Not given, click's --help is None, which Typer 0.29 coerces through pydantic (an
+        # import that alone costs more than the rest of `paastar check --help`); False is a
+        # bool and passes straight through.
+        option = super().get_help_option(ctx)
+        if option is not None and option.default is None:
+            option.default = False
+        return option
+
+    def get_command(self, ctx, cmd_name: str):
+        if cmd_name in COMMANDS and cmd_name not in self.commands:
+            one = typer.Typer(**_SETTINGS)
+            one.command(cmd_name)(command_function(cmd_name))
+            command = typer.main.get_command(one)
+            command.name = cmd_name
+            self.commands[cmd_name] = command
+        return super().get_command(ctx, cmd_name)
+
+
+class PaastarGroup(LazyGroup):
     """The root command: runs Click in non-standalone mode so that every way out — a usage
     error, a bug, Ctrl-C — goes through one place and becomes one line and an exit code."""
 
@@ -140,14 +187,15 @@ class PaastarGroup(TyperGroup):
 
 
 app = typer.Typer(
-    name="paastar",
     cls=PaastarGroup,
-    help="Physics-aware level validator for 2D platformers (Physics-Aware A*).",
+    name="paastar",
+    help="Physics-aware level validator for 2D platformers (Physics-Aware A*).\n\n"
+    "--max-memory SIZE (anywhere on the command line): memory budget per process beyond "
+    "start-up, e.g. 2G or 1500M [default: half the machine's memory]. A level estimated over "
+    "it is refused with the estimate; the address space is capped at it.",
     context_settings={"help_option_names": ["-h", "--help"]},
     no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-    rich_markup_mode=None,  # plain help text; errors are PaastarGroup's one "error: ..." line
+    **_SETTINGS,
 )
 
 
@@ -159,20 +207,14 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
+    # Plain bools, not Optional[...] or str: Typer coerces those defaults through pydantic,
+    # whose import alone costs more than the rest of `paastar check --help` (issue 13). That is
+    # also why --max-memory is no Typer option: PaastarGroup takes it off the command line
+    # before Click parses it, and the group's help text documents it.
     version: Annotated[
-        Optional[bool],
+        bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Show the version and exit."),
-    ] = None,
-    max_memory: Annotated[
-        Optional[str],
-        typer.Option(
-            MAX_MEMORY_FLAG,
-            metavar="SIZE",
-            help="Memory budget per process beyond start-up, e.g. 2G or 1500M [default: half "
-            "the machine's memory]. A level estimated over it is refused with the estimate; "
-            "the address space is capped at it. Accepted anywhere on the command line.",
-        ),
-    ] = None,
+    ] = False,
     debug: Annotated[
         bool,
         typer.Option(
@@ -183,13 +225,6 @@ def _root(
     ] = False,
 ) -> None:
     """Physics-aware level validator for 2D platformers."""
-
-
-app.command("path")(path_cmd.path)
-app.command("check")(check_cmd.check)
-app.command("config")(config_cmd.config)
-app.command("diff")(diff_cmd.diff)
-app.command("bench")(bench_cmd.bench)
 
 
 def main() -> None:

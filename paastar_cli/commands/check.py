@@ -5,15 +5,12 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import TYPE_CHECKING, Annotated, Optional
 
 import typer
 
-from ..config import parse_fail_on
+from ..defaults import DEFAULT_MAX_EXPANSIONS, DEFAULT_TRAJECTORY
 from ..errors import PaastarError, UsageError, debug_enabled
-from ..pipeline import CheckOptions, FileResult, Summary, check_file, exit_code, summary_fail_on
-from ..search.filters import DEFAULT_TRAJECTORY
-from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
     Agent,
     Bottom,
@@ -42,12 +39,17 @@ from .common import (
 )
 from .inputs import expand, run_all
 
+if TYPE_CHECKING:  # the pipeline (and the search under it) loads when a check runs, not for --help
+    from ..pipeline import CheckOptions, FileResult
+
 
 def fail_on_categories(values: list[str] | None) -> tuple[str, ...] | None:
     """The --fail-on flags as categories; ``None`` when none was given (the configuration,
     else the default, decides)."""
     if not values:
         return None
+    from ..config import parse_fail_on
+
     try:
         return parse_fail_on(values)
     except ValueError as exc:
@@ -64,6 +66,8 @@ class _Job:
 
 
 def _check_one(job: _Job, progress=None) -> FileResult:
+    from ..pipeline import check_file
+
     return check_file(job.path, job.options, job.image, progress)
 
 
@@ -79,13 +83,17 @@ def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) 
         return {}
     if not image_dir.is_dir():
         raise UsageError(f"{image_dir}: --image-dir must be an existing directory")
+    from ..levels import split_level_name
+
     out: dict[Path, Path] = {}
     used: set[str] = set()
     for f in files:
-        name = f"{f.stem}.png"
+        world, level = split_level_name(f)  # world.ldtk#Level_0 -> world-Level_0.png
+        stem = f"{world.stem}-{level}" if level else f.stem
+        name = f"{stem}.png"
         i = 2
         while name in used:  # the same stem in two folders: keep both pictures
-            name = f"{f.stem}-{i}.png"
+            name = f"{stem}-{i}.png"
             i += 1
         used.add(name)
         out[f] = image_dir / name
@@ -148,6 +156,18 @@ def check(
     trajectory: Trajectory = DEFAULT_TRAJECTORY,
     margin: Margin = 0.0,
     verify: Verify = False,
+    suggest: Annotated[
+        bool,
+        typer.Option(
+            "--suggest",
+            help="For each finding that fails the run, up to three ranked repairs: the fewest tile "
+            "edits that remove it and make no new finding, re-checked and replayed in the simulator.",
+        ),
+    ] = False,
+    suggest_unreachable: Annotated[
+        bool,
+        typer.Option("--suggest-unreachable", help="--suggest, also for every unreachable platform."),
+    ] = False,
     jobs: Annotated[
         int,
         typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
@@ -173,6 +193,7 @@ def check(
     quoted glob such as 'levels/**/*.txt'.
     """
     from ..analysis.engines import ENGINES
+    from ..pipeline import CheckOptions, Summary, exit_code, summary_fail_on
 
     try:
         reporter = get_reporter(fmt)
@@ -193,6 +214,7 @@ def check(
     options = CheckOptions(
         cli=cli, config=config, no_config=no_config, spawn=spawn_cell, goal=goal_cell, all_pairs=all_pairs,
         engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
+        suggest=suggest, suggest_unreachable=suggest_unreachable,
     )
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []
