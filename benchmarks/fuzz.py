@@ -74,6 +74,9 @@ def main(argv: list[str] | None = None) -> int:
     print("\ncases by input kind")
     for k, n in sorted(kinds.items()):
         print(f"  {k:<22} {n:>6}")
+    in_check = sum(len(o.cases) for o in outcomes if o.command[0] == "check")
+    checked = sum(o.checked for o in outcomes)
+    print(f"\ncheck: {checked} of the {in_check} files given to check runs got a report; the others an error record")
     print("\nruns by exit code")
     for k, n in sorted(codes.items(), key=str):
         print(f"  {k!s:<22} {n:>6}")
@@ -89,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
         args.json.write_text(json.dumps({
             "seed": args.seed, "cases": cases, "runs": len(outcomes), "seconds": round(elapsed, 1),
             "kinds": dict(kinds), "exit_codes": {str(k): v for k, v in codes.items()},
-            "crashes": dict(crashes),
+            "crashes": dict(crashes), "check_files": in_check, "check_reports": checked,
             "slowest": [{"seconds": round(o.seconds, 2), "command": o.command[0], "kinds": [c.kind for c in o.cases]}
                         for o in sorted(outcomes, key=lambda o: -o.seconds)[:8]],
         }, indent=2))

@@ -189,7 +189,13 @@ def foot_cell(x: float, y: float, cell_w: float, cell_h: float) -> Cell:
     >>> foot_cell(8, 7.5, 16, 16)
     (0, 0)
     """
-    return (math.floor(x / cell_w + _EPS), math.ceil(y / cell_h - _EPS) - 1)
+    qx, qy = x / cell_w, y / cell_h
+    # A finite pixel over a tiny cell can still overflow to inf (found by fuzzing: 1e308 px):
+    # such a foot is far outside any map, and the callers' bounds checks say so.
+    far = 2.0**62
+    qx = qx if math.isfinite(qx) else (far if not qx < 0 else -far)
+    qy = qy if math.isfinite(qy) else (far if not qy < 0 else -far)
+    return (math.floor(qx + _EPS), math.ceil(qy - _EPS) - 1)
 
 
 @dataclass

@@ -38,6 +38,9 @@ ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE_TMJ = ROOT / "examples" / "tiled" / "level.tmj"
 EXAMPLE_TMX = ROOT / "examples" / "tiled" / "level.tmx"
 EXAMPLE_TSX = ROOT / "examples" / "tiled" / "tiles.tsx"
+EXAMPLE_LDTK = ROOT / "examples" / "ldtk" / "world.ldtk"
+EXAMPLE_OGMO = ROOT / "examples" / "ogmo"
+EXAMPLE_GODOT = ROOT / "examples" / "godot"
 
 MEMORY_LIMIT = 2 * 1024**3  # bytes of address space for each paastar process (the issue's 2 GB)
 TIMEOUT = 120.0  # seconds for one batch
@@ -238,6 +241,64 @@ def tiled_level(rng: random.Random) -> Case:
     return Case("tiled-xml", files, "map.tmx")
 
 
+def _json_case(rng: random.Random, doc, name: str) -> bytes:
+    doc = _mutate_json(rng, doc)
+    if rng.random() < 0.04:
+        return ("[" * rng.choice([1000, 100_000])).encode()  # deep nesting
+    text = json.dumps(doc)
+    if rng.random() < 0.05:
+        text = text[: rng.randint(0, len(text))]  # truncated
+    return text.encode()
+
+
+def ldtk_level(rng: random.Random) -> Case:
+    """The shipped LDtk world with hostile values anywhere (IntGrid csv, entities, sizes)."""
+    doc = json.loads(EXAMPLE_LDTK.read_text())
+    return Case("ldtk", {"world.ldtk": _json_case(rng, doc, "world.ldtk")}, "world.ldtk")
+
+
+def ogmo_level(rng: random.Random) -> Case:
+    """The shipped Ogmo level (and sometimes its project) with hostile values."""
+    level = json.loads((EXAMPLE_OGMO / "levels" / "level.json").read_text())
+    project = (EXAMPLE_OGMO / "example.ogmo").read_bytes()
+    if rng.random() < 0.3:
+        project = _json_case(rng, json.loads(project), "example.ogmo")
+    files = {"example.ogmo": project, "levels/level.json": _json_case(rng, level, "level.json")}
+    return Case("ogmo", files, "levels/level.json")
+
+
+def _mutate_text(rng: random.Random, text: str) -> str:
+    """Godot's text resources: numbers and quoted strings replaced, lines dropped or cut."""
+    def number(m: re.Match) -> str:
+        if rng.random() < 0.03:
+            return rng.choice(["-1", "99999999999", "1e999", "nan", "", "0", "-2147483649"])
+        return m.group(0)
+
+    text = re.sub(r"-?\d+(?:\.\d+)?", number, text)
+    lines = text.split("\n")
+    for _ in range(rng.randint(0, 3)):
+        if lines:
+            i = rng.randrange(len(lines))
+            lines[i] = rng.choice(["", lines[i][: len(lines[i]) // 2], lines[i] * 2, "[node name=\"goal\"", 'path="res://../../etc/passwd"'])
+    return "\n".join(lines)
+
+
+def godot_level(rng: random.Random) -> Case:
+    """The shipped Godot 4 project: the scene (and sometimes its TileSet) mutated."""
+    files = {
+        "project.godot": (EXAMPLE_GODOT / "project.godot").read_bytes(),
+        "tiles/tileset.tres": (EXAMPLE_GODOT / "tiles" / "tileset.tres").read_bytes(),
+        "levels/level.tscn": _mutate_text(rng, (EXAMPLE_GODOT / "levels" / "level.tscn").read_text()).encode(),
+    }
+    if rng.random() < 0.3:
+        files["tiles/tileset.tres"] = _mutate_text(rng, files["tiles/tileset.tres"].decode()).encode()
+    if rng.random() < 0.1:
+        tscn = files["levels/level.tscn"].decode()
+        tile_data = base64.b64encode(bytes(rng.randrange(256) for _ in range(rng.choice([0, 5, 12, 1200])))).decode()
+        files["levels/level.tscn"] = re.sub(r'PackedByteArray\("[^"]*"\)', f'PackedByteArray("{tile_data}")', tscn).encode()
+    return Case("godot", files, "levels/level.tscn")
+
+
 def _toml_table(rng: random.Random, prefix: str) -> str:
     lines = []
     for _ in range(rng.randint(1, 4)):
@@ -288,12 +349,18 @@ def gen_case(rng: random.Random, big: bool = False) -> Case:
     r = rng.random()
     if big and r < 0.3:
         case = text_level(rng, big=True)
-    elif r < 0.4:
+    elif r < 0.3:
         case = text_level(rng)
-    elif r < 0.6:
+    elif r < 0.45:
         case = png_level(rng)
-    else:
+    elif r < 0.7:
         case = tiled_level(rng)
+    elif r < 0.8:
+        case = ldtk_level(rng)
+    elif r < 0.9:
+        case = ogmo_level(rng)
+    else:
+        case = godot_level(rng)
     if rng.random() < 0.3:
         case = with_config(rng, case)
     return case
@@ -309,7 +376,8 @@ def accepted(command: str) -> set[str]:
 
         from paastar_cli.cli import app
 
-        cmd = typer.main.get_command(app).commands[command]  # type: ignore[attr-defined]
+        group = typer.main.get_command(app)
+        cmd = group.get_command(None, command)  # type: ignore[attr-defined]  (commands load lazily)
         _ACCEPTED[command] = {o for p in cmd.params for o in getattr(p, "opts", [])}
     return _ACCEPTED[command]
 
@@ -421,7 +489,10 @@ def classify(command: str, paths: list[Path], rc: int | None, out: str, err: str
         except (ValueError, KeyError, TypeError):
             crashes.append(("bad output", "check --format json is not a report"))
         else:
-            if got != [str(p) for p in paths]:
+            # one record per file, in order; a world file (LDtk) gives one per level, "FILE#Level"
+            files = [g.split("#", 1)[0] for g in got]
+            collapsed = [f for i, f in enumerate(files) if i == 0 or f != files[i - 1]]
+            if collapsed != [str(p) for p in paths]:
                 crashes.append(("bad output", f"{len(got)} records for {len(paths)} files"))
     elif command == "check" and rc in (0, 1) :
         crashes.append(("bad output", "no JSON report"))

@@ -1,5 +1,5 @@
 """A short seeded fuzz run through the real CLI (issue 17): a few hundred generated hostile
-inputs — text, PNG and Tiled levels, configurations and flags — each run by the console
+inputs — text, PNG, Tiled, LDtk, Ogmo and Godot levels, configurations and flags — each run by the console
 script as a subprocess under a 2 GB address-space limit and a timeout. No case may crash
 (internal error, traceback, signal, timeout, bad output, a modified input). Long runs:
 ``python benchmarks/fuzz.py``."""
@@ -33,8 +33,8 @@ def test_no_case_crashes(outcomes) -> None:
 def test_the_run_covers_every_loader_the_configuration_and_every_command(outcomes) -> None:
     kinds = Counter(c.kind.split("+")[0] for o in outcomes for c in o.cases)
     assert sum(kinds.values()) == CASES
-    assert {"text", "png", "tiled-json", "tiled-xml"} <= set(kinds), kinds
-    assert min(kinds.values()) >= 20, kinds
+    assert {"text", "png", "tiled-json", "tiled-xml", "ldtk", "ogmo", "godot"} <= set(kinds), kinds
+    assert min(kinds.values()) >= 10, kinds
     assert sum("+config" in c.kind for o in outcomes for c in o.cases) >= 40
     assert {o.command[0] for o in outcomes} == {"check", "path", "config", "diff"}
     # Hostile, not hopeless: some inputs are accepted and checked, some are refused.
