@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import stat
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -116,10 +118,23 @@ def identifier_class(identifier: str | None) -> tuple[Tile, str | None] | None:
         return None
 
 
+MAX_EDITOR_FILE_BYTES = 64 * 1024 * 1024  # a level, project or resource file larger than this is refused
+
+
 def read_bytes(path: Path, where: str | None = None) -> bytes:
-    """The file's bytes; every OS error is a one-line LevelError."""
+    """The file's bytes; every OS error is a one-line LevelError. Only regular files of at
+    most :data:`MAX_EDITOR_FILE_BYTES` are read (issue 17): a level names its tilesets and
+    projects, and a FIFO would block the read forever, a device never end."""
     label = where or str(path)
     try:
+        st = os.stat(path)
+        if stat.S_ISDIR(st.st_mode):
+            raise LevelError(f"{label}: is a directory, not a level file")
+        real = os.path.realpath(path)
+        if not stat.S_ISREG(st.st_mode) or any(real == r or real.startswith(r + "/") for r in ("/proc", "/sys", "/dev")):
+            raise LevelError(f"{label}: not a regular file (a device, FIFO, socket or system file); paastar reads only regular files")
+        if st.st_size > MAX_EDITOR_FILE_BYTES:
+            raise LevelError(f"{label}: {st.st_size:,} bytes; paastar reads at most {MAX_EDITOR_FILE_BYTES:,}")
         return path.read_bytes()
     except FileNotFoundError:
         raise LevelError(f"{label}: no such file") from None
