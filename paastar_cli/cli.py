@@ -137,6 +137,7 @@ class PaastarGroup(LazyGroup):
         cut = argv.index("--") if "--" in argv else len(argv)
         debug = DEBUG_FLAG in argv[:cut] or debug_enabled()
         argv = [a for i, a in enumerate(argv) if not (i < cut and a == DEBUG_FLAG)]
+        cut = argv.index("--") if "--" in argv else len(argv)
         try:
             argv, max_memory = _take_max_memory(argv, cut)
             budget = memory.parse_size(max_memory) if max_memory is not None else memory.budget()
