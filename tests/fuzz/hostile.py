@@ -309,7 +309,9 @@ def accepted(command: str) -> set[str]:
 
         from paastar_cli.cli import app
 
-        cmd = typer.main.get_command(app).commands[command]  # type: ignore[attr-defined]
+        group = typer.main.get_command(app)
+        # The group builds its commands lazily (start-up time): ask it, not its .commands.
+        cmd = group.get_command(None, command)  # type: ignore[attr-defined]
         _ACCEPTED[command] = {o for p in cmd.params for o in getattr(p, "opts", [])}
     return _ACCEPTED[command]
 
@@ -351,6 +353,7 @@ class Outcome:
     seconds: float
     crashes: list[tuple[str, str]] = field(default_factory=list)  # (kind, detail)
     stderr: str = ""
+    stdout: str = ""
 
 
 ALLOWED_LINE = re.compile(r"^(error|warning): ")
@@ -372,7 +375,7 @@ def run_batch(command: str, cases: list[Case], flags: list[str], folder: Path, t
         rc, out, err = r.returncode, r.stdout.decode("utf-8", "replace"), r.stderr.decode("utf-8", "replace")
     except subprocess.TimeoutExpired as exc:
         rc, out, err = None, (exc.stdout or b"").decode("utf-8", "replace"), (exc.stderr or b"").decode("utf-8", "replace")
-    o = Outcome(argv[3:], cases, paths, rc, time.perf_counter() - start, stderr=err)
+    o = Outcome(argv[3:], cases, paths, rc, time.perf_counter() - start, stderr=err, stdout=out)
     o.crashes = classify(command, paths, rc, out, err)
     if _digest(paths) != before:
         o.crashes.append(("input modified", ""))

@@ -7,6 +7,7 @@ script as a subprocess under a 2 GB address-space limit and a timeout. No case m
 from __future__ import annotations
 
 import sys
+import json
 from collections import Counter
 from pathlib import Path
 
@@ -39,7 +40,17 @@ def test_the_run_covers_every_loader_the_configuration_and_every_command(outcome
     assert {o.command[0] for o in outcomes} == {"check", "path", "config", "diff"}
     # Hostile, not hopeless: some inputs are accepted and checked, some are refused.
     codes = Counter(o.returncode for o in outcomes)
-    assert codes[2] >= 5 and codes[0] + codes[1] >= 3, codes
+    assert codes[2] >= 5, codes
+    # Batches mix hostile and sound files, so most batches exit 2; per file, a fair share of the
+    # check cases must still load and be judged (a loader that refused everything would pass
+    # "no crash" trivially).
+    judged = total = 0
+    for o in outcomes:
+        if o.command[0] == "check" and o.stdout.strip().startswith("{"):
+            files = json.loads(o.stdout)["files"]
+            total += len(files)
+            judged += sum(1 for f in files if not f.get("error"))
+    assert total >= 60 and judged >= 0.15 * total, (judged, total)
 
 
 def test_the_same_seed_gives_the_same_inputs() -> None:
