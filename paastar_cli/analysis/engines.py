@@ -61,6 +61,14 @@ class Engine(Protocol):
         and the pairs left unknown."""
         ...
 
+    def reached_by_others(
+        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+    ) -> dict[Platform, bool | None]:
+        """For each platform, whether some *other* platform reaches it (all-pairs mode;
+        ``pairs`` are the reachable ledge pairs already found). A platform is one walkable
+        run, so "from Q to P" is asked from Q's leftmost cell to P's."""
+        ...
+
     def path(self, a: Cell, b: Cell) -> PathResult:
         """The PAA* path behind a "reachable" verdict from ``a`` to ``b``."""
         ...
@@ -162,6 +170,15 @@ class GraphEngine:
                 progress(i + 1, len(ledges))
         return pairs, set()
 
+    def reached_by_others(
+        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+    ) -> dict[Platform, bool | None]:
+        reach = {p: self._reach((p.x0, p.y))[0] for p in platforms}
+        return {
+            p: any(flat(self.problem, (p.x0, p.y)) in reach[q] for q in platforms if q is not p)
+            for p in platforms
+        }
+
     def path(self, a: Cell, b: Cell) -> PathResult:
         # The graph holds edges, not paths: one PAA* search, under the same problem.
         if (a, b) not in self._paths:
@@ -244,6 +261,27 @@ class PairwiseEngine:
                 if progress and (done % 16 == 0 or done == total):
                     progress(done, total)
         return pairs, unknown
+
+    def reached_by_others(
+        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+    ) -> dict[Platform, bool | None]:
+        owner = {c: p for p in platforms for c in p.ledges}
+        out: dict[Platform, bool | None] = {}
+        for a, b in pairs:  # a ledge of another platform reaches one of its ledges
+            if owner[a] is not owner[b]:
+                out[owner[b]] = True
+        for p in platforms:
+            if p in out:
+                continue
+            answers = []
+            for q in platforms:
+                if q is p:
+                    continue
+                answers.append(self.reaches((q.x0, q.y), (p.x0, p.y)))
+                if answers[-1]:
+                    break
+            out[p] = True if any(answers) else None if None in answers else False
+        return out
 
     def path(self, a: Cell, b: Cell) -> PathResult:
         return self._search(a, b)

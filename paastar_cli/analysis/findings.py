@@ -125,7 +125,7 @@ def platform_findings(
         if ps.reachable is None:
             findings.append(Finding(RULES["PAA005"], f"unknown whether platform {p.label} can be reached: a search hit --max-states", anchor, platform=p, about="unreachable"))
         elif ps.reachable is False:
-            origin = "the spawn" if mode == "spawn" else "any other ledge"
+            origin = "the spawn" if mode == "spawn" else "any other platform"
             expl = None
             if explain_unreachable:
                 sources = reachable_cells if reachable_cells else [c for q in statuses if q.platform is not p for c in q.platform.ledges]

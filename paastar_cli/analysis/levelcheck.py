@@ -88,6 +88,7 @@ def check_level(
     mode = "all-pairs" if (all_pairs or spawn is None) else "spawn"
     eng = make_engine(engine, problem, [goal] if goal is not None else [], max_expansions) if isinstance(engine, str) else engine
     statuses: list[PlatformStatus] = []
+    soft: dict = {}
     goal_status = "no-goal"
     goal_reachable: bool | None = None
     pairs: list[tuple[Cell, Cell]] | None = None
@@ -105,7 +106,6 @@ def check_level(
             goal_reachable = reached(goal)
             goal_status = _goal_status(goal_reachable)
         # Soft-locks: reachable places from which the goal (or, without one, the spawn) is lost.
-        soft: dict = {}
         if goal_status in ("reachable", "no-goal"):
             soft = eng.softlocks(spawn, goal, [p for p, r in verdicts if r])
         statuses = [PlatformStatus(p, r, soft.get(p, False)) for p, r in verdicts]
@@ -113,22 +113,22 @@ def check_level(
             progress(total, total)
     else:
         ledges = [c for p in platforms for c in p.ledges]
-        pairs, unknown_pairs = eng.ledge_pairs(ledges, progress)
-        reached_ledges = {b for _, b in pairs}
-        unknown_ledges = {b for _, b in unknown_pairs} - reached_ledges
-        for p in platforms:
-            if not p.ledges or len(ledges) < 2:
-                # The paper's protocol is about ledges; a platform without one is not assessed.
-                statuses.append(PlatformStatus(p, True, assessed=False))
-            elif any(c in reached_ledges for c in p.ledges):
-                statuses.append(PlatformStatus(p, True))
-            elif any(c in unknown_ledges for c in p.ledges):
-                statuses.append(PlatformStatus(p, None))
-            else:
-                statuses.append(PlatformStatus(p, False))
+        pairs, _unknown = eng.ledge_pairs(ledges, progress)
+        # A platform counts as reached when another platform reaches it: its own ledges
+        # reaching each other says nothing (a platform of one is not assessed).
+        by_others = eng.reached_by_others(platforms, pairs) if len(platforms) > 1 else {}
         if spawn is not None and goal is not None:
             goal_reachable = eng.reaches(spawn, goal)
             goal_status = _goal_status(goal_reachable)
+        if spawn is not None and goal_status in ("reachable", "no-goal"):
+            # The spawn's question is the same in both modes: ask it here too.
+            reached = eng.reached_from(spawn)
+            soft = eng.softlocks(spawn, goal, [p for p in platforms if reached((p.x0, p.y))])
+        for p in platforms:
+            if len(platforms) < 2:
+                statuses.append(PlatformStatus(p, True, assessed=False))
+            else:
+                statuses.append(PlatformStatus(p, by_others[p], soft.get(p, False)))
 
     engine_ms = (time.perf_counter() - t0) * 1e3
     findings = goal_findings(goal, spawn, goal_status)

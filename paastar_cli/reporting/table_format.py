@@ -76,6 +76,28 @@ def route(report: RouteReport, out: TextIO) -> None:
     )
 
 
+# The table lists this many reachable pairs; JSON lists them all.
+PAIRS_SHOWN = 12
+
+
+def pairs_line(pairs, ledges: int, source: str) -> str:
+    """All-pairs mode: how many ordered ledge pairs are reachable, and the first
+    :data:`PAIRS_SHOWN` of them ("+N more" beyond).
+
+    >>> pairs_line([((1, 2), (3, 4))], 2, "a.txt")
+    'a.txt: 1 of 2 ordered ledge pairs reachable: 1,2 -> 3,4'
+    >>> pairs_line([((0, 0), (1, 1))] * 14, 5, "a.txt").endswith("+2 more (--format json lists all)")
+    True
+    """
+    total = ledges * (ledges - 1)
+    head = f"{source}: {len(pairs)} of {total} ordered ledge pairs reachable"
+    if not pairs:
+        return head
+    shown = ", ".join(f"{a[0]},{a[1]} -> {b[0]},{b[1]}" for a, b in pairs[:PAIRS_SHOWN])
+    more = len(pairs) - PAIRS_SHOWN
+    return f"{head}: {shown}" + (f", +{more} more (--format json lists all)" if more > 0 else "")
+
+
 def _goal_text(r) -> str:
     return {
         "reachable": "[green]reachable[/]",
@@ -124,8 +146,9 @@ def check(results, summary, out: TextIO) -> None:
             style = {"error": "red", "warning": "yellow", "note": "dim"}[f.rule.level]
             t.add_row(f"[{style}]{f.rule.id} {f.rule.name}[/]", f"{f.cell[0]},{f.cell[1]}", f.message)
         con.print(t)
+    for r in reports:
         if r.reachable_pairs is not None:
-            con.print(f"{len(r.reachable_pairs)} ordered ledge pairs reachable of {len(r.ledges) * (len(r.ledges) - 1)}")
+            con.print(pairs_line(r.reachable_pairs, len(r.ledges), r.source), soft_wrap=True)
     for r in reports:
         v = r.verify
         if v is None:

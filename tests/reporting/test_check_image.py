@@ -130,8 +130,12 @@ def test_clean_level_has_no_unreachable_or_softlock_marks():
 
 def test_not_assessed_platforms_are_untinted_and_unknown_ones_grey_yellow():
     level, report = checked("clean", all_pairs=True)
-    floor = status_of(report, (3, 8))
-    assert report.mode == "all-pairs" and not floor.assessed  # the floor has no ledge
+    assert report.mode == "all-pairs"
+    # Every platform of a level with two or more is assessed now (issue 12); a platform
+    # of one is not: mark the floor so to draw it.
+    report = dataclasses.replace(report, platforms=[
+        dataclasses.replace(ps, assessed=False) if (3, 8) in ps.platform.cells else ps for ps in report.platforms
+    ])
     canvas = check_canvas(level, report, SCALE)
     assert centre_colour(canvas, (3, 8)) == EMPTY_RGB
     assert centre_colour(canvas, (6, 6)) == REACHABLE_RGB  # assessed ledge platform
