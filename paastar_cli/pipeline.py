@@ -226,14 +226,17 @@ def check_file(
             problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
             max_expansions=options.max_states, progress=progress,
         )
-        report = with_fail_on(report, settings.fail_on)
         if options.verify:
+            from .analysis.findings import replay_findings
             from .sim.verify import verify_paths
 
             # The paths behind the verdicts, replayed under the real profile (--margin only
-            # shrinks the search's).
+            # shrinks the search's); each one the simulator cannot fly is a PAA006 finding.
             real = with_physics(problem, settings.physics)
-            report = replace(report, verify=verify_paths(real, report, engine.path))
+            verification = verify_paths(real, report, engine.path)
+            found = replay_findings(report.platforms, report.goal, verification.replays)
+            report = replace(report, verify=verification, findings=[*report.findings, *found])
+        report = with_fail_on(report, settings.fail_on)
         if image is not None:
             from .reporting.image import render_check, write_png_atomic
 
@@ -271,8 +274,9 @@ class RouteResult:
 
     @property
     def failing(self) -> bool:
-        """No traversable path was found (proved unreachable, or unknown)."""
-        return not self.report.paastar.found
+        """No traversable path was found (proved unreachable, or unknown), or under
+        ``--verify`` the simulator could not fly the one found (PAA006)."""
+        return not self.report.paastar.found or self.report.replay_failed
 
 
 def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> RouteResult:
@@ -345,7 +349,8 @@ def diff_files(
         loaded = prepare(p, settings, options.trajectory, options.margin)
         warnings.extend(loaded.level.warnings)
         report = check_level(loaded.problem, loaded.level.spawn, loaded.level.goal, max_expansions=options.max_states)
-        reports.append(report)
+        # Each version's own verdict ("ok" in JSON) under the categories the diff judges by.
+        reports.append(with_fail_on(report, fail_on))
     old, new = reports
     assert new is not None
     if old is not None and old_label is not None:

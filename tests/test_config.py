@@ -98,7 +98,7 @@ def test_no_configuration_gives_the_defaults(tmp_path: Path) -> None:
     assert s.physics.jump_height == pytest.approx(4.0) and s.physics.jump_distance == pytest.approx(
         6.0
     )
-    assert s.fail_on == ("goal", "softlock")
+    assert s.fail_on == ("goal", "softlock", "replay")
     assert s.text_legend().tiles["#"] == Tile.SOLID and s.text_legend().spawn == "S"
 
 
@@ -425,7 +425,7 @@ def test_top_level_legend_name_and_override_legend(tmp_path: Path) -> None:
         ),
         (
             "fail-on = ['goal', 'bogus']\n",
-            "paastar.toml: fail-on: takes goal, softlock, unreachable, none; got 'bogus'",
+            "paastar.toml: fail-on: takes goal, softlock, unreachable, replay, none; got 'bogus'",
         ),
         ("fail-on = 3\n", "paastar.toml: fail-on: must be a list of categories, got 3"),
         (

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 from ..levels.model import Cell
 from .levelcheck import CheckReport, PlatformStatus
+from .messages import message
 from .rules import RULES, Rule
 
 
@@ -79,16 +80,16 @@ def diff_reports(old: CheckReport | None, new: CheckReport) -> LevelDiff:
             Change(
                 RULES["PAA001"],
                 "regression",
-                f"goal {g[0]},{g[1]} was reachable and is {new.goal_status} now"
+                message("diff-goal-lost", goal=g, status=new.goal_status)
                 if old is not None
-                else f"goal {g[0]},{g[1]} is {new.goal_status} (new level)",
+                else message("diff-goal-new-level", goal=g, status=new.goal_status),
                 g,
             )
         )
     elif old_goal in ("unreachable", "unknown") and new.goal_status == "reachable":
         g = new.goal
         assert g is not None
-        d.changes.append(Change(RULES["PAA001"], "improvement", f"goal {g[0]},{g[1]} is reachable now", g))
+        d.changes.append(Change(RULES["PAA001"], "improvement", message("diff-goal-fixed", goal=g), g))
 
     old_cells = _cell_status(old) if old is not None else {}
     new_cells = _cell_status(new)
@@ -101,15 +102,15 @@ def diff_reports(old: CheckReport | None, new: CheckReport) -> LevelDiff:
         if ps.reachable is False and was_reachable is not False:
             what = "was reachable" if was_reachable else "is new"
             d.changes.append(
-                Change(RULES["PAA003"], "regression", f"platform {p.label} {what} and cannot be reached now", anchor)
+                Change(RULES["PAA003"], "regression", message("diff-platform-lost", platform=p.label, was=what), anchor)
             )
         elif ps.reachable and was_reachable is False:
-            d.changes.append(Change(RULES["PAA003"], "improvement", f"platform {p.label} can be reached now", anchor))
+            d.changes.append(Change(RULES["PAA003"], "improvement", message("diff-platform-fixed", platform=p.label), anchor))
         was_softlock = _was(old_cells, ps, "softlock")
         if ps.softlock and not was_softlock:
             what = "a new platform" if was_softlock is None else "now"
             d.changes.append(
-                Change(RULES["PAA002"], "regression", f"soft-lock: platform {p.label} traps the player ({what})", anchor)
+                Change(RULES["PAA002"], "regression", message("diff-softlock-new", platform=p.label, when=what), anchor)
             )
     for ps in old.platforms if old is not None else ():
         if ps.softlock:
@@ -117,6 +118,6 @@ def diff_reports(old: CheckReport | None, new: CheckReport) -> LevelDiff:
             if not any(v is True for v in still):
                 p = ps.platform
                 d.changes.append(
-                    Change(RULES["PAA002"], "improvement", f"soft-lock at platform {p.label} is gone", (p.x0, p.y))
+                    Change(RULES["PAA002"], "improvement", message("diff-softlock-fixed", platform=p.label), (p.x0, p.y))
                 )
     return d

@@ -9,9 +9,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from ..levels.model import Cell
 from ..search.problem import ImpossibleJump, Problem
+from .messages import message, xy
 from .platforms import Platform
 from .rules import RULES, Rule
 
@@ -25,11 +27,29 @@ class Explanation:
     target: Cell
     route: list[Cell]
     impossible_jumps: list[ImpossibleJump]
+    # "jump" or "fall" for each impossible jump: a take-off in mid-air (a spawn placed in
+    # the air) starts a fall, not a jump.
+    kinds: tuple[str, ...] = ()
 
     @property
     def enclosed(self) -> bool:
         """No route even ignoring physics."""
         return not self.route
+
+    def kind(self, i: int) -> str:
+        """``jump`` or ``fall``: what the ``i``-th impossible jump starts with."""
+        return self.kinds[i] if i < len(self.kinds) else "jump"
+
+    def because(self, route: str = "the closest route") -> str:
+        """The clause a PAA001 or PAA003 message ends with: the first move on the route that
+        physics forbids, with its numbers, or that there is no route at all."""
+        if self.impossible_jumps:
+            j = self.impossible_jumps[0]
+            return message("because-jump", route=route, kind=self.kind(0), take_off=j.take_off, landing=j.landing,
+                           reason=j.miss or j.reason)
+        if self.enclosed:
+            return message("because-enclosed")
+        return ""
 
 
 @dataclass(frozen=True)
@@ -43,6 +63,7 @@ class Finding:
     platform: Platform | None = None
     explanation: Explanation | None = None
     jump: ImpossibleJump | None = None
+    replay: Any = None  # PAA006: the :class:`~paastar_cli.sim.verify.Replay` that failed
     about: str = ""  # the --fail-on category this finding counts for (defaults to the rule's)
 
     @property
@@ -61,12 +82,27 @@ class PlatformStatus:
     assessed: bool = True  # all-pairs mode judges only platforms that have a ledge
 
 
-def explain(problem: Problem, target: Platform, sources: Sequence[Cell], fallback: Cell | None) -> Explanation:
-    """Plain A* from the reachable cell closest to the platform, then indirect validation
-    of that route: its impossible jumps are what keeps the platform out of reach."""
+def jump_kinds(problem: Problem, jumps: Sequence[ImpossibleJump]) -> tuple[str, ...]:
+    """``jump`` when the take-off is a ground position, ``fall`` when it is in mid-air."""
+    return tuple("jump" if problem.ctx.is_ground(*problem.to_fine(j.take_off)) else "fall" for j in jumps)
+
+
+def explain_route(problem: Problem, start: Cell, goal: Cell) -> Explanation | None:
+    """Plain A* from ``start`` to ``goal`` and the jumps on it that physics forbids; None
+    when plain A* finds no route either."""
+    plain = problem.plain_astar(start, goal)
+    if not plain.found:
+        return None
+    jumps = problem.validate(plain.fine_path)
+    return Explanation(start, goal, [(s.x, s.y) for s in plain.steps], jumps, jump_kinds(problem, jumps))
+
+
+def explain_cell(problem: Problem, nearest, sources: Sequence[Cell], fallback: Cell | None, default: Cell) -> Explanation:
+    """The route from the source closest to the target (``nearest(source)`` is the target
+    cell nearest it), else from ``fallback``; an enclosed explanation when neither has one."""
     best: tuple[float, Cell, Cell] | None = None
     for s in sources:
-        t = target.nearest(s)
+        t = nearest(s)
         d = math.hypot(s[0] - t[0], s[1] - t[1])
         if best is None or d < best[0]:
             best = (d, s, t)
@@ -74,28 +110,36 @@ def explain(problem: Problem, target: Platform, sources: Sequence[Cell], fallbac
     if best is not None:
         tried.append((best[1], best[2]))
     if fallback is not None:
-        tried.append((fallback, target.nearest(fallback)))
+        tried.append((fallback, nearest(fallback)))
     for start, goal in tried:
-        plain = problem.plain_astar(start, goal)
-        if plain.found:
-            jumps = problem.validate(plain.fine_path)
-            return Explanation(start, goal, [(s.x, s.y) for s in plain.steps], jumps)
-    if tried:
-        start, goal = tried[0]
-    else:
-        start = goal = target.ledges[0] if target.ledges else (target.x0, target.y)
+        found = explain_route(problem, start, goal)
+        if found is not None:
+            return found
+    start, goal = tried[0] if tried else (default, default)
     return Explanation(start, goal, [], [])
 
 
-def goal_findings(goal: Cell | None, spawn: Cell | None, goal_status: str) -> list[Finding]:
-    """PAA001 when the goal is proved unreachable, PAA005 when that is unknown."""
+def explain(problem: Problem, target: Platform, sources: Sequence[Cell], fallback: Cell | None) -> Explanation:
+    """Plain A* from the reachable cell closest to the platform, then indirect validation
+    of that route: its impossible jumps are what keeps the platform out of reach."""
+    default = target.ledges[0] if target.ledges else (target.x0, target.y)
+    return explain_cell(problem, target.nearest, sources, fallback, default)
+
+
+def goal_findings(
+    goal: Cell | None, spawn: Cell | None, goal_status: str, explanation: Explanation | None = None
+) -> list[Finding]:
+    """PAA001 when the goal is proved unreachable (explained like a platform: the first
+    forbidden jump on the closest route), PAA005 when that is unknown."""
     if goal is None:
         return []
     if goal_status == "unreachable":
         assert spawn is not None
-        return [Finding(RULES["PAA001"], f"goal {goal[0]},{goal[1]} cannot be reached from the spawn {spawn[0]},{spawn[1]}", goal)]
+        because = explanation.because() if explanation is not None else ""
+        return [Finding(RULES["PAA001"], message("goal-unreachable", goal=goal, spawn=spawn, because=because), goal,
+                        explanation=explanation, jump=explanation.impossible_jumps[0] if explanation and explanation.impossible_jumps else None)]
     if goal_status == "unknown":
-        return [Finding(RULES["PAA005"], f"unknown whether goal {goal[0]},{goal[1]} can be reached: a search hit --max-states", goal, about="goal")]
+        return [Finding(RULES["PAA005"], message("goal-unknown", goal=goal, spawn=spawn), goal, about="goal")]
     return []
 
 
@@ -117,31 +161,57 @@ def platform_findings(
     for ps in statuses:
         p = ps.platform
         anchor = p.ledges[0] if p.ledges else (p.x0, p.y)
+        target = "the goal" if goal is not None else "the spawn"
         if ps.softlock:
-            what = "the goal" if goal is not None else "the spawn"
-            findings.append(Finding(RULES["PAA002"], f"soft-lock: platform {p.label} can be reached from the spawn, but {what} cannot be reached from it", anchor, platform=p))
+            findings.append(Finding(RULES["PAA002"], message("softlock", platform=p.label, target=target), anchor, platform=p))
         elif ps.softlock is None and ps.reachable:
-            findings.append(Finding(RULES["PAA005"], f"unknown whether the goal can be reached from platform {p.label}: a search hit --max-states", anchor, platform=p, about="softlock"))
+            findings.append(Finding(RULES["PAA005"], message("softlock-unknown", platform=p.label, target=target), anchor, platform=p, about="softlock"))
         if ps.reachable is None:
-            findings.append(Finding(RULES["PAA005"], f"unknown whether platform {p.label} can be reached: a search hit --max-states", anchor, platform=p, about="unreachable"))
+            findings.append(Finding(RULES["PAA005"], message("platform-unknown", platform=p.label), anchor, platform=p, about="unreachable"))
         elif ps.reachable is False:
             origin = "the spawn" if mode == "spawn" else "any other platform"
             expl = None
             if explain_unreachable:
                 sources = reachable_cells if reachable_cells else [c for q in statuses if q.platform is not p for c in q.platform.ledges]
                 expl = explain(problem, p, sources, spawn if mode == "spawn" else None)
-            msg = f"platform {p.label} cannot be reached from {origin}"
+            because = expl.because() if expl is not None else ""
+            findings.append(Finding(RULES["PAA003"], message("platform-unreachable", platform=p.label, origin=origin, because=because),
+                                    anchor, platform=p, explanation=expl))
             if expl is not None and expl.impossible_jumps:
+                # The first forbidden jump is what keeps the platform out of reach; the
+                # route's later ones start where the player cannot be, so they are noise.
                 j = expl.impossible_jumps[0]
-                msg += f": the jump from {j.take_off[0]},{j.take_off[1]} to {j.landing[0]},{j.landing[1]} {j.miss or j.reason}"
-            elif expl is not None and expl.enclosed:
-                msg += ": no route even ignoring physics"
-            findings.append(Finding(RULES["PAA003"], msg, anchor, platform=p, explanation=expl))
-            if expl is not None:
-                for j in expl.impossible_jumps:
-                    key = (j.take_off, j.landing, j.miss or j.reason)
-                    if key in seen_jumps:
-                        continue  # the same jump explains several platforms: report it once
+                key = (j.take_off, j.landing, j.miss or j.reason)
+                if key not in seen_jumps:  # the same jump explains several platforms: once
                     seen_jumps.add(key)
-                    findings.append(Finding(RULES["PAA004"], f"impossible jump from {j.take_off[0]},{j.take_off[1]} to {j.landing[0]},{j.landing[1]}: {j.miss or j.reason} ({j.miss_filter or j.filter})", j.take_off, platform=p, jump=j))
+                    findings.append(Finding(RULES["PAA004"], message(
+                        "impossible-jump", kind=expl.kind(0), take_off=j.take_off, landing=j.landing,
+                        reason=j.miss or j.reason, filter=j.miss_filter or j.filter,
+                    ), j.take_off, platform=p, jump=j))
     return findings
+
+
+def replay_findings(platforms: Sequence[PlatformStatus], goal: Cell | None, replays: Sequence[Any]) -> list[Finding]:
+    """PAA006 for each replay (``--verify``) that the simulator could not fly, at the cell
+    where it left the path, naming the verdict it fails to confirm."""
+    by_cell = {(ps.platform.x0, ps.platform.y): ps.platform for ps in platforms}
+    out = []
+    for r in replays:
+        if r.executed:
+            continue
+        b = r.goal
+        if b == goal:
+            what = f"the goal {xy(b)}"
+        elif b in by_cell:
+            what = f"platform {by_cell[b].label}"
+        else:
+            what = f"ledge {xy(b)}"
+        if r.divergence is not None:
+            d = r.divergence
+            why = message("replay-diverged", reason=d.reason, time=d.time)
+            cell = d.cell
+        else:
+            why = message("replay-missing", status=(r.reason or "").removeprefix("search "))
+            cell = b
+        out.append(Finding(RULES["PAA006"], message("replay-failed", what=what, start=r.start, why=why), cell, replay=r))
+    return out

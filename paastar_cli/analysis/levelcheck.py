@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 from ..levels.model import Cell
 from ..search.problem import DEFAULT_MAX_EXPANSIONS, Problem
 from .engines import ENGINES, Engine, Progress, make_engine
-from .findings import Explanation, Finding, PlatformStatus, goal_findings, platform_findings
+from .findings import Explanation, Finding, PlatformStatus, explain_cell, goal_findings, platform_findings
 from .platforms import find_platforms
 
 
@@ -131,7 +131,13 @@ def check_level(
                 statuses.append(PlatformStatus(p, by_others[p], soft.get(p, False)))
 
     engine_ms = (time.perf_counter() - t0) * 1e3
-    findings = goal_findings(goal, spawn, goal_status)
+    goal_why = None
+    if goal_status == "unreachable" and explain:
+        assert goal is not None and spawn is not None
+        # The goal's explanation, as a platform's: the closest cell the spawn reaches.
+        reached_cells = [c for ps in statuses if ps.reachable for c in ps.platform.cells] if mode == "spawn" else []
+        goal_why = explain_cell(problem, lambda s: goal, [*reached_cells, spawn], spawn, goal)
+    findings = goal_findings(goal, spawn, goal_status, goal_why)
     findings += platform_findings(problem, statuses, mode, spawn, goal, explain)
     stats = {
         "engine_ms": engine_ms,

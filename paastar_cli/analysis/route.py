@@ -4,9 +4,13 @@ path's impossible jumps, as one record for the reporters."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..levels.model import Cell
 from ..search.problem import DEFAULT_MAX_EXPANSIONS, ImpossibleJump, PathResult, Problem
+from .findings import Explanation, Finding, jump_kinds
+from .messages import message, xy
+from .rules import RULES
 
 
 @dataclass(frozen=True)
@@ -24,12 +28,60 @@ class RouteReport:
     factor: int = 1
     agent: tuple[int, int] = (1, 1)
     physics: dict = field(default_factory=dict)
-    verify: object | None = None  # --verify: a :class:`~paastar_cli.sim.verify.PathVerification`
+    verify: Any = None  # --verify: a :class:`~paastar_cli.sim.verify.PathVerification`
+    kinds: tuple[str, ...] = ()  # "jump" | "fall" for each impossible jump (mid-air take-off: fall)
+
+    @property
+    def replay_failed(self) -> bool:
+        """``--verify``: the model found a path the simulator could not fly."""
+        return self.paastar.found and self.verify is not None and not self.verify.executed
+
+    @property
+    def explanation(self) -> Explanation | None:
+        """Plain A*'s route and its forbidden jumps (None when plain A* found none)."""
+        if not self.astar.found:
+            return None
+        route = [(st.x, st.y) for st in self.astar.steps]
+        return Explanation(self.start, self.goal, route, list(self.impossible_jumps), self.kinds)
+
+    @property
+    def findings(self) -> list[Finding]:
+        """The route's answer as findings, for the formats that print findings: PAA001
+        (explained by plain A*'s first forbidden jump), PAA005 (unknown) or PAA006 (the
+        replay failed); none when the path is traversable."""
+        g = self.goal
+        if self.paastar.found:
+            if not self.replay_failed:
+                return []
+            d = self.verify.divergence
+            if d is not None:
+                why = message("replay-diverged", reason=d.reason, time=d.time)
+            else:
+                why = message("replay-missing", status=self.verify.reason or "no replay")
+            text = message("replay-failed", what=f"the goal {xy(g)}", start=self.start, why=why)
+            return [Finding(RULES["PAA006"], text, d.cell if d is not None else g)]
+        if self.paastar.status == "unknown":
+            return [Finding(RULES["PAA005"], self.verdict, g, about="goal")]
+        expl = self.explanation
+        if expl is None:
+            expl = Explanation(self.start, self.goal, [], [])
+        text = message("goal-unreachable", goal=g, spawn=self.start, because=expl.because("plain A*'s route")).replace(
+            "from the spawn ", "from ", 1
+        )
+        return [Finding(RULES["PAA001"], text, g, explanation=expl,
+                        jump=expl.impossible_jumps[0] if expl.impossible_jumps else None)]
 
     @property
     def verdict(self) -> str:
         """One line for a person."""
         s, g = self.start, self.goal
+        if self.replay_failed:
+            d = self.verify.divergence
+            where = f": {d.reason} (it left the path at {xy(d.cell)})" if d is not None else ""
+            return (
+                f"not verified: a path from {s[0]},{s[1]} to {g[0]},{g[1]} exists under the model "
+                f"({len(self.paastar.steps)} cells), but the simulator could not fly it{where}"
+            )
         if self.paastar.found:
             return (
                 f"traversable: a path from {s[0]},{s[1]} to {g[0]},{g[1]} exists "
@@ -70,6 +122,7 @@ def analyse_route(
         paastar=paa,
         astar=plain,
         impossible_jumps=jumps,
+        kinds=jump_kinds(problem, jumps),
         precompute_ms=problem.precompute_ms,
         factor=problem.factor,
         agent=problem.agent,

@@ -31,11 +31,15 @@ RULES: dict[str, Rule] = {
              "The jump on the closest-looking route that physics forbids, with the numbers."),
         Rule("PAA005", "search-limit", "warning", "unknown",
              "A search hit its limit, so a verdict is unknown rather than unreachable."),
+        Rule("PAA006", "replay-failed", "error", "replay",
+             "Under --verify: the frame-stepped simulator could not fly a path the model found, "
+             "so that 'reachable' verdict is not confirmed."),
     )
 }
 
-FAIL_ON_CHOICES = ("goal", "softlock", "unreachable", "none")
-DEFAULT_FAIL_ON = ("goal", "softlock")
+FAIL_ON_CHOICES = ("goal", "softlock", "unreachable", "replay", "none")
+# A replay failure fails the run by default: a verdict the simulator contradicts is not a pass.
+DEFAULT_FAIL_ON = ("goal", "softlock", "replay")
 
 
 def rule(rule_id: str) -> Rule:

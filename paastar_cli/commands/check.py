@@ -120,7 +120,7 @@ def check(
         Optional[list[str]],
         typer.Option(
             "--fail-on",
-            help="Findings that fail the run: goal, softlock, unreachable, none [default: goal,softlock].",
+            help="Findings that fail the run: goal, softlock, unreachable, replay (--verify), none [default: goal,softlock,replay].",
         ),
     ] = None,
     profile: Profile = None,

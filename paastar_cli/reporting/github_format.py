@@ -24,7 +24,6 @@ from pathlib import Path
 from typing import TextIO
 
 from ..analysis.route import RouteReport
-from ..analysis.rules import RULES
 
 _COMMAND = {"error": "error", "warning": "warning", "note": "notice"}
 
@@ -88,15 +87,12 @@ def annotation(
 
 
 def route(report: RouteReport, out: TextIO) -> None:
-    """``paastar path``: one ``::error`` at the goal cell when no traversable path was found; nothing otherwise."""
-    if report.paastar.found:
-        return
-    rule = RULES["PAA005"] if report.paastar.status == "unknown" else RULES["PAA001"]
-    g = report.goal
-    out.write(
-        annotation("error", display_path(report.source), report.verdict, line=g[1] + 1, col=g[0] + 1,
-                   title=f"{rule.id} {rule.name}") + "\n"
-    )
+    """``paastar path``: one ``::error`` when no traversable path was found (at the goal)
+    or the replay failed (where it left the path); nothing otherwise."""
+    file = display_path(report.source)
+    for f in report.findings:
+        out.write(annotation("error", file, f.message, line=f.cell[1] + 1, col=f.cell[0] + 1,
+                             title=f"{f.rule.id} {f.rule.name}") + "\n")
 
 
 def check(results, summary, out: TextIO) -> None:

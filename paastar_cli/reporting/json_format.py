@@ -10,6 +10,7 @@ import json
 from typing import Any, TextIO
 
 from ..analysis.route import RouteReport
+from ..analysis.messages import xy_text
 from ..search.problem import ImpossibleJump, PathResult
 
 
@@ -18,15 +19,51 @@ def _cell(c) -> list[int]:
 
 
 def impossible_jump(j: ImpossibleJump) -> dict[str, Any]:
+    """A forbidden jump: ``reason`` is why the whole jump from ``from`` to ``to`` fails (the
+    numbers every message quotes); ``move_reason`` why the route's own move to ``at`` was
+    rejected (its shape, which can differ: a steeper move needs more height)."""
     return {
         "from": _cell(j.take_off),
         "to": _cell(j.landing),
         "at": _cell(j.at),
-        "filter": j.filter,
-        "reason": j.reason,
-        "miss": j.miss,
+        "filter": j.miss_filter or j.filter,
+        "reason": xy_text(j.miss or j.reason),
+        "miss": xy_text(j.miss),
         "miss_filter": j.miss_filter,
+        "move_reason": xy_text(j.reason),
+        "move_filter": j.filter,
     }
+
+
+def explanation(e) -> dict[str, Any]:
+    """A finding's explanation: the plain-A* route and its forbidden jumps (each with
+    ``kind``, ``jump`` or ``fall``)."""
+    return {
+        "from": _cell(e.start),
+        "to": _cell(e.target),
+        "route": [_cell(c) for c in e.route],
+        "impossible_jumps": [{**impossible_jump(j), "kind": e.kind(i)} for i, j in enumerate(e.impossible_jumps)],
+    }
+
+
+def finding(f) -> dict[str, Any]:
+    """One finding, with its explanation and (PAA006) the replay that failed."""
+    out: dict[str, Any] = {
+        "rule": f.rule.id,
+        "name": f.rule.name,
+        "level": f.rule.level,
+        "message": f.message,
+        "cell": _cell(f.cell),
+    }
+    if f.platform is not None:
+        out["platform"] = {"y": f.platform.y, "x0": f.platform.x0, "x1": f.platform.x1}
+    if f.explanation is not None:
+        out["explanation"] = explanation(f.explanation)
+    if f.jump is not None:
+        out["jump"] = impossible_jump(f.jump)
+    if f.replay is not None:
+        out["replay"] = f.replay.to_json()
+    return out
 
 
 def _path(result: PathResult, with_state: bool) -> list[dict[str, Any]]:
@@ -68,6 +105,7 @@ def route_dict(r: RouteReport) -> dict[str, Any]:
         "factor": r.factor,
         "physics": {k: round(v, 6) for k, v in r.physics.items()},
         **({"verify": r.verify.to_json()} if r.verify is not None else {}),
+        "findings": [finding(f) for f in r.findings],
     }
 
 
@@ -82,27 +120,6 @@ def _platform(ps) -> dict[str, Any]:
         "softlock": ps.softlock,
         "assessed": ps.assessed,
     }
-
-
-def _finding(f) -> dict[str, Any]:
-    out: dict[str, Any] = {
-        "rule": f.rule.id,
-        "name": f.rule.name,
-        "level": f.rule.level,
-        "message": f.message,
-        "cell": _cell(f.cell),
-    }
-    if f.platform is not None:
-        out["platform"] = {"y": f.platform.y, "x0": f.platform.x0, "x1": f.platform.x1}
-    if f.explanation is not None:
-        e = f.explanation
-        out["explanation"] = {
-            "from": _cell(e.start),
-            "to": _cell(e.target),
-            "route": [_cell(c) for c in e.route],
-            "impossible_jumps": [impossible_jump(j) for j in e.impossible_jumps],
-        }
-    return out
 
 
 def check_file_dict(r) -> dict[str, Any]:
@@ -133,7 +150,7 @@ def check_file_dict(r) -> dict[str, Any]:
         "softlocks": [_platform(ps) for ps in r.platforms if ps.softlock],
         "platforms": [_platform(ps) for ps in r.platforms],
         "impossible_jumps": jumps,
-        "findings": [_finding(f) for f in r.findings],
+        "findings": [finding(f) for f in r.findings],
         "stats": {k: (round(v, 3) if isinstance(v, float) else v) for k, v in r.stats.items()},
     }
     if r.verify is not None:

@@ -14,8 +14,12 @@ its rule's level, an improvement as a ``note`` (``properties.kind`` says which).
 
 The exit code is the run's, decided once by the pipeline (:class:`paastar_cli.pipeline.Summary`).
 
+A finding's explanation (the plain-A* route and the jumps physics forbids on it) is in its
+message and, cell by cell, in ``relatedLocations``.
+
 ``paastar path`` writes the same shape, with one result (PAA001, or PAA005 when the search
-hit ``--max-states``) at the goal cell when no traversable path was found.
+hit ``--max-states``) at the goal cell when no traversable path was found, or PAA006 where
+the replay left the path under ``--verify``.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from urllib.parse import quote
 
 from .. import __version__
 from ..analysis.route import RouteReport
+from ..analysis.messages import xy_text
 from ..analysis.rules import RULES
 from .github_format import display_path, split_error
 
@@ -118,27 +123,40 @@ def _write(doc: dict[str, Any], out: TextIO) -> None:
     out.write(json.dumps(doc, indent=2) + "\n")
 
 
+def _related(source: str, f) -> list[dict[str, Any]]:
+    """A finding's explanation as SARIF related locations: where the route starts, and the
+    take-off and landing of each jump physics forbids on it."""
+    e = f.explanation
+    if e is None:
+        return []
+    out = [_cell_location(source, e.start, f"route starts at {e.start[0]},{e.start[1]}")]
+    for i, j in enumerate(e.impossible_jumps):
+        reason = xy_text(j.miss or j.reason)
+        kind = e.kind(i)
+        out.append(_cell_location(source, j.take_off, f"{kind} take-off {j.take_off[0]},{j.take_off[1]}: {reason}"))
+        out.append(_cell_location(source, j.landing, f"{kind} landing {j.landing[0]},{j.landing[1]}"))
+    return [{"id": i, **loc} for i, loc in enumerate(out)]
+
+
+def _finding_result(source: str, f, level: str | None = None) -> dict[str, Any]:
+    extra: dict[str, Any] = {}
+    related = _related(source, f)
+    if related:
+        extra["relatedLocations"] = related
+    return _result(f.rule.id, f.message, [_cell_location(source, f.cell)], level=level, **extra)
+
+
 def route(report: RouteReport, exit_code: int) -> dict[str, Any]:
-    """``paastar path``: one result at the goal when no traversable path was found."""
-    results = []
-    if not report.paastar.found:
-        rule_id = "PAA005" if report.paastar.status == "unknown" else "PAA001"
-        s = report.start
-        results.append(_result(
-            rule_id, report.verdict, [_cell_location(report.source, report.goal)], level="error",
-            relatedLocations=[{"id": 0, **_cell_location(report.source, s, f"start {s[0]},{s[1]}")}],
-        ))
+    """``paastar path``: one result at the goal when no traversable path was found (or,
+    under ``--verify``, where the replay left the path), at level error."""
+    results = [_finding_result(report.source, f, level="error") for f in report.findings]
     return _log(results, exit_code)
 
 
 def check(results, summary) -> dict[str, Any]:
     """``paastar check``: one result per finding, one notification per file not checked."""
     reports = [r.report for r in results if r.report is not None]
-    out = [
-        _result(f.rule.id, f.message, [_cell_location(r.source, f.cell)])
-        for r in reports
-        for f in r.findings
-    ]
+    out = [_finding_result(r.source, f) for r in reports for f in r.findings]
     notifications = []
     for res in results:
         if res.report is None:

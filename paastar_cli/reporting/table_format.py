@@ -8,6 +8,7 @@ from typing import TextIO
 from rich.console import Console
 from rich.table import Table
 
+from ..analysis.messages import xy_text
 from ..analysis.route import RouteReport
 
 
@@ -54,8 +55,8 @@ def route(report: RouteReport, out: TextIO) -> None:
             table.add_row(
                 f"{j.take_off[0]},{j.take_off[1]}",
                 f"{j.landing[0]},{j.landing[1]}",
-                j.filter,
-                j.reason,
+                j.miss_filter or j.filter,
+                xy_text(j.miss or j.reason) or "",
             )
         con.print(table)
     v = report.verify.to_json() if report.verify is not None else None

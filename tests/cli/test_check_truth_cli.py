@@ -71,3 +71,91 @@ def test_table_lists_the_reachable_pairs_and_summarises_long_lists(cli) -> None:
     assert n > 12 and line.endswith(f"+{n - 12} more (--format json lists all)")
     # Listed even when there is no finding (the findings table is not printed then).
     assert "findings in" not in r.stdout
+
+
+# 2. Replay failures are findings ------------------------------------------------------------
+
+TILED = EXAMPLES / "tiled" / "level.tmx"  # under --trajectory paper the model's arcs clip 15,8
+
+
+def test_a_failed_replay_is_a_paa006_finding_that_fails_the_run(cli) -> None:
+    doc = as_json(cli, TILED, "--trajectory", "paper", "--verify")
+    assert doc["_exit"] == EXIT_FAIL
+    (f,) = doc["files"]
+    assert f["ok"] is False and f["verify"]["executed"] < f["verify"]["paths"]
+    paa006 = [x for x in f["findings"] if x["rule"] == "PAA006"]
+    assert len(paa006) == len(f["verify"]["failed"]) >= 1
+    first = paa006[0]
+    assert first["level"] == "error" and "bonked on 15,8" in first["message"]
+    assert first["cell"] == first["replay"]["divergence"]["cell"]
+    assert "replay" in doc["summary"]["fail_on"]
+    # --fail-on decides as for every other category.
+    assert as_json(cli, TILED, "--trajectory", "paper", "--verify", "--fail-on", "goal")["_exit"] == EXIT_OK
+    # The default mode flies: no PAA006, the run passes.
+    assert as_json(cli, TILED, "--verify")["_exit"] == EXIT_OK
+
+
+def test_paa006_shows_in_every_format(cli) -> None:
+    args = (TILED, "--trajectory", "paper", "--verify")
+    table = cli("check", *args)
+    assert table.exit_code == EXIT_FAIL and "PAA006 replay-failed" in table.stdout
+    gh = cli("check", *args, "--format", "github")
+    assert gh.exit_code == EXIT_FAIL and "title=PAA006 replay-failed::replay failed: " in gh.stdout
+    sarif = json.loads(cli("check", *args, "--format", "sarif").stdout)
+    run = sarif["runs"][0]
+    assert "PAA006" in [r["ruleId"] for r in run["results"]]
+    assert "PAA006" in [r["id"] for r in run["tool"]["driver"]["rules"]]
+    assert run["invocations"][0]["exitCode"] == EXIT_FAIL
+
+
+def test_path_verify_failure_is_not_traversable_and_fails(cli) -> None:
+    r = cli("path", TILED, "--trajectory", "paper", "--verify")
+    assert r.exit_code == EXIT_FAIL, r.output
+    assert r.stdout.startswith("not verified: a path from 1,10 to 26,4 exists under the model")
+    doc = json.loads(cli("path", TILED, "--trajectory", "paper", "--verify", "--format", "json").stdout)
+    assert doc["verdict"].startswith("not verified") and [f["rule"] for f in doc["findings"]] == ["PAA006"]
+    gh = cli("path", TILED, "--trajectory", "paper", "--verify", "--format", "github")
+    assert "title=PAA006 replay-failed" in gh.stdout
+
+
+# 3. Every finding explained, the goal's too --------------------------------------------------
+
+
+def test_the_goal_finding_is_explained_in_every_format(cli) -> None:
+    level = EXAMPLES / "too_high.txt"
+    doc = as_json(cli, level)
+    (goal,) = [x for x in doc["files"][0]["findings"] if x["rule"] == "PAA001"]
+    expected = "goal 14,2 cannot be reached from the spawn 1,7; on the closest route the jump from 12,7 to 13,2 fails: needs 5.0 cells of height, a jump reaches 4.0"
+    assert goal["message"] == expected
+    e = goal["explanation"]
+    assert e["to"] == [14, 2] and e["route"][-1] == [14, 2] and e["impossible_jumps"][0]["from"] == [12, 7]
+    assert goal["jump"]["reason"] == "needs 5.0 cells of height, a jump reaches 4.0"
+    assert expected in cli("check", level, "--format", "github").stdout
+    table = cli("check", level).stdout
+    assert "on the closest route the jump from 12,7 to 13,2" in table
+    sarif = json.loads(cli("check", level, "--format", "sarif").stdout)
+    (res,) = [r for r in sarif["runs"][0]["results"] if r["ruleId"] == "PAA001"]
+    assert res["message"]["text"] == expected and len(res["relatedLocations"]) == 3
+
+
+def test_one_impossible_jump_finding_per_blocked_route(cli) -> None:
+    """too_high used to add a second PAA004 from the route's later, unreachable part."""
+    f = as_json(cli, EXAMPLES / "too_high.txt")["files"][0]
+    assert [x["rule"] for x in f["findings"]].count("PAA004") == 1
+
+
+def test_reason_and_miss_quote_the_same_numbers(cli) -> None:
+    f = as_json(cli, EXAMPLES / "unreachable_platform.txt")["files"][0]
+    for j in f["impossible_jumps"]:
+        assert j["reason"] == j["miss"] == "needs 6.0 cells of height, a jump reaches 4.0"
+        assert "move_reason" in j  # the route's own move, for who wants its shape
+
+
+def test_diff_json_new_summary_ok_follows_the_verdict(cli, tmp_path) -> None:
+    old = EXAMPLES / "clean.txt"
+    new = tmp_path / "broken.txt"
+    new.write_text((EXAMPLES / "too_high.txt").read_text())
+    r = cli("diff", old, new, "--format", "json")
+    doc = json.loads(r.stdout)
+    assert r.exit_code == EXIT_FAIL and doc["new_summary"]["goal_status"] == "unreachable"
+    assert doc["new_summary"]["ok"] is False and doc["old_summary"]["ok"] is True

@@ -145,7 +145,9 @@ def test_path_annotates_only_when_no_path_is_found(cli, in_examples) -> None:
     cmd, props, message = parse(line)
     assert cmd == "error"
     assert props == {"file": "too_high.txt", "line": "3", "col": "15", "title": "PAA001 goal-unreachable"}
-    assert message.startswith("not traversable: 14,2 cannot be reached from 1,7")
+    # The goal's finding carries its explanation: plain A*'s first forbidden jump.
+    assert message.startswith("goal 14,2 cannot be reached from 1,7; on plain A*'s route the jump from ")
+    assert message.endswith("fails: needs 5.0 cells of height, a jump reaches 4.0")
     r = cli("path", "detour.txt", "--format", "github")
     assert (r.exit_code, r.stdout) == (EXIT_OK, "")
 

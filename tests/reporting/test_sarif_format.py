@@ -179,7 +179,10 @@ def test_path_without_a_route_is_one_result_at_the_goal(cli, in_examples) -> Non
     assert res["level"] == "error"
     assert res["locations"][0]["physicalLocation"]["region"] == {"startLine": 3, "startColumn": 15}
     assert res["relatedLocations"][0]["physicalLocation"]["region"] == {"startLine": 8, "startColumn": 2}
-    assert res["message"]["text"].startswith("not traversable")
+    assert res["message"]["text"].startswith("goal 14,2 cannot be reached from 1,7; on plain A*'s route the jump")
+    # The explanation cell by cell: the route's start, then the forbidden jump's take-off and landing.
+    texts = [loc["message"]["text"] for loc in res["relatedLocations"]]
+    assert texts[0] == "route starts at 1,7" and texts[1].startswith("jump take-off ") and "needs 5.0" in texts[1]
 
 
 def test_path_with_a_route_has_no_results(cli, in_examples) -> None:
