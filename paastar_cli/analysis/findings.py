@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from ..levels.model import Cell
@@ -87,6 +87,42 @@ def jump_kinds(problem: Problem, jumps: Sequence[ImpossibleJump]) -> tuple[str, 
     return tuple("jump" if problem.ctx.is_ground(*problem.to_fine(j.take_off)) else "fall" for j in jumps)
 
 
+def fall_verdict(problem: Problem, take_off: Cell, landing: Cell):
+    """Why a fall (no jump impulse) from ``take_off`` cannot land on ``landing`` (file
+    cells): the search's ``jump_verdict`` judges a full jump, which a body placed in mid-air
+    does not have. None when such a fall can."""
+    from ..search.filters.jump_reachability import reach
+    from ..search.filters.jump_trajectory import trajectory
+
+    (gx, gy), (x, y) = problem.to_fine(take_off), problem.to_fine(landing)
+    verdict = reach(problem.ctx.physics, x - gx, y - gy, 0.0)
+    if verdict is not None:
+        verdict.filter = "jump-reachability"
+        return verdict
+    exact = any(f.id == "jump-trajectory-exact" for chain in problem.chains.chains for f in chain)
+    if exact:
+        from ..search.filters.jump_trajectory_exact import exact_verdict
+
+        verdict = exact_verdict(problem.ctx, gx, gy, x, y, 0.0)
+    else:
+        verdict = trajectory(problem.ctx, gx, gy, x, y, 0.0, rising=False)
+    if verdict is not None:
+        verdict.filter = "jump-trajectory-exact" if exact else "jump-trajectory"
+    return verdict
+
+
+def as_falls(problem: Problem, jumps: Sequence[ImpossibleJump], kinds: Sequence[str]) -> list[ImpossibleJump]:
+    """``jumps`` with the miss of each fall (mid-air take-off) judged as a fall."""
+    out = []
+    for j, kind in zip(jumps, kinds):
+        if kind == "fall":
+            v = fall_verdict(problem, j.take_off, j.landing)
+            j = replace(j, miss=None if v is None else v.render(problem.factor),
+                        miss_filter=None if v is None else v.filter)
+        out.append(j)
+    return out
+
+
 def explain_route(problem: Problem, start: Cell, goal: Cell) -> Explanation | None:
     """Plain A* from ``start`` to ``goal`` and the jumps on it that physics forbids; None
     when plain A* finds no route either."""
@@ -94,7 +130,8 @@ def explain_route(problem: Problem, start: Cell, goal: Cell) -> Explanation | No
     if not plain.found:
         return None
     jumps = problem.validate(plain.fine_path)
-    return Explanation(start, goal, [(s.x, s.y) for s in plain.steps], jumps, jump_kinds(problem, jumps))
+    kinds = jump_kinds(problem, jumps)
+    return Explanation(start, goal, [(s.x, s.y) for s in plain.steps], as_falls(problem, jumps, kinds), kinds)
 
 
 def explain_cell(problem: Problem, nearest, sources: Sequence[Cell], fallback: Cell | None, default: Cell) -> Explanation:

@@ -8,7 +8,7 @@ from typing import Any
 
 from ..levels.model import Cell
 from ..search.problem import DEFAULT_MAX_EXPANSIONS, ImpossibleJump, PathResult, Problem
-from .findings import Explanation, Finding, jump_kinds
+from .findings import Explanation, Finding, as_falls, jump_kinds
 from .messages import message, xy
 from .rules import RULES
 
@@ -114,6 +114,8 @@ def analyse_route(
     paa = problem.paastar(start, goal, max_expansions)
     plain = problem.plain_astar(start, goal, max_expansions)
     jumps = problem.validate(plain.fine_path) if plain.found else []
+    kinds = jump_kinds(problem, jumps)
+    jumps = as_falls(problem, jumps, kinds)
     ph = problem.physics
     return RouteReport(
         source=problem.level.source,
@@ -122,7 +124,7 @@ def analyse_route(
         paastar=paa,
         astar=plain,
         impossible_jumps=jumps,
-        kinds=jump_kinds(problem, jumps),
+        kinds=kinds,
         precompute_ms=problem.precompute_ms,
         factor=problem.factor,
         agent=problem.agent,

@@ -159,3 +159,55 @@ def test_diff_json_new_summary_ok_follows_the_verdict(cli, tmp_path) -> None:
     doc = json.loads(r.stdout)
     assert r.exit_code == EXIT_FAIL and doc["new_summary"]["goal_status"] == "unreachable"
     assert doc["new_summary"]["ok"] is False and doc["old_summary"]["ok"] is True
+
+
+# 4. Messages a designer can act on ----------------------------------------------------------
+
+STEP = """\
+..........
+.....G....
+.....#....
+.....#....
+.....#....
+.S...#....
+##########
+"""
+
+
+def test_a_step_as_high_as_the_jump_names_the_height_that_would_do(cli, tmp_path) -> None:
+    import re
+
+    level = tmp_path / "step.txt"
+    level.write_text(STEP)
+    goal = [x for x in as_json(cli, level)["files"][0]["findings"] if x["rule"] == "PAA001"][0]
+    text = goal["message"]
+    assert "a jump of 4.0 reaches exactly the 4.0 cells from 4,5 up to 5,1" in text
+    assert "landing needs more than the apex: try a jump height of " in text
+    more = float(re.search(r"try a jump height of (\d+\.\d)", text).group(1))
+    assert more > 4.0
+    # The suggestion holds, and is the smallest 0.1 step that does.
+    assert as_json(cli, level, "--jump-height", more)["files"][0]["goal_status"] == "reachable"
+    less = round(more - 0.1, 1)
+    if less > 4.0:
+        assert as_json(cli, level, "--jump-height", less)["files"][0]["goal_status"] == "unreachable"
+
+
+def test_a_mid_air_spawn_starts_a_fall_not_a_jump(cli, tmp_path) -> None:
+    level = tmp_path / "air.txt"
+    level.write_text("......G.\n....####\n.S......\n........\n........\n########\n")
+    f = as_json(cli, level)["files"][0]
+    (paa003,) = [x for x in f["findings"] if x["rule"] == "PAA003"]
+    assert "the fall from 1,2 to 4,0 fails: needs 2.0 cells of height" in paa003["message"]
+    assert "jump from 1,2" not in paa003["message"]
+    assert paa003["explanation"]["impossible_jumps"][0]["kind"] == "fall"
+    assert any(x["rule"] == "PAA004" and x["message"].startswith("impossible fall from 1,2") for x in f["findings"])
+
+
+def test_no_message_of_the_examples_writes_a_cell_as_a_tuple(cli) -> None:
+    import re
+
+    small = sorted(EXAMPLES.glob("*.txt")) + [TILED]
+    for args in (["--all-pairs"], [], ["--trajectory", "paper", "--verify"]):
+        doc = as_json(cli, *small, *args)
+        text = json.dumps(doc)
+        assert not re.search(r"\(\d+, \d+\)", text), args
