@@ -15,6 +15,7 @@ it into its file's error so one bad file never stops the others. The commands in
 from __future__ import annotations
 
 import copy
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -169,6 +170,78 @@ def marker_label(path: Path, settings: Settings, name: str) -> str:
     return f" {value!r}" if len(value) == 1 else ""
 
 
+# Images -----------------------------------------------------------------------------------
+
+# Every picture paastar writes says so in a PNG text chunk: a later run may replace a file
+# that carries it, and refuses to replace any other (a level, a tileset, a photo).
+IMAGE_SOFTWARE = "paastar"
+
+
+def written_by_paastar(path: Path) -> bool:
+    """Whether ``path`` is a PNG that paastar wrote (its ``Software`` text chunk)."""
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(path) as im:
+            return str(im.info.get("Software", "")).startswith(IMAGE_SOFTWARE)
+    except (OSError, UnidentifiedImageError, ValueError):
+        return False
+
+
+def write_image(image: Any, path: Path) -> None:
+    """Write a picture as a PNG, whole or not at all, creating its folder; tagged as
+    paastar's so a later run may replace it."""
+    from PIL.PngImagePlugin import PngInfo
+
+    from . import __version__
+    from .atomic import write_atomic
+
+    info = PngInfo()
+    info.add_text("Software", f"{IMAGE_SOFTWARE} {__version__}")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot write the image: {exc.strerror or exc}") from None
+    write_atomic(path, lambda fh: image.save(fh, format="PNG", pnginfo=info), what="the image")
+
+
+def check_image_target(out: Path, inputs: Sequence[Path], flag: str = "--image") -> None:
+    """An image target must end in ``.png``, must not be an input of the run, and must not
+    replace a file paastar did not write (a sibling PNG level, a tileset)."""
+    target = out.resolve()
+    for p in inputs:
+        if p.exists() and p.resolve() == target:
+            raise UsageError(f"{out}: refusing to overwrite the input level with an image")
+    if out.suffix.lower() != ".png":
+        raise UsageError(f"{flag} {out}: paastar writes PNG images; give a name ending in .png")
+    if out.is_dir():
+        raise UsageError(f"{out}: cannot write the image: it is a directory")
+    if out.exists() and not written_by_paastar(out):
+        raise UsageError(
+            f"{out}: refusing to overwrite a file paastar did not write (a level or an image of "
+            f"yours?); choose another name"
+        )
+
+
+def image_names(files: Sequence[Path], image_dir: Path) -> dict[Path, Path]:
+    """Where ``--image-dir`` puts each level's picture: the level's path relative to the
+    folder all the levels share, kept under ``image_dir``, as ``<stem>.png``; two levels
+    of one stem in one folder (``clean.txt``, ``clean.png``) become ``clean.txt.png`` and
+    ``clean.png.png``, so every picture maps back to its level."""
+    parents = [f.resolve().parent for f in files]
+    base = Path(os.path.commonpath(parents)) if parents else Path(".")
+    rel = {f: f.resolve().relative_to(base) for f in files}
+    stems: dict[Path, int] = {}
+    for r in rel.values():
+        key = r.parent / r.stem
+        stems[key] = stems.get(key, 0) + 1
+    out = {}
+    for f, r in rel.items():
+        clash = stems[r.parent / r.stem] > 1
+        out[f] = image_dir / r.parent / (f"{r.name}.png" if clash else f"{r.stem}.png")
+    return out
+
+
 # check ------------------------------------------------------------------------------------
 
 
@@ -238,9 +311,9 @@ def check_file(
             report = replace(report, verify=verification, findings=[*report.findings, *found])
         report = with_fail_on(report, settings.fail_on)
         if image is not None:
-            from .reporting.image import render_check, write_png_atomic
+            from .reporting.image import render_check
 
-            write_png_atomic(render_check(level, report), image)
+            write_image(render_check(level, report), image)
         return FileResult(str(path), report, None, level.warnings, settings.fail_on)
     except PaastarError as exc:
         return FileResult(str(path), None, str(exc))
@@ -298,9 +371,9 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
         real = with_physics(loaded.problem, settings.physics)
         report = replace(report, verify=verify_route(real, report.paastar, trajectory=image is not None))
     if image is not None:
-        from .reporting.image import render_route, write_png_atomic
+        from .reporting.image import render_route
 
-        write_png_atomic(render_route(level, report), image)
+        write_image(render_route(level, report), image)
     return RouteResult(str(path), report, level.warnings)
 
 

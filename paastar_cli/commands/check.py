@@ -33,7 +33,7 @@ from .common import (
     TileSize,
     Trajectory,
     Verify,
-    check_output,
+    check_image_output,
     echo_warnings,
     fail,
     get_reporter,
@@ -68,28 +68,28 @@ def _check_one(job: _Job, progress=None) -> FileResult:
 
 
 def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) -> dict[Path, Path]:
+    """Each level's picture: ``--image`` for one level, or under ``--image-dir`` (created)
+    at the level's relative path (:func:`paastar_cli.pipeline.image_names`)."""
+    from ..pipeline import image_names
+
     if image is not None and image_dir is not None:
         raise UsageError("give --image or --image-dir, not both")
     if image is not None:
         if len(files) != 1:
             raise UsageError("--image takes one level; use --image-dir DIR for several")
-        check_output(image, files)
+        check_image_output(image, files)
         return {files[0]: image}
     if image_dir is None:
         return {}
-    if not image_dir.is_dir():
-        raise UsageError(f"{image_dir}: --image-dir must be an existing directory")
-    out: dict[Path, Path] = {}
-    used: set[str] = set()
-    for f in files:
-        name = f"{f.stem}.png"
-        i = 2
-        while name in used:  # the same stem in two folders: keep both pictures
-            name = f"{f.stem}-{i}.png"
-            i += 1
-        used.add(name)
-        out[f] = image_dir / name
-        check_output(out[f], files)
+    if image_dir.exists() and not image_dir.is_dir():
+        raise UsageError(f"--image-dir {image_dir}: not a directory")
+    out = image_names(files, image_dir)
+    for target in out.values():
+        check_image_output(target, files, "--image-dir")
+    try:
+        image_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--image-dir {image_dir}: cannot create it: {exc.strerror or exc}") from None
     return out
 
 
@@ -137,11 +137,16 @@ def check(
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[
-        Optional[Path], typer.Option("--image", help="Draw the findings of one level to this PNG.")
+        Optional[Path],
+        typer.Option("--image", metavar="FILE.png", help="Draw the findings of one level to this PNG (never over an input)."),
     ] = None,
     image_dir: Annotated[
         Optional[Path],
-        typer.Option("--image-dir", help="Draw each level's findings to DIR/<name>.png."),
+        typer.Option(
+            "--image-dir", metavar="DIR",
+            help="Draw each level's findings to DIR (created), at the level's path relative to "
+            "the folder the levels share: DIR/<sub/folders>/<name>.png.",
+        ),
     ] = None,
     config: ConfigFileOpt = None,
     no_config: NoConfig = False,

@@ -254,11 +254,19 @@ def get_reporter(name: str) -> reporting.Reporter:
 
 
 def check_output(out: Path, inputs: list[Path]) -> None:
-    """Never overwrite what the user gave us."""
+    """Never overwrite what the user gave us (any output file)."""
     target = out.resolve()
     for p in inputs:
         if p.exists() and p.resolve() == target:
             raise UsageError(f"{out}: refusing to overwrite the input level with an image")
+
+
+def check_image_output(out: Path, inputs: list[Path], flag: str = "--image") -> None:
+    """An image target: a ``.png`` name, never an input, never a file paastar did not
+    write (see :func:`paastar_cli.pipeline.check_image_target`)."""
+    from ..pipeline import check_image_target
+
+    check_image_target(out, inputs, flag)
 
 
 def fail(exc: PaastarError) -> typer.Exit:

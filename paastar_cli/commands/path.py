@@ -31,7 +31,7 @@ from .common import (
     TileSize,
     Trajectory,
     Verify,
-    check_output,
+    check_image_output,
     echo_warnings,
     fail,
     get_reporter,
@@ -86,7 +86,7 @@ def path(
         start = parse_cell(from_, "--from")
         goal = parse_cell(to, "--to")
         if image is not None:
-            check_output(image, [level_file])
+            check_image_output(image, [level_file])
         cli = shared_options(locals())
         options = RouteOptions(
             cli=cli, config=config, no_config=no_config, start=start, goal=goal, max_states=max_states,

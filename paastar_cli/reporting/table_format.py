@@ -68,7 +68,7 @@ def route(report: RouteReport, out: TextIO) -> None:
                     con.print(f"  jump {j['margin']['message']}")
         else:
             d = v.get("divergence") or {}
-            where = f" at {d.get('cell')} after {d.get('time', 0):.2f} s" if d else ""
+            where = f" at {d['cell'][0]},{d['cell'][1]} after {d.get('time', 0):.2f} s" if d else ""
             con.print(f"[red]not verified:[/] {d.get('reason') or v.get('reason')}{where}")
     p = report.paastar
     con.print(

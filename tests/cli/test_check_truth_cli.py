@@ -211,3 +211,56 @@ def test_no_message_of_the_examples_writes_a_cell_as_a_tuple(cli) -> None:
         doc = as_json(cli, *small, *args)
         text = json.dumps(doc)
         assert not re.search(r"\(\d+, \d+\)", text), args
+
+
+# 6. Image outputs ---------------------------------------------------------------------------
+
+
+def test_image_dir_is_created_and_keeps_relative_paths(cli, tmp_path) -> None:
+    import shutil
+
+    from paastar_cli.pipeline import written_by_paastar
+
+    levels = tmp_path / "levels"
+    (levels / "world2").mkdir(parents=True)
+    shutil.copy(EXAMPLES / "clean.txt", levels / "clean.txt")
+    shutil.copy(EXAMPLES / "clean.png", levels / "clean.png")
+    shutil.copy(EXAMPLES / "too_high.txt", levels / "world2" / "clean.txt")
+    out = tmp_path / "new" / "pics"
+    r = cli("check", levels, "--image-dir", out)
+    assert r.exit_code == EXIT_FAIL, r.output
+    made = sorted(p.relative_to(out).as_posix() for p in out.rglob("*.png"))
+    assert made == ["clean.png.png", "clean.txt.png", "world2/clean.png"]
+    assert all(written_by_paastar(p) for p in out.rglob("*.png"))
+    # A second run replaces its own pictures.
+    assert cli("check", levels, "--image-dir", out).exit_code == EXIT_FAIL
+
+
+def test_images_never_replace_an_input_or_a_file_paastar_did_not_write(cli, tmp_path) -> None:
+    import shutil
+
+    over = tmp_path / "over"
+    over.mkdir()
+    shutil.copy(EXAMPLES / "clean.txt", over / "clean.txt")
+    shutil.copy(EXAMPLES / "clean.png", over / "clean.png")
+    sibling = (over / "clean.png").read_bytes()
+    r = cli("check", over / "clean.txt", "--image", over / "clean.png")
+    assert r.exit_code == 2 and "refusing to overwrite a file paastar did not write" in r.stderr
+    assert (over / "clean.png").read_bytes() == sibling
+    r = cli("path", over / "clean.txt", "--image", over / "clean.png")
+    assert r.exit_code == 2 and (over / "clean.png").read_bytes() == sibling
+    # --image-dir onto the level folder: the picture of clean.txt would be the PNG level.
+    r = cli("check", over / "clean.txt", "--image-dir", over)
+    assert r.exit_code == 2 and (over / "clean.png").read_bytes() == sibling
+
+
+def test_image_extension_must_be_png_and_a_missing_folder_is_created(cli, tmp_path) -> None:
+    r = cli("check", EXAMPLES / "clean.txt", "--image", tmp_path / "out.jpg")
+    assert r.exit_code == 2 and "give a name ending in .png" in r.stderr
+    assert not (tmp_path / "out.jpg").exists()
+    r = cli("path", EXAMPLES / "clean.txt", "--image", tmp_path / "out.JPEG")
+    assert r.exit_code == 2
+    target = tmp_path / "missing" / "deeper" / "clean.png"
+    r = cli("check", EXAMPLES / "clean.txt", "--image", target)
+    assert r.exit_code == EXIT_OK, r.output
+    assert target.read_bytes().startswith(b"\x89PNG")
