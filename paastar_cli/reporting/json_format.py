@@ -46,8 +46,9 @@ def explanation(e) -> dict[str, Any]:
     }
 
 
-def finding(f) -> dict[str, Any]:
-    """One finding, with its explanation and (PAA006) the replay that failed."""
+def finding(f, repair=None) -> dict[str, Any]:
+    """One finding, with its explanation, (PAA006) the replay that failed and (``--suggest``)
+    its repair search."""
     out: dict[str, Any] = {
         "rule": f.rule.id,
         "name": f.rule.name,
@@ -63,6 +64,9 @@ def finding(f) -> dict[str, Any]:
         out["jump"] = impossible_jump(f.jump)
     if f.replay is not None:
         out["replay"] = f.replay.to_json()
+    if repair is not None:
+        out["suggestions"] = [s.to_json() for s in repair.suggestions]
+        out["repair"] = repair_dict(repair)
     return out
 
 
@@ -122,6 +126,18 @@ def _platform(ps) -> dict[str, Any]:
     }
 
 
+def repair_dict(res) -> dict[str, Any]:
+    """A finding's repair search: the outcome line and how far it went."""
+    return {
+        "message": res.message,
+        "screened": res.screened,
+        "rechecked": res.rechecked,
+        "max_edits": res.max_edits,
+        "exhausted": res.exhausted,
+        "time_ms": round(res.elapsed_ms, 3),
+    }
+
+
 def check_file_dict(r) -> dict[str, Any]:
     """One file's ``check`` result (see :class:`paastar_cli.analysis.levelcheck.CheckReport`)."""
     seen: set[tuple] = set()
@@ -150,7 +166,7 @@ def check_file_dict(r) -> dict[str, Any]:
         "softlocks": [_platform(ps) for ps in r.platforms if ps.softlock],
         "platforms": [_platform(ps) for ps in r.platforms],
         "impossible_jumps": jumps,
-        "findings": [finding(f) for f in r.findings],
+        "findings": [finding(f, r.repair_of(i)) for i, f in enumerate(r.findings)],
         "stats": {k: (round(v, 3) if isinstance(v, float) else v) for k, v in r.stats.items()},
     }
     if r.verify is not None:
