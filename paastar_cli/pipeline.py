@@ -58,12 +58,46 @@ def is_png(path: Path) -> bool:
         return False  # load_level reports it
 
 
+def guess_tile_size(path: Path, limit: int = 64) -> int:
+    """The largest ``N`` (up to ``limit``) such that the PNG at ``path`` is made of whole
+    ``N`` x ``N`` blocks of one colour each: an upscaled level drawn ``N`` pixels a cell.
+    1 when it is not, or when the image cannot be read."""
+    import math
+
+    import numpy as np
+    from PIL import Image
+
+    try:
+        with Image.open(path) as im:
+            arr = np.asarray(im.convert("RGBA"))
+    except (OSError, ValueError):
+        return 1
+    h, w = arr.shape[:2]
+    g = math.gcd(h, w)
+    for n in sorted((d for d in range(2, min(g, limit) + 1) if g % d == 0), reverse=True):
+        blocks = arr.reshape(h // n, n, w // n, n, 4)
+        if (blocks == blocks[:, :1, :, :1, :]).all():
+            return n
+    return 1
+
+
 def load(path: Path, settings: Settings) -> Level:
     """Load a level with the legend of ``settings`` (the text legend, or for a PNG its
     colour legend and tile size; for the level editors' formats their ``[ldtk]``,
     ``[godot]``, ``[ogmo]`` names), markers as the file gives them."""
     if is_png(path):
-        return load_png(path, settings.tile_size, settings.png_legend())
+        try:
+            return load_png(path, settings.tile_size, settings.png_legend())
+        except LevelError as exc:
+            # A PNG drawn N pixels a cell, loaded one pixel a cell, fails on its markers
+            # ("two spawns ... in 16 pixels"): say what would load it.
+            n = guess_tile_size(path) if settings.tile_size == 1 else 1
+            if n > 1:
+                raise LevelError(
+                    f"{exc}; the image is drawn in {n}x{n}-pixel blocks: give --tile-size {n} "
+                    f"(or tile_size = {n} in [physics] of paastar.toml)"
+                ) from None
+            raise
     return load_level(
         path, tile_size=settings.tile_size, legend=settings.text_legend(), editors=settings.editor_options()
     )
@@ -318,7 +352,9 @@ def check_file(
         report = check_loaded(loaded, options, image, progress)
         return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on)
     except PaastarError as exc:
-        return FileResult(str(path), None, str(exc))
+        from .analysis.messages import xy_text
+
+        return FileResult(str(path), None, xy_text(str(exc)))
 
 
 def check_loaded(

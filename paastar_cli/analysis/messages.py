@@ -53,6 +53,7 @@ TEMPLATES: dict[str, str] = {
 }
 
 _TUPLE = re.compile(r"\((-?\d+), (-?\d+)\)")
+_IN_LIST = re.compile(r"\((-?\d+), (-?\d+)\), (?=\(-?\d+, -?\d+\))")  # a cell another follows
 
 
 def xy(cell: Sequence[int]) -> str:
@@ -67,10 +68,16 @@ def xy(cell: Sequence[int]) -> str:
 def xy_text(text: str | None) -> str | None:
     """``text`` with every ``(x, y)`` written ``x,y``.
 
+    A list of cells is joined with ``;`` so that it still reads as a list:
+
     >>> xy_text("the arc from (1, 3) over (3, 0) is blocked at (5, 5)")
     'the arc from 1,3 over 3,0 is blocked at 5,5'
+    >>> xy_text("marker pixels at (4, 32), (5, 32) and 13 more")
+    'marker pixels at 4,32; 5,32 and 13 more'
     """
-    return None if text is None else _TUPLE.sub(r"\1,\2", text)
+    if text is None:
+        return None
+    return _TUPLE.sub(r"\1,\2", _IN_LIST.sub(r"\1,\2; ", text))
 
 
 def message(name: str, **values: object) -> str:

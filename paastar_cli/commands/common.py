@@ -271,7 +271,9 @@ def check_image_output(out: Path, inputs: list[Path], flag: str = "--image") -> 
 
 def fail(exc: PaastarError) -> typer.Exit:
     """Print ``error: ...`` for ``exc`` and return the exit to raise (code 2)."""
-    typer.echo(f"error: {exc}", err=True)
+    from ..analysis.messages import xy_text
+
+    typer.echo(f"error: {xy_text(str(exc))}", err=True)
     return typer.Exit(EXIT_ERROR)
 
 

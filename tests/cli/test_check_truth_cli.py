@@ -264,3 +264,31 @@ def test_image_extension_must_be_png_and_a_missing_folder_is_created(cli, tmp_pa
     r = cli("check", EXAMPLES / "clean.txt", "--image", target)
     assert r.exit_code == EXIT_OK, r.output
     assert target.read_bytes().startswith(b"\x89PNG")
+
+
+# A PNG drawn several pixels a cell -------------------------------------------------------------
+
+
+def test_an_upscaled_png_without_tile_size_names_the_tile_size(cli, tmp_path) -> None:
+    from PIL import Image
+
+    with Image.open(EXAMPLES / "clean.png") as im:
+        big = im.resize((im.width * 4, im.height * 4), Image.NEAREST)
+    level = tmp_path / "clean4.png"
+    big.save(level)
+    r = cli("check", level)
+    assert r.exit_code == 2
+    (line,) = r.stderr.splitlines()
+    assert "give --tile-size 4" in line and "4x4-pixel blocks" in line
+    assert "(4, " not in line  # cells in the loader's message are x,y too
+    ok = cli("check", level, "--tile-size", "4")
+    assert ok.exit_code == EXIT_OK, ok.output
+    # A PNG at one pixel a cell that fails for another reason gets no such hint.
+    broken = tmp_path / "two.png"
+    with Image.open(EXAMPLES / "clean.png") as im:
+        im = im.convert("RGB")
+        spawn = next((x, y) for y in range(im.height) for x in range(im.width) if im.getpixel((x, y)) == (0, 255, 0))
+        im.putpixel(((spawn[0] + 3) % im.width, spawn[1]), (0, 255, 0))
+        im.save(broken)
+    r = cli("check", broken)
+    assert r.exit_code == 2 and "two spawns" in r.stderr and "--tile-size" not in r.stderr

@@ -90,7 +90,7 @@ def test_factor_two_gives_the_same_verdicts(cli, step_level: Path) -> None:
 @pytest.mark.parametrize(
     "args, needle",
     [
-        (["--from", "4,5"], "overlaps the solid cell (4, 5)"),
+        (["--from", "4,5"], "overlaps the solid cell 4,5"),
         (["--from", "40,5"], "outside the 10 x 9 level"),
         (["--from", "nope"], "--from must be X,Y"),
         (["--agent", "0x2"], "agent size must look like WxH"),
