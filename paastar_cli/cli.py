@@ -20,12 +20,46 @@ from .commands import fix as fix_cmd
 from .commands import path as path_cmd
 from .exitcodes import EXIT_OK
 
+
+def _readable_help() -> None:
+    """Help shows metavars a person reads (``LEVEL...``, ``X,Y``, ``TEXT``), not Python
+    types (``<list[Path]>``, ``<str>``): an argument with a metavar shows only it, and a
+    parameter without one shows click's type names."""
+    import re
+
+    from typer import core
+
+    names = {"str": "TEXT", "int": "INTEGER", "float": "NUMBER", "Path": "PATH", "bool": "BOOLEAN"}
+    plain = core._TyperParameter.display_type
+
+    def display_type(self, ctx):
+        label = plain(self, ctx).strip("<>")
+        inner = re.fullmatch(r"list\[(.*)\]", label)
+        label = inner.group(1) if inner else label
+        return names.get(label, label.upper())
+
+    def argument_type(self, ctx):
+        return None if self.metavar is not None else display_type(self, ctx)
+
+    def usage_name(self):  # click's convention: LEVEL... required, [LEVEL]... optional
+        name = self.display_name_raw
+        if self.nargs != 1 and not name.endswith("..."):
+            name += "..."
+        return name if self.required else f"[{name}]"
+
+    core._TyperParameter.display_type = display_type  # type: ignore[method-assign]
+    core.TyperArgument.display_type_rich = argument_type  # type: ignore[method-assign]
+    core.TyperArgument._usage_display_name = usage_name  # type: ignore[method-assign]
+
+
+_readable_help()
+
 app = typer.Typer(
     name="paastar",
     help="Physics-aware level validator for 2D platformers (Physics-Aware A*).",
     context_settings={"help_option_names": ["-h", "--help"]},
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,  # --install-completion / --show-completion (bash, zsh, fish, PowerShell)
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # plain click errors: "Error: ..." lines, as linters print them
 )

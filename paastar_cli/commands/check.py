@@ -15,6 +15,7 @@ from ..pipeline import CheckOptions, FileResult, Summary, check_file, exit_code,
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
+    LEVEL_FORMATS,
     Agent,
     Bottom,
     ConfigFileOpt,
@@ -96,13 +97,13 @@ def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) 
 def check(
     level_files: Annotated[
         list[Path],
-        typer.Argument(metavar="LEVEL...", help="Text or PNG levels.", show_default=False),
+        typer.Argument(metavar="LEVEL...", help=f"Files, folders or quoted globs of {LEVEL_FORMATS}.", show_default=False),
     ],
     spawn: Annotated[
-        Optional[str], typer.Option("--spawn", help="Spawn cell X,Y [default: the level's S].")
+        Optional[str], typer.Option("--spawn", metavar="X,Y", help="Spawn cell X,Y [default: the level's S].")
     ] = None,
     goal: Annotated[
-        Optional[str], typer.Option("--goal", help="Goal cell X,Y [default: the level's G].")
+        Optional[str], typer.Option("--goal", metavar="X,Y", help="Goal cell X,Y [default: the level's G].")
     ] = None,
     all_pairs: Annotated[
         bool,
@@ -113,13 +114,14 @@ def check(
     engine: Annotated[
         str,
         typer.Option(
-            "--engine", help="fast: jump graph built once; pairwise: one PAA* search per question."
+            "--engine", metavar="fast|pairwise", help="fast: jump graph built once; pairwise: one PAA* search per question."
         ),
     ] = "fast",
     fail_on: Annotated[
         Optional[list[str]],
         typer.Option(
             "--fail-on",
+            metavar="CATEGORY",
             help="Findings that fail the run: goal, softlock, unreachable, replay (--verify), none [default: goal,softlock,replay].",
         ),
     ] = None,
@@ -167,7 +169,7 @@ def check(
     ] = False,
     jobs: Annotated[
         int,
-        typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
+        typer.Option("--jobs", "-j", min=1, metavar="N", help="Check files in N worker processes (output order stays the input order)."),
     ] = 1,
 ) -> None:
     """Validate whole levels: goal reachability, unreachable platforms, soft-locks, and the

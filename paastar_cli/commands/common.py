@@ -34,7 +34,7 @@ __all__ = ["load_configured", "marker_label", "problem_for", "resolver"]  # re-e
 Agent = Annotated[
     Optional[str],
     typer.Option(
-        "--agent",
+        "--agent", metavar="WxH",
         show_default=False,
         help="Agent body in cells, WxH (bottom-left cell is its position) [default: 1x1].",
     ),
@@ -42,36 +42,36 @@ Agent = Annotated[
 JumpHeight = Annotated[
     Optional[float],
     typer.Option(
-        "--jump-height",
+        "--jump-height", metavar="CELLS",
         help=f"Apex of a full jump above take-off, cells [default: {DEFAULT_JUMP_HEIGHT}].",
     ),
 ]
 JumpDistance = Annotated[
     Optional[float],
     typer.Option(
-        "--jump-distance",
+        "--jump-distance", metavar="CELLS",
         help=f"Horizontal cells a full-speed jump covers before landing at take-off height [default: {DEFAULT_JUMP_DISTANCE}].",
     ),
 ]
 Gravity = Annotated[
     Optional[float],
     typer.Option(
-        "--gravity",
+        "--gravity", metavar="CELLS/S²",
         help=f"Advanced: gravity, cells/s² (sets the time scale) [default: {DEFAULT_GRAVITY}].",
     ),
 ]
 RunSpeed = Annotated[
     Optional[float],
-    typer.Option("--run-speed", help="Advanced: v0x, cells/s (replaces --jump-distance)."),
+    typer.Option("--run-speed", metavar="CELLS/S", help="Advanced: v0x, cells/s (replaces --jump-distance)."),
 ]
 JumpSpeed = Annotated[
     Optional[float],
-    typer.Option("--jump-speed", help="Advanced: |v0y|, cells/s (replaces --jump-height)."),
+    typer.Option("--jump-speed", metavar="CELLS/S", help="Advanced: |v0y|, cells/s (replaces --jump-height)."),
 ]
 Factor = Annotated[
     Optional[int],
     typer.Option(
-        "--factor",
+        "--factor", metavar="N",
         min=1,
         max=8,
         show_default=False,
@@ -81,7 +81,7 @@ Factor = Annotated[
 Bottom = Annotated[
     Optional[str],
     typer.Option(
-        "--bottom",
+        "--bottom", metavar="floor|pit",
         show_default=False,
         help="The grid's bottom edge: 'floor' (stand on it) or 'pit' (falling out is death) [default: floor].",
     ),
@@ -89,7 +89,7 @@ Bottom = Annotated[
 TileSize = Annotated[
     Optional[int],
     typer.Option(
-        "--tile-size",
+        "--tile-size", metavar="PIXELS",
         min=1,
         show_default=False,
         help="PNG levels: pixels per cell side [default: 1].",
@@ -98,18 +98,18 @@ TileSize = Annotated[
 MaxStates = Annotated[
     int,
     typer.Option(
-        "--max-states",
+        "--max-states", metavar="N",
         min=1,
         help="Stop a search after this many expanded states; the answer is then 'unknown'.",
     ),
 ]
 Format = Annotated[
-    str, typer.Option("--format", "-f", help=f"Output format: {', '.join(reporting.names())}.")
+    str, typer.Option("--format", "-f", metavar="NAME", help=f"Output format: {', '.join(reporting.names())}.")
 ]
 Profile = Annotated[
     Optional[str],
     typer.Option(
-        "--profile",
+        "--profile", metavar="NAME",
         help="Physics profile: a [profiles.NAME] of the configuration, or built in: "
         f"{', '.join(presets.PROFILES)} [default: the configuration's [physics]].",
     ),
@@ -117,14 +117,14 @@ Profile = Annotated[
 LegendName = Annotated[
     Optional[str],
     typer.Option(
-        "--legend",
+        "--legend", metavar="NAME",
         help=f"Text legend: {', '.join(legend_names())} [default: the configuration's [legend], else 'default'].",
     ),
 ]
 ConfigFileOpt = Annotated[
     Optional[Path],
     typer.Option(
-        "--config",
+        "--config", metavar="FILE",
         help="Use this configuration file for every level [default: the nearest paastar.toml or pyproject.toml [tool.paastar]].",
     ),
 ]
@@ -224,7 +224,7 @@ def command_line(
 Trajectory = Annotated[
     str,
     typer.Option(
-        "--trajectory",
+        "--trajectory", metavar="exact|paper",
         help="Jump arcs: 'exact' (the body swept along the true parabola; no false positives "
         "measured, docs/verification.md) or 'paper' (the paper's grid lines through take-off, "
         "apex and landing).",
@@ -233,7 +233,7 @@ Trajectory = Annotated[
 Margin = Annotated[
     float,
     typer.Option(
-        "--margin",
+        "--margin", metavar="CELLS",
         min=0.0,
         help="Require this much slack, in cells: jumps are judged with jump height and distance "
         "this much smaller ('beatable without frame-perfect jumps?').",
@@ -281,3 +281,6 @@ def echo_warnings(warnings) -> None:
     """Print load warnings on stderr, one ``warning: ...`` line each."""
     for w in warnings:
         typer.echo(f"warning: {w}", err=True)
+
+# What a LEVEL argument may be, for every command's help (keep beside LEVEL_SUFFIXES).
+LEVEL_FORMATS = "text (.txt), PNG (.png), Tiled (.tmx, .tmj), LDtk (.ldtk, world.ldtk#Level), Godot 4 TileMap (.tscn) or Ogmo (.json) levels"

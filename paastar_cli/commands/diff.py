@@ -17,6 +17,7 @@ from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .check import fail_on_categories
 from .common import (
+    LEVEL_FORMATS,
     Agent,
     Bottom,
     ConfigFileOpt,
@@ -71,14 +72,14 @@ def old_version(level: Path, rev: str, into: Path) -> Path | None:
 def diff(
     levels: Annotated[
         list[Path],
-        typer.Argument(metavar="OLD NEW | LEVEL", help="Two versions of a level, or one level with --rev.", show_default=False),
+        typer.Argument(metavar="OLD NEW | LEVEL", help=f"Two versions of a level, or one level with --rev; {LEVEL_FORMATS}.", show_default=False),
     ],
     rev: Annotated[
-        Optional[str], typer.Option("--rev", help="Compare LEVEL with its version at this git revision (e.g. HEAD).")
+        Optional[str], typer.Option("--rev", metavar="REV", help="Compare LEVEL with its version at this git revision (e.g. HEAD).")
     ] = None,
     fail_on: Annotated[
         Optional[list[str]],
-        typer.Option("--fail-on", help="Regressions that fail the run [default: goal,softlock,unreachable]."),
+        typer.Option("--fail-on", metavar="CATEGORY", help="Regressions that fail the run [default: goal,softlock,unreachable]."),
     ] = None,
     profile: Profile = None,
     legend: LegendName = None,

@@ -13,6 +13,7 @@ from ..pipeline import RouteOptions, Summary, exit_code, route_file
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
+    LEVEL_FORMATS,
     Agent,
     Bottom,
     ConfigFileOpt,
@@ -42,13 +43,13 @@ from .common import (
 
 def path(
     level_file: Annotated[
-        Path, typer.Argument(metavar="LEVEL", help="A text or PNG level.", show_default=False)
+        Path, typer.Argument(metavar="LEVEL", help=f"One level: {LEVEL_FORMATS[:-1]}.", show_default=False)
     ],
     from_: Annotated[
-        Optional[str], typer.Option("--from", help="Start cell X,Y [default: the level's spawn S].")
+        Optional[str], typer.Option("--from", metavar="X,Y", help="Start cell X,Y [default: the level's spawn S].")
     ] = None,
     to: Annotated[
-        Optional[str], typer.Option("--to", help="Goal cell X,Y [default: the level's goal G].")
+        Optional[str], typer.Option("--to", metavar="X,Y", help="Goal cell X,Y [default: the level's goal G].")
     ] = None,
     profile: Profile = None,
     legend: LegendName = None,
@@ -65,7 +66,7 @@ def path(
     fmt: Format = "table",
     image: Annotated[
         Optional[Path],
-        typer.Option("--image", help="Also draw the level with both paths to this PNG."),
+        typer.Option("--image", metavar="FILE.png", help="Also draw the level with both paths to this PNG."),
     ] = None,
     config: ConfigFileOpt = None,
     no_config: NoConfig = False,
