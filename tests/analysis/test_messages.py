@@ -86,3 +86,18 @@ def test_every_filter_rejection_reaches_the_user_as_x_y(where: str, template: st
         if isinstance(v, tuple):
             assert "12,7" in shown  # the cell survived the rewrite
             break
+
+
+def test_a_drop_caught_by_a_one_way_tile_does_not_blame_a_ceiling() -> None:
+    from paastar_cli.levels import parse_text
+    from paastar_cli.physics import resolve_profile
+    from paastar_cli.search.filters import chains_for
+    from paastar_cli.search.filters.jump_trajectory_exact import exact_verdict
+    from paastar_cli.search.problem import Problem
+
+    # From the ledge at 1,0 every fall lands on the one-way run of row 2 first.
+    problem = Problem(parse_text("S.......\n##......\n..====..\n........\n########\n"), resolve_profile(),
+                      chains=chains_for("exact"))
+    text = xy_text(exact_verdict(problem.ctx, 1, 0, 3, 3, 0.0).message)
+    assert text.startswith("the swept box of the fall from 1,0 never gets to the height of 3,3")
+    assert "ceiling" not in text and "one-way tile" in text
