@@ -20,7 +20,14 @@ from dataclasses import dataclass, field, replace
 from ..levels.model import Cell
 from ..search.problem import DEFAULT_MAX_EXPANSIONS, Problem
 from .engines import ENGINES, Engine, Progress, make_engine
-from .findings import Explanation, Finding, PlatformStatus, explain_cell, goal_findings, platform_findings
+from .findings import (
+    Explanation,
+    Finding,
+    PlatformStatus,
+    explain_cell,
+    goal_findings,
+    platform_findings,
+)
 from .platforms import find_platforms
 
 

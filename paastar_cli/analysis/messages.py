@@ -83,7 +83,7 @@ def xy_text(text: str | None) -> str | None:
 def message(name: str, **values: object) -> str:
     """The template ``name`` filled in; cell tuples become ``x,y``, strings are cleaned with
     :func:`xy_text`."""
-    clean = {}
+    clean: dict[str, object] = {}
     for k, v in values.items():
         if isinstance(v, tuple) and len(v) == 2 and all(isinstance(c, int) for c in v):
             clean[k] = xy(v)

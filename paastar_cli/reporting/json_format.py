@@ -9,8 +9,8 @@ from __future__ import annotations
 import json
 from typing import Any, TextIO
 
-from ..analysis.route import RouteReport
 from ..analysis.messages import xy_text
+from ..analysis.route import RouteReport
 from ..search.problem import ImpossibleJump, PathResult
 
 

@@ -30,8 +30,8 @@ from typing import Any, TextIO
 from urllib.parse import quote
 
 from .. import __version__
-from ..analysis.route import RouteReport
 from ..analysis.messages import xy_text
+from ..analysis.route import RouteReport
 from ..analysis.rules import RULES
 from .github_format import display_path, split_error
 
