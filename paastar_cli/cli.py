@@ -75,6 +75,40 @@ def _take_max_memory(argv: list[str], cut: int) -> tuple[list[str], str | None]:
     return out, value
 
 
+def _readable_help() -> None:
+    """Help shows metavars a person reads (``LEVEL...``, ``X,Y``, ``TEXT``), not Python
+    types (``<list[Path]>``, ``<str>``): an argument with a metavar shows only it, and a
+    parameter without one shows click's type names."""
+    import re
+
+    from typer import core
+
+    names = {"str": "TEXT", "int": "INTEGER", "float": "NUMBER", "Path": "PATH", "bool": "BOOLEAN"}
+    plain = core._TyperParameter.display_type
+
+    def display_type(self, ctx):
+        label = plain(self, ctx).strip("<>")
+        inner = re.fullmatch(r"list\[(.*)\]", label)
+        label = inner.group(1) if inner else label
+        return names.get(label, label.upper())
+
+    def argument_type(self, ctx):
+        return None if self.metavar is not None else display_type(self, ctx)
+
+    def usage_name(self):  # click's convention: LEVEL... required, [LEVEL]... optional
+        name = self.display_name_raw
+        if self.nargs != 1 and not name.endswith("..."):
+            name += "..."
+        return name if self.required else f"[{name}]"
+
+    core._TyperParameter.display_type = display_type  # type: ignore[method-assign]
+    core.TyperArgument.display_type_rich = argument_type  # type: ignore[method-assign]
+    core.TyperArgument._usage_display_name = usage_name  # type: ignore[method-assign]
+
+
+_readable_help()
+
+
 # The commands, by name: (module, function). A command's module is imported only when that
 # command runs or shows its help, so ``paastar --version`` and ``paastar check --help`` do
 # not load the search, the pictures or the bench harness (start-up time, issue 13; the
@@ -195,7 +229,7 @@ app = typer.Typer(
     "it is refused with the estimate; the address space is capped at it.",
     context_settings={"help_option_names": ["-h", "--help"]},
     no_args_is_help=True,
-    **_SETTINGS,
+    **{**_SETTINGS, "add_completion": True},  # --install-completion / --show-completion
 )
 
 

@@ -12,6 +12,7 @@ import typer
 from ..defaults import DEFAULT_MAX_EXPANSIONS, DEFAULT_TRAJECTORY
 from ..errors import PaastarError, UsageError, debug_enabled
 from .common import (
+    LEVEL_FORMATS,
     Agent,
     Bottom,
     ConfigFileOpt,
@@ -30,7 +31,7 @@ from .common import (
     TileSize,
     Trajectory,
     Verify,
-    check_output,
+    check_image_output,
     echo_warnings,
     fail,
     get_reporter,
@@ -72,45 +73,41 @@ def _check_one(job: _Job, progress=None) -> FileResult:
 
 
 def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) -> dict[Path, Path]:
+    """Each level's picture: ``--image`` for one level, or under ``--image-dir`` (created)
+    at the level's relative path (:func:`paastar_cli.pipeline.image_names`)."""
+    from ..pipeline import image_names
+
     if image is not None and image_dir is not None:
         raise UsageError("give --image or --image-dir, not both")
     if image is not None:
         if len(files) != 1:
             raise UsageError("--image takes one level; use --image-dir DIR for several")
-        check_output(image, files)
+        check_image_output(image, files)
         return {files[0]: image}
     if image_dir is None:
         return {}
-    if not image_dir.is_dir():
-        raise UsageError(f"{image_dir}: --image-dir must be an existing directory")
-    from ..levels import split_level_name
-
-    out: dict[Path, Path] = {}
-    used: set[str] = set()
-    for f in files:
-        world, level = split_level_name(f)  # world.ldtk#Level_0 -> world-Level_0.png
-        stem = f"{world.stem}-{level}" if level else f.stem
-        name = f"{stem}.png"
-        i = 2
-        while name in used:  # the same stem in two folders: keep both pictures
-            name = f"{stem}-{i}.png"
-            i += 1
-        used.add(name)
-        out[f] = image_dir / name
-        check_output(out[f], files)
+    if image_dir.exists() and not image_dir.is_dir():
+        raise UsageError(f"--image-dir {image_dir}: not a directory")
+    out = image_names(files, image_dir)
+    for target in out.values():
+        check_image_output(target, files, "--image-dir")
+    try:
+        image_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--image-dir {image_dir}: cannot create it: {exc.strerror or exc}") from None
     return out
 
 
 def check(
     level_files: Annotated[
         list[Path],
-        typer.Argument(metavar="LEVEL...", help="Text or PNG levels.", show_default=False),
+        typer.Argument(metavar="LEVEL...", help=f"Files, folders or quoted globs of {LEVEL_FORMATS}.", show_default=False),
     ],
     spawn: Annotated[
-        Optional[str], typer.Option("--spawn", help="Spawn cell X,Y [default: the level's S].")
+        Optional[str], typer.Option("--spawn", metavar="X,Y", help="Spawn cell X,Y [default: the level's S].")
     ] = None,
     goal: Annotated[
-        Optional[str], typer.Option("--goal", help="Goal cell X,Y [default: the level's G].")
+        Optional[str], typer.Option("--goal", metavar="X,Y", help="Goal cell X,Y [default: the level's G].")
     ] = None,
     all_pairs: Annotated[
         bool,
@@ -121,14 +118,15 @@ def check(
     engine: Annotated[
         str,
         typer.Option(
-            "--engine", help="fast: jump graph built once; pairwise: one PAA* search per question."
+            "--engine", metavar="fast|pairwise", help="fast: jump graph built once; pairwise: one PAA* search per question."
         ),
     ] = "fast",
     fail_on: Annotated[
         Optional[list[str]],
         typer.Option(
             "--fail-on",
-            help="Findings that fail the run: goal, softlock, unreachable, none [default: goal,softlock].",
+            metavar="CATEGORY",
+            help="Findings that fail the run: goal, softlock, unreachable, replay (--verify), none [default: goal,softlock,replay].",
         ),
     ] = None,
     profile: Profile = None,
@@ -145,11 +143,16 @@ def check(
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[
-        Optional[Path], typer.Option("--image", help="Draw the findings of one level to this PNG.")
+        Optional[Path],
+        typer.Option("--image", metavar="FILE.png", help="Draw the findings of one level to this PNG (never over an input)."),
     ] = None,
     image_dir: Annotated[
         Optional[Path],
-        typer.Option("--image-dir", help="Draw each level's findings to DIR/<name>.png."),
+        typer.Option(
+            "--image-dir", metavar="DIR",
+            help="Draw each level's findings to DIR (created), at the level's path relative to "
+            "the folder the levels share: DIR/<sub/folders>/<name>.png.",
+        ),
     ] = None,
     config: ConfigFileOpt = None,
     no_config: NoConfig = False,
@@ -170,7 +173,7 @@ def check(
     ] = False,
     jobs: Annotated[
         int,
-        typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
+        typer.Option("--jobs", "-j", min=1, metavar="N", help="Check files in N worker processes (output order stays the input order)."),
     ] = 1,
     no_timings: Annotated[
         bool,

@@ -8,6 +8,7 @@ from typing import TextIO
 from rich.console import Console
 from rich.table import Table
 
+from ..analysis.messages import xy_text
 from ..analysis.route import RouteReport
 
 
@@ -54,8 +55,8 @@ def route(report: RouteReport, out: TextIO) -> None:
             table.add_row(
                 f"{j.take_off[0]},{j.take_off[1]}",
                 f"{j.landing[0]},{j.landing[1]}",
-                j.filter,
-                j.reason,
+                j.miss_filter or j.filter,
+                xy_text(j.miss or j.reason) or "",
             )
         con.print(table)
     v = report.verify.to_json() if report.verify is not None else None
@@ -67,13 +68,35 @@ def route(report: RouteReport, out: TextIO) -> None:
                     con.print(f"  jump {j['margin']['message']}")
         else:
             d = v.get("divergence") or {}
-            where = f" at {d.get('cell')} after {d.get('time', 0):.2f} s" if d else ""
+            where = f" at {d['cell'][0]},{d['cell'][1]} after {d.get('time', 0):.2f} s" if d else ""
             con.print(f"[red]not verified:[/] {d.get('reason') or v.get('reason')}{where}")
     p = report.paastar
     con.print(
         f"[dim]PAA*: {p.expanded:,} states expanded in {p.time_ms:.1f} ms; plain A*: "
         f"{a.expanded:,} in {a.time_ms:.1f} ms; collision grid {report.precompute_ms:.2f} ms[/]"
     )
+
+
+# The table lists this many reachable pairs; JSON lists them all.
+PAIRS_SHOWN = 12
+
+
+def pairs_line(pairs, ledges: int, source: str) -> str:
+    """All-pairs mode: how many ordered ledge pairs are reachable, and the first
+    :data:`PAIRS_SHOWN` of them ("+N more" beyond).
+
+    >>> pairs_line([((1, 2), (3, 4))], 2, "a.txt")
+    'a.txt: 1 of 2 ordered ledge pairs reachable: 1,2 -> 3,4'
+    >>> pairs_line([((0, 0), (1, 1))] * 14, 5, "a.txt").endswith("+2 more (--format json lists all)")
+    True
+    """
+    total = ledges * (ledges - 1)
+    head = f"{source}: {len(pairs)} of {total} ordered ledge pairs reachable"
+    if not pairs:
+        return head
+    shown = ", ".join(f"{a[0]},{a[1]} -> {b[0]},{b[1]}" for a, b in pairs[:PAIRS_SHOWN])
+    more = len(pairs) - PAIRS_SHOWN
+    return f"{head}: {shown}" + (f", +{more} more (--format json lists all)" if more > 0 else "")
 
 
 def _goal_text(r) -> str:
@@ -124,8 +147,9 @@ def check(results, summary, out: TextIO) -> None:
             style = {"error": "red", "warning": "yellow", "note": "dim"}[f.rule.level]
             t.add_row(f"[{style}]{f.rule.id} {f.rule.name}[/]", f"{f.cell[0]},{f.cell[1]}", f.message)
         con.print(t)
+    for r in reports:
         if r.reachable_pairs is not None:
-            con.print(f"{len(r.reachable_pairs)} ordered ledge pairs reachable of {len(r.ledges) * (len(r.ledges) - 1)}")
+            con.print(pairs_line(r.reachable_pairs, len(r.ledges), r.source), soft_wrap=True)
     for r in reports:
         _suggestions(con, r)
     for r in reports:
