@@ -114,6 +114,10 @@ class VerifyResult:
     dt: float
     jumps: list[JumpReplay]
     trajectory: list[tuple[float, float, float]]  # (t, x, y), file cell units, box bottom-left
+    # The input of every simulated step, ``(move, jump)`` as given to ``Simulator.step``:
+    # ``inputs[k]`` took the box from ``trajectory[k]`` to ``trajectory[k + 1]``
+    # (:mod:`paastar_cli.sim.inputs_script` turns them into a replayable script).
+    inputs: list[tuple[float, bool]] = field(default_factory=list)
 
     @property
     def aligned(self) -> bool:
@@ -188,6 +192,7 @@ class Replayer:
         self.factor = factor
         self.platforms = find_gt_platforms(sim.world, sim.agent)
         self.trajectory: list[tuple[float, float, float]] = []
+        self.inputs: list[tuple[float, bool]] = []  # one per step, aligned with trajectory[1:]
 
     # helpers
     def coarse(self, c: tuple[int, int]) -> tuple[int, int]:
@@ -231,6 +236,7 @@ class Replayer:
             before = s.x
             move = max(-1.0, min(1.0, (x - s.x) / speed))
             ev = sim.step(s, move, False)
+            self.inputs.append((move, False))
             self._record(s)
             if abs(s.x - x) <= 1e-7:
                 s.x = float(x)  # floating noise of the last fractional step
@@ -252,13 +258,15 @@ class Replayer:
     # air times
     def fly(
         self, s: SimState, air: Air, policy
-    ) -> tuple[SimState, list[Event], list[tuple[float, float, float]]]:
+    ) -> tuple[SimState, list[Event], list[tuple[float, float, float]], list[tuple[float, bool]]]:
         """Simulate one air time from ``s`` (aligned at the take-off, or just walked off)
-        under ``policy(state, ctx) -> move``; returns the end state, events, trajectory."""
+        under ``policy(state, ctx) -> move``; returns the end state, events, trajectory and
+        the inputs of its steps."""
         sim = self.sim
         st = s.copy()
         events: list[Event] = []
         traj: list[tuple[float, float, float]] = []
+        inputs: list[tuple[float, bool]] = []
         n = self.factor
         ctx = {"k": 0, "dir": 0, "t0": st.t}
         first = True
@@ -270,12 +278,13 @@ class Replayer:
                 move = 0.0
             jump = first and air.kind == "jump"
             ev = sim.step(st, move, jump)
+            inputs.append((move, jump))
             first = False
             events.extend(ev)
             traj.append((st.t, st.x / n, st.y / n))
             if st.grounded and not jump:
                 break
-        return st, events, traj
+        return st, events, traj, inputs
 
     def tracking_policy(self, air: Air, eager: bool = False):
         """Steer toward the next waypoint: arriving as its row is crossed (``eager`` False:
@@ -418,7 +427,7 @@ class Replayer:
             d = Divergence(
                 cell if cell is not None else self.describe_cell(s), s.t if t is None else t, reason
             )
-            return VerifyResult(False, d, s.t, s.steps, sim.dt, jumps, self.trajectory)
+            return VerifyResult(False, d, s.t, s.steps, sim.dt, jumps, self.trajectory, self.inputs)
 
         if not s.alive:
             return fail("the start touches a hazard")
@@ -449,28 +458,32 @@ class Replayer:
             tracked = None
             edge = None  # the first landing that overhangs the edge, kept if none is aligned
             for name, policy in self.strategies(air):
-                st, events, traj = self.fly(s, air, policy)
+                st, events, traj, ins = self.fly(s, air, policy)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
                 if tracked is None:
-                    tracked = (st, events, traj)
+                    tracked = (st, events, traj, ins)
                 if ok and over <= 1e-9:
-                    edge = (name, over, st, events, traj)
+                    edge = (name, over, st, events, traj, ins)
                     break
                 if ok and edge is None:
-                    edge = (name, over, st, events, traj)
+                    edge = (name, over, st, events, traj, ins)
             if edge is not None:
-                name, over, st, events, traj = edge
+                name, over, st, events, traj, ins = edge
                 report.executed, report.strategy = True, name
                 report.overhang = over / self.factor
                 report.landed_at = (st.x / self.factor, st.y / self.factor)
                 report.events = [e.kind for e in events]
                 self.trajectory.extend(traj)
+                self.inputs.extend(ins)
                 s = st
             else:
-                st, events, traj = tracked
+                st, events, traj, ins = tracked
                 self.trajectory.extend(traj)
+                self.inputs.extend(ins)
                 d = self.explain(air, s, st, events)
-                return VerifyResult(False, d, st.t, st.steps, sim.dt, jumps, self.trajectory)
+                return VerifyResult(
+                    False, d, st.t, st.steps, sim.dt, jumps, self.trajectory, self.inputs
+                )
             why = self.walk_to(s, air.landing[0])
             if why is not None:
                 return fail(why)
@@ -479,7 +492,7 @@ class Replayer:
             s.alive and s.grounded and abs(s.x - end[0]) < 1e-6 and abs(s.y - (end[1] + 1)) < 1e-6
         ):
             return fail(f"ended at {self.describe_cell(s)}, not at {_fmt(self.coarse(end))}")
-        return VerifyResult(True, None, s.t, s.steps, sim.dt, jumps, self.trajectory)
+        return VerifyResult(True, None, s.t, s.steps, sim.dt, jumps, self.trajectory, self.inputs)
 
 
 def verify_path(problem, result, dt: float = DEFAULT_DT) -> VerifyResult:

@@ -1,0 +1,398 @@
+"""Replayable inputs: the controller's plan for a PAA* path as a per-tick input script.
+
+The controller (:mod:`paastar_cli.sim.controller`) drives the simulator one step at a time;
+this module keeps those inputs as an :class:`InputScript` — for every tick, the buttons held
+and where the agent is expected to be at the end of the tick — so that a game, an agent or a
+test can replay the route and compare. ``paastar path --inputs out.json|out.csv`` writes it;
+``--verify`` replays exactly that script (:func:`replay_script`). docs/inputs.md documents the
+format.
+
+Buttons are named by a :class:`Controls` scheme chosen per profile. The default scheme,
+``keyboard``, has ``left``, ``right`` and ``jump``; paastar's model steers with an analog
+stick (the horizontal speed is any fraction of the run speed), so a tick where the
+controller used less than full speed also carries ``move``, the signed fraction. The
+``mario-ai`` scheme names the Mario AI Framework's buttons (``LEFT``, ``RIGHT``, ``DOWN``,
+``SPEED``, ``JUMP``, in the order of its ``MarioActions`` enum), for a profile of that
+framework's own per-tick physics.
+
+``jump`` is *held* from the take-off tick for as long as the agent rises, as a player holds
+the button for a full jump; in paastar's simulator the jump is one impulse given on the
+take-off tick, and holding the button in the air changes nothing.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from .simulator import DEFAULT_DT, Simulator, simulator_for
+
+FORMAT = "paastar-inputs"
+VERSION = 1
+POSITION_TOLERANCE = 1e-5  # file cells: how far a replay may drift from the expected position
+# Decimals of the expected positions in the files (a micro-cell); ``move`` is written exactly
+# (shortest round-trip repr), since a replay must give the simulator the very same number.
+_DIGITS = 6
+
+
+@dataclass(frozen=True)
+class Controls:
+    """A button vocabulary: how a simulator input ``(move, jump)`` reads as buttons.
+
+    ``left``, ``right``, ``jump`` name the buttons for the three intents; ``run`` (optional)
+    is held together with a direction (the Mario AI Framework's SPEED, without which Mario
+    walks at half speed); ``buttons`` lists every button of the scheme in its canonical order
+    (the CSV's columns). ``analog``: the horizontal input is a fraction, written as ``move``
+    when it is not 0 or ±1.
+    """
+
+    name: str
+    buttons: tuple[str, ...]
+    left: str
+    right: str
+    jump: str
+    run: str | None = None
+    analog: bool = True
+
+    def press(self, move: float, jump: bool) -> tuple[str, ...]:
+        """The buttons held for one tick, in canonical order.
+
+        >>> KEYBOARD.press(0.25, True)
+        ('right', 'jump')
+        >>> MARIO_AI.press(-1.0, False)
+        ('LEFT', 'SPEED')
+        """
+        held = set()
+        if move > 0:
+            held.add(self.right)
+        elif move < 0:
+            held.add(self.left)
+        if move and self.run is not None:
+            held.add(self.run)
+        if jump:
+            held.add(self.jump)
+        return tuple(b for b in self.buttons if b in held)
+
+    def read(self, buttons: Sequence[str], move: float | None = None) -> tuple[float, bool]:
+        """The simulator input ``(move, jump)`` that ``buttons`` (and the analog ``move``, when
+        given) stand for. Unknown button names are errors.
+
+        >>> KEYBOARD.read(["right"]), KEYBOARD.read(["right"], 0.5), KEYBOARD.read([])
+        ((1.0, False), (0.5, False), (0.0, False))
+        """
+        unknown = [b for b in buttons if b not in self.buttons]
+        if unknown:
+            raise ValueError(
+                f"unknown button {unknown[0]!r} for controls {self.name!r} "
+                f"(known: {', '.join(self.buttons)})"
+            )
+        direction = (self.right in buttons) - (self.left in buttons)
+        if move is None:
+            move = float(direction)
+        elif direction and math.copysign(1.0, move) != direction:
+            raise ValueError(f"move {move} points against the buttons {list(buttons)}")
+        return float(move), self.jump in buttons
+
+    def flags(self, buttons: Sequence[str]) -> list[bool]:
+        """One boolean per button of the scheme, in canonical order (for the Mario AI
+        Framework: the ``boolean[5]`` action array an agent returns each tick).
+
+        >>> MARIO_AI.flags(["RIGHT", "SPEED", "JUMP"])
+        [False, True, False, True, True]
+        """
+        return [b in buttons for b in self.buttons]
+
+
+KEYBOARD = Controls("keyboard", ("left", "right", "jump"), "left", "right", "jump")
+# The Mario AI Framework's MarioActions enum: LEFT(0), RIGHT(1), DOWN(2), SPEED(3), JUMP(4).
+# paastar moves at the profile's run speed, which in that framework needs SPEED held.
+MARIO_AI = Controls(
+    "mario-ai",
+    ("LEFT", "RIGHT", "DOWN", "SPEED", "JUMP"),
+    "LEFT",
+    "RIGHT",
+    "JUMP",
+    run="SPEED",
+    analog=False,
+)
+CONTROLS = {c.name: c for c in (KEYBOARD, MARIO_AI)}
+# Profiles whose game has its own buttons; every other profile uses the keyboard.
+PROFILE_CONTROLS = {"mario-ai-small": MARIO_AI}
+
+
+def controls_for(profile: str | None) -> Controls:
+    """The button scheme of a profile (by name).
+
+    >>> controls_for("mario-ai-small").name, controls_for("default").name
+    ('mario-ai', 'keyboard')
+    """
+    return PROFILE_CONTROLS.get(profile or "", KEYBOARD)
+
+
+@dataclass(frozen=True)
+class Tick:
+    """One tick: the buttons held during it, the analog ``move`` when it was a fraction
+    (None otherwise), and the expected position at the end of the tick (file cells: the
+    left edge and the bottom edge of the agent's box, y growing downward)."""
+
+    tick: int
+    buttons: tuple[str, ...]
+    x: float
+    y: float
+    move: float | None = None
+
+
+@dataclass(frozen=True)
+class InputScript:
+    """The inputs of one route, tick by tick, and where they lead (see docs/inputs.md)."""
+
+    tick_rate: float  # ticks per second
+    controls: Controls
+    start: tuple[float, float]  # position before tick 0 (file cells, box bottom-left)
+    from_cell: tuple[int, int]  # the route's start and goal cells (file cells)
+    to_cell: tuple[int, int]
+    agent: tuple[int, int]  # the agent's box, cells
+    ticks: tuple[Tick, ...]
+    executed: bool  # the controller reached the goal with these inputs
+    level: str = ""
+
+    @property
+    def dt(self) -> float:
+        return 1.0 / self.tick_rate
+
+    def inputs(self) -> list[tuple[float, bool]]:
+        """The simulator inputs ``(move, jump)`` of every tick."""
+        return [self.controls.read(t.buttons, t.move) for t in self.ticks]
+
+    # Files --------------------------------------------------------------------------------
+
+    def to_json(self) -> dict:
+        ticks = []
+        for t in self.ticks:
+            item: dict = {"tick": t.tick, "buttons": list(t.buttons), "x": t.x, "y": t.y}
+            if t.move is not None:
+                item["move"] = t.move
+            ticks.append(item)
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "level": self.level,
+            "controls": self.controls.name,
+            "buttons": list(self.controls.buttons),
+            "tick_rate": self.tick_rate,
+            "units": "cells",
+            "position": "left and bottom edges of the agent's box, y down, after the tick",
+            "agent": list(self.agent),
+            "from": list(self.from_cell),
+            "to": list(self.to_cell),
+            "start": {"x": self.start[0], "y": self.start[1]},
+            "executed": self.executed,
+            "ticks": ticks,
+        }
+
+    def to_csv(self) -> str:
+        """One row per tick: ``tick``, ``t`` (seconds at the end of the tick), one 0/1 column
+        per button of the scheme, ``move`` (analog schemes; empty when the buttons say it),
+        ``x``, ``y``."""
+        out = io.StringIO()
+        w = csv.writer(out, lineterminator="\n")
+        analog = self.controls.analog
+        w.writerow(
+            ["tick", "t", *self.controls.buttons, *(["move"] if analog else []), "x", "y"]
+        )
+        for t in self.ticks:
+            row: list = [t.tick, _num((t.tick + 1) / self.tick_rate)]
+            row += [int(f) for f in self.controls.flags(t.buttons)]
+            if analog:
+                row.append("" if t.move is None else repr(t.move))
+            row += [_num(t.x), _num(t.y)]
+            w.writerow(row)
+        return out.getvalue()
+
+    def render(self, suffix: str) -> str:
+        """The file text for ``suffix`` (``.json`` or ``.csv``)."""
+        if suffix.lower() == ".json":
+            return json.dumps(self.to_json(), indent=1) + "\n"
+        if suffix.lower() == ".csv":
+            return self.to_csv()
+        raise ValueError(f"--inputs writes .json or .csv files, not {suffix or 'no suffix'!r}")
+
+    @classmethod
+    def from_json(cls, doc: dict) -> InputScript:
+        """Read back :meth:`to_json` (round trip; errors name the offending tick)."""
+        if doc.get("format") != FORMAT:
+            raise ValueError(f"not a {FORMAT} document")
+        controls = CONTROLS.get(doc.get("controls", ""))
+        if controls is None:
+            raise ValueError(f"unknown controls {doc.get('controls')!r}")
+        ticks = []
+        for i, t in enumerate(doc["ticks"]):
+            if t.get("tick") != i:
+                raise ValueError(f"ticks[{i}]: tick {t.get('tick')!r}, expected {i}")
+            controls.read(t["buttons"], t.get("move"))
+            ticks.append(Tick(i, tuple(t["buttons"]), t["x"], t["y"], t.get("move")))
+        return cls(
+            tick_rate=float(doc["tick_rate"]),
+            controls=controls,
+            start=(doc["start"]["x"], doc["start"]["y"]),
+            from_cell=tuple(doc["from"]),  # type: ignore[arg-type]
+            to_cell=tuple(doc["to"]),  # type: ignore[arg-type]
+            agent=tuple(doc["agent"]),  # type: ignore[arg-type]
+            ticks=tuple(ticks),
+            executed=bool(doc["executed"]),
+            level=doc.get("level", ""),
+        )
+
+
+def _num(v: float) -> str:
+    return f"{round(v, _DIGITS):.{_DIGITS}f}".rstrip("0").rstrip(".")
+
+
+def _r(v: float) -> float:
+    v = round(v, _DIGITS)
+    return 0.0 if v == 0 else v
+
+
+def script_of(
+    verify,
+    problem,
+    from_cell: tuple[int, int],
+    to_cell: tuple[int, int],
+    controls: Controls = KEYBOARD,
+) -> InputScript:
+    """The input script of a controller replay (a
+    :class:`~paastar_cli.sim.controller.VerifyResult`) of ``problem``'s route from
+    ``from_cell`` to ``to_cell`` (file cells)."""
+    traj, inputs = verify.trajectory, verify.inputs
+    if len(traj) != len(inputs) + 1:
+        raise ValueError(f"{len(inputs)} inputs for {len(traj)} trajectory samples")
+    ticks: list[Tick] = []
+    for k, (move, jump) in enumerate(inputs):
+        _t, x, y = traj[k + 1]
+        y0 = traj[k][2]
+        # Hold jump from the take-off tick while the box rises (y decreasing).
+        held = jump or (bool(ticks) and controls.jump in ticks[-1].buttons and y < y0 - 1e-12)
+        partial = controls.analog and move not in (0.0, 1.0, -1.0)
+        ticks.append(
+            Tick(k, controls.press(move, held), _r(x), _r(y), float(move) if partial else None)
+        )
+    start = traj[0]
+    return InputScript(
+        tick_rate=1.0 / verify.dt,
+        controls=controls,
+        start=(_r(start[1]), _r(start[2])),
+        from_cell=(int(from_cell[0]), int(from_cell[1])),
+        to_cell=(int(to_cell[0]), int(to_cell[1])),
+        agent=(int(problem.agent[0]), int(problem.agent[1])),
+        ticks=tuple(ticks),
+        executed=verify.executed,
+        level=problem.level.source,
+    )
+
+
+def script_for(
+    problem, result, dt: float = DEFAULT_DT, controls: Controls = KEYBOARD
+) -> InputScript:
+    """Synthesize the controller's inputs for a found PAA* ``result`` of ``problem``."""
+    return verify_route(problem, result, dt, controls).script
+
+
+@dataclass(frozen=True)
+class ScriptReplay:
+    """What replaying a script open-loop in the simulator gave."""
+
+    ticks: int  # ticks replayed
+    reached: bool  # alive, on the ground, aligned with the script's goal cell at the end
+    max_deviation: float  # file cells, the largest gap between simulated and expected positions
+    first_deviation: int | None  # the first tick beyond POSITION_TOLERANCE, or None
+    end: tuple[float, float]  # the final position, file cells
+    died: bool
+
+    def to_json(self) -> dict:
+        return {
+            "ticks": self.ticks,
+            "reached": self.reached,
+            "max_deviation": _r(self.max_deviation),
+            "first_deviation": self.first_deviation,
+            "end": [_r(self.end[0]), _r(self.end[1])],
+            "died": self.died,
+        }
+
+
+def replay_script(problem, script: InputScript, sim: Simulator | None = None) -> ScriptReplay:
+    """Play ``script`` tick by tick in the simulator of ``problem`` — no controller, no
+    feedback: only the buttons — and compare every position with the script's."""
+    n = problem.factor
+    if sim is None:
+        sim = simulator_for(problem, script.dt)
+    elif abs(sim.dt * script.tick_rate - 1.0) > 1e-9:
+        raise ValueError(f"simulator steps {1 / sim.dt:g} ticks/s, the script {script.tick_rate:g}")
+    fine = (round(script.start[0] * n), round(script.start[1] * n) - 1)
+    s = sim.spawn(fine)
+    worst, first = 0.0, None
+    for tick, (move, jump) in zip(script.ticks, script.inputs()):
+        sim.step(s, move, jump)
+        d = max(abs(s.x / n - tick.x), abs(s.y / n - tick.y))
+        if d > worst:
+            worst = d
+        if first is None and d > POSITION_TOLERANCE:
+            first = tick.tick
+        if not s.alive:
+            break
+    ex, ey = s.x / n, s.y / n
+    # At rest on the ground with the box's bottom-left corner in the goal cell.
+    tol = POSITION_TOLERANCE
+    cell = (math.floor(ex + tol), math.ceil(ey - tol) - 1)
+    reached = s.alive and s.grounded and cell == tuple(script.to_cell)
+    return ScriptReplay(len(script.ticks), bool(reached), worst, first, (ex, ey), not s.alive)
+
+
+@dataclass(frozen=True)
+class RouteVerification:
+    """``--verify`` of one route: the controller's closed-loop replay, the input script it
+    produced, and the open-loop replay of that script (the verdict's evidence)."""
+
+    controller: object  # VerifyResult
+    script: InputScript
+    replay: ScriptReplay
+
+    @property
+    def executed(self) -> bool:
+        """The script, replayed without feedback, brings the agent to the goal, on the
+        positions it promises."""
+        return self.replay.reached and self.replay.first_deviation is None
+
+
+def verify_route(
+    problem, result, dt: float = DEFAULT_DT, controls: Controls = KEYBOARD
+) -> RouteVerification:
+    """Synthesize the inputs of a found PAA* ``result`` and replay them open-loop."""
+    from .controller import verify_path
+
+    if not result.found:
+        raise ValueError(f"no path to script ({result.status})")
+    v = verify_path(problem, result, dt)
+    a, b = result.steps[0], result.steps[-1]
+    script = script_of(v, problem, (a.x, a.y), (b.x, b.y), controls)
+    return RouteVerification(v, script, replay_script(problem, script))
+
+
+__all__ = [
+    "CONTROLS",
+    "RouteVerification",
+    "verify_route",
+    "KEYBOARD",
+    "MARIO_AI",
+    "Controls",
+    "InputScript",
+    "ScriptReplay",
+    "Tick",
+    "controls_for",
+    "replay_script",
+    "script_for",
+    "script_of",
+]
