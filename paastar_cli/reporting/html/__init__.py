@@ -1,0 +1,13 @@
+"""``paastar check --html DIR``: a self-contained static site of a check run.
+
+``DIR/index.html`` has one row per level (verdict, counts per rule, a thumbnail of its
+picture); ``DIR/levels/NNN-<name>.html`` one page per level with its annotated picture, its
+findings (rule, cell, message and, for an impossible jump, the jump's numbers), its reachable
+ledge pairs (``--all-pairs``) and the ``--verify`` replays. Every link is relative, the pages
+fetch nothing from the network and use no JavaScript, so the folder can be zipped, attached
+to a CI run or opened from disk. See :func:`write_site` for how it is written (atomically).
+"""
+
+from .site import LevelPage, SiteError, build_site, write_site
+
+__all__ = ["LevelPage", "SiteError", "build_site", "write_site"]
