@@ -77,6 +77,14 @@ def path(
     trajectory: Trajectory = DEFAULT_TRAJECTORY,
     margin: Margin = 0.0,
     verify: Verify = False,
+    inputs: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--inputs",
+            help="Write the controller's per-tick input script for the PAA* path to this "
+            ".json or .csv file (docs/inputs.md); --verify replays exactly this script.",
+        ),
+    ] = None,
 ) -> None:
     """Can the agent get from one cell to another? Prints the PAA* path and why plain A* fails.
 
@@ -92,6 +100,10 @@ def path(
         goal = parse_cell(to, "--to")
         if image is not None:
             check_output(image, [level_file])
+        if inputs is not None:
+            from ..sim.inputs_script import check_script_path
+
+            check_script_path(inputs, [level_file, *([image] if image is not None else [])])
         cli = shared_options(locals())
         settings = resolver(config, no_config).resolve(level_file, cli)
         level = load_configured(level_file, settings)
@@ -108,14 +120,38 @@ def path(
             )
         problem = problem_for(level, settings, trajectory, margin)
         report = analyse_route(problem, start, goal, max_states)
+        # Replay and judge margins under the real profile: --margin only shrinks the search's.
+        real = problem if margin == 0 else problem_for(level, settings, trajectory, 0.0)
+        verification = None
+        if (inputs is not None or verify) and report.paastar.found:
+            from ..sim.inputs_script import controls_for, verify_route
+
+            verification = verify_route(
+                real, report.paastar, controls=controls_for(settings["profile"])
+            )
         if verify:
             from dataclasses import replace
 
             from ..sim.verify import verify_path_json
 
-            # Replay and judge margins under the real profile: --margin only shrinks the search's.
-            real = problem if margin == 0 else problem_for(level, settings, trajectory, 0.0)
-            report = replace(report, verify=verify_path_json(real, report.paastar, trajectory=image is not None))
+            # The same script --inputs writes is the one judged here.
+            report = replace(
+                report,
+                verify=verify_path_json(
+                    real, report.paastar, trajectory=image is not None, verification=verification
+                ),
+            )
+        if inputs is not None:
+            if verification is None:
+                typer.echo(
+                    f"warning: {level_file}: no PAA* path ({report.paastar.status}): "
+                    f"no input script written to {inputs}",
+                    err=True,
+                )
+            else:
+                from ..sim.inputs_script import write_script
+
+                write_script(verification.script, inputs)
         if image is not None:
             from ..reporting.image import render_route, write_png_atomic
 

@@ -26,8 +26,13 @@ import csv
 import io
 import json
 import math
+import os
+import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import UsageError
 
 from .simulator import DEFAULT_DT, Simulator, simulator_for
 
@@ -216,7 +221,12 @@ class InputScript:
     def render(self, suffix: str) -> str:
         """The file text for ``suffix`` (``.json`` or ``.csv``)."""
         if suffix.lower() == ".json":
-            return json.dumps(self.to_json(), indent=1) + "\n"
+            # Readable and diffable: the header one key a line, then one tick a line.
+            doc = self.to_json()
+            ticks = doc.pop("ticks")
+            head = ",\n".join(f" {json.dumps(k)}: {json.dumps(v)}" for k, v in doc.items())
+            body = ",\n".join(f"  {json.dumps(t)}" for t in ticks)
+            return "{\n" + head + ',\n "ticks": [\n' + body + "\n ]\n}\n"
         if suffix.lower() == ".csv":
             return self.to_csv()
         raise ValueError(f"--inputs writes .json or .csv files, not {suffix or 'no suffix'!r}")
@@ -381,8 +391,54 @@ def verify_route(
     return RouteVerification(v, script, replay_script(problem, script))
 
 
+SUFFIXES = (".json", ".csv")
+
+
+def check_script_path(path: Path, inputs: Sequence[Path] = ()) -> None:
+    """Refuse, before any work, an ``--inputs`` path that cannot take a script: a suffix
+    other than .json/.csv, a missing folder, a directory, or one of the command's inputs."""
+    if path.suffix.lower() not in SUFFIXES:
+        raise UsageError(
+            f"{path}: --inputs writes a .json or .csv file, not {path.suffix or 'no suffix'}"
+        )
+    if not path.absolute().parent.is_dir():
+        raise UsageError(f"{path}: cannot write the input script: its folder does not exist")
+    if path.is_dir():
+        raise UsageError(f"{path}: cannot write the input script: it is a directory")
+    for p in inputs:
+        if p.exists() and p.resolve() == path.resolve():
+            raise UsageError(f"{path}: refusing to overwrite {p} with the input script")
+
+
+def write_script(script: InputScript, path: Path) -> None:
+    """Write ``script`` to ``path`` (JSON or CSV by its suffix), whole or not at all."""
+    text = script.render(path.suffix)
+    folder = path.absolute().parent
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot write the input script: {exc.strerror}") from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes it 0600; a plain open() would not
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
 __all__ = [
     "CONTROLS",
+    "check_script_path",
+    "write_script",
     "RouteVerification",
     "verify_route",
     "KEYBOARD",

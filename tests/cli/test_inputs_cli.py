@@ -1,0 +1,78 @@
+"""``paastar path --inputs FILE``: the input script through the CLI. The file replays to the
+goal by itself, --verify judges the same script, and bad targets are refused."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from paastar_cli.cli import app
+from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from paastar_cli.levels import load_level
+from paastar_cli.physics import resolve_profile
+from paastar_cli.search.filters.jump_trajectory_exact import exact_chain_set
+from paastar_cli.search.problem import Problem
+from paastar_cli.sim.inputs_script import InputScript, replay_script
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+runner = CliRunner()
+ENV = {"COLUMNS": "200", "NO_COLOR": "1"}
+
+
+def invoke(*args):
+    return runner.invoke(app, [str(a) for a in args], env=ENV)
+
+
+def test_json_script_replays_to_the_goal_and_is_what_verify_judged(tmp_path: Path) -> None:
+    out = tmp_path / "route.json"
+    r = invoke("path", EXAMPLES / "clean.txt", "--inputs", out, "--verify", "--format", "json")
+    assert r.exit_code == EXIT_OK, r.output
+    verify = json.loads(r.stdout)["verify"]
+    script = InputScript.from_json(json.loads(out.read_text()))
+    assert verify["executed"] and verify["inputs"]["reached"]
+    assert verify["inputs"]["ticks"] == len(script.ticks)
+    assert verify["inputs"]["tick_rate"] == script.tick_rate == 240.0
+    level = load_level(EXAMPLES / "clean.txt")
+    problem = Problem(level, resolve_profile(), chains=exact_chain_set())
+    replay = replay_script(problem, script)
+    assert replay.reached and replay.first_deviation is None
+    assert list(replay.end) == verify["inputs"]["end"]
+    assert script.to_cell == tuple(level.goal)
+    assert any("jump" in t.buttons for t in script.ticks)
+
+
+def test_csv_script_has_a_row_per_tick(tmp_path: Path) -> None:
+    out = tmp_path / "route.csv"
+    r = invoke("path", EXAMPLES / "softlock_pit.txt", "--inputs", out)
+    assert r.exit_code == EXIT_OK, r.output
+    rows = list(csv.DictReader(out.open()))
+    assert [int(row["tick"]) for row in rows] == list(range(len(rows)))
+    assert len(rows) > 100 and {row["jump"] for row in rows} == {"0", "1"}
+    assert oct(out.stat().st_mode & 0o777) != oct(0o600)  # a plain file's mode, not mkstemp's
+
+
+def test_no_path_writes_no_script(tmp_path: Path) -> None:
+    out = tmp_path / "route.json"
+    r = invoke("path", EXAMPLES / "too_high.txt", "--inputs", out)
+    assert r.exit_code == EXIT_FAIL
+    assert not out.exists()
+    assert "no input script written" in r.stderr
+
+
+def test_bad_targets_are_refused_before_any_work(tmp_path: Path) -> None:
+    level = tmp_path / "level.txt"
+    level.write_text((EXAMPLES / "clean.txt").read_text())
+    for target, message in (
+        (tmp_path / "route.txt", "writes a .json or .csv file"),
+        (tmp_path / "nowhere" / "route.json", "folder does not exist"),
+    ):
+        r = invoke("path", level, "--inputs", target)
+        assert r.exit_code == EXIT_ERROR, r.output
+        assert message in r.stderr and r.stderr.startswith("error: ")
+    (tmp_path / "dir.json").mkdir()
+    r = invoke("path", level, "--inputs", tmp_path / "dir.json")
+    assert r.exit_code == EXIT_ERROR and "is a directory" in r.stderr
+    assert level.read_text() == (EXAMPLES / "clean.txt").read_text()
