@@ -75,6 +75,9 @@ def client_for(
             host="127.0.0.1",
             scheduler_port=0,
             dashboard_address=None,
+            # No dashboard; the scheduler's small HTTP endpoint (health checks) on a free
+            # loopback port rather than 8787, which another cluster may hold.
+            scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
             silence_logs=logging.ERROR,
         )
         try:

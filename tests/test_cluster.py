@@ -117,3 +117,33 @@ def test_a_scheduler_that_is_not_there_is_a_usage_error():
     with pytest.raises(UsageError, match="cannot connect"):
         with client_for("tcp://127.0.0.1:9", timeout="1s"):
             pass
+
+
+def _cli(*args):
+    from typer.testing import CliRunner
+
+    from paastar_cli.cli import app
+
+    return CliRunner().invoke(app, [str(a) for a in args], env={"COLUMNS": "200", "NO_COLOR": "1"})
+
+
+def _without_timings(stdout: str) -> dict:
+    import json
+
+    doc = json.loads(stdout)
+    for f in doc["files"]:
+        f.pop("stats", None)
+    return doc
+
+
+def test_check_scheduler_local_prints_what_jobs_1_prints(tmp_path):
+    bad = tmp_path / "bad.txt"
+    bad.write_text("S..Q\n####\n")
+    files = [*EXAMPLES, bad, *sorted((ROOT / "examples").glob("*.png"))[:2]]
+    one = _cli("check", *files, "--format", "json", "--jobs", "1")
+    dask = _cli("check", *files, "--format", "json", "--scheduler", "local")
+    assert one.exit_code == dask.exit_code == 2, dask.output  # the bad file's error
+    assert _without_timings(dask.stdout) == _without_timings(one.stdout)
+    assert dask.stderr.count("error: ") == one.stderr.count("error: ") == 1
+    both = _cli("check", *EXAMPLES, "--jobs", "2", "--scheduler", "local")
+    assert both.exit_code == 2 and "--jobs or --scheduler" in both.stderr

@@ -90,6 +90,7 @@ class _Job:
     trajectory: str = DEFAULT_TRAJECTORY
     margin: float = 0.0
     verify: bool = False
+    picture: bool = False  # --html: return the annotated picture as PNG bytes
 
 
 @dataclass(frozen=True)
@@ -99,6 +100,7 @@ class _Outcome:
     error: str | None = None
     warnings: tuple[str, ...] = ()
     fail_on: tuple[str, ...] = ()
+    picture: bytes | None = None
 
 
 def _check_one(job: _Job, progress=None) -> _Outcome:
@@ -131,7 +133,16 @@ def _check_one(job: _Job, progress=None) -> _Outcome:
             from ..reporting.image import render_check, write_png_atomic
 
             write_png_atomic(render_check(level, report), job.image)
-        return _Outcome(str(job.path), report, None, level.warnings, settings.fail_on)
+        picture = None
+        if job.picture:
+            import io
+
+            from ..reporting.image import render_check
+
+            buf = io.BytesIO()
+            render_check(level, report).save(buf, format="PNG")
+            picture = buf.getvalue()
+        return _Outcome(str(job.path), report, None, level.warnings, settings.fail_on, picture)
     except PaastarError as exc:
         return _Outcome(str(job.path), None, str(exc))
 
@@ -221,6 +232,20 @@ def check(
         int,
         typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
     ] = 1,
+    html: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--html",
+            help="Also write a static HTML report to DIR: an index and a page per level with its picture and findings.",
+        ),
+    ] = None,
+    scheduler: Annotated[
+        Optional[str],
+        typer.Option(
+            "--scheduler",
+            help="Check each file as a task on a Dask cluster: a scheduler address (tcp://host:8786), or 'local' for a cluster of this machine's cores [needs paastar[dask]].",
+        ),
+    ] = None,
 ) -> None:
     """Validate whole levels: goal reachability, unreachable platforms, soft-locks, and the
     exact jump that physics forbids.
@@ -246,6 +271,12 @@ def check(
         if not level_files:
             raise UsageError("no level files to check")
         images = _image_paths(level_files, image, image_dir)
+        if html is not None:
+            from ..reporting.html.site import check_site_dir
+
+            check_site_dir(html, level_files)
+        if scheduler is not None and jobs > 1:
+            raise UsageError("give --jobs or --scheduler, not both")
         # The shared options are checked once, before any file is read.
         cli = shared_options(locals(), fail_on=categories)
         settings_for = resolver(config, no_config)
@@ -258,11 +289,20 @@ def check(
     used_fail_on: list[tuple[str, ...]] = []
     work = [
         _Job(f, cli, config, no_config, spawn_cell, goal_cell, all_pairs, engine, max_states, images.get(f),
-             trajectory, margin, verify)
+             trajectory, margin, verify, html is not None)
         for f in level_files
     ]
+    pages = []
     with _progress_bar(enabled=all_pairs or spawn_cell is None or len(work) > 1) as progress:
-        if jobs > 1 and len(work) > 1:
+        if scheduler is not None:
+            from ..cluster import run_on_cluster
+
+            overall = progress("levels (dask)")
+            try:
+                outcomes = list(run_on_cluster(_check_one, work, scheduler, progress=overall))
+            except PaastarError as exc:
+                raise fail(exc) from None
+        elif jobs > 1 and len(work) > 1:
             overall = progress("levels")
             outcomes = []
             for i, outcome in enumerate(run_all(_check_one, work, jobs)):
@@ -280,7 +320,22 @@ def check(
             else:
                 run.reports.append(outcome.report)
                 used_fail_on.append(outcome.fail_on)
+            if html is not None:
+                from ..reporting.html import LevelPage
+
+                pages.append(
+                    LevelPage(outcome.path, outcome.report, outcome.picture, outcome.error, outcome.warnings)
+                )
     run.fail_on = _summary_fail_on(used_fail_on, categories)
+    if html is not None:
+        from ..reporting.html import write_site
+
+        try:
+            write_site(pages, html, run.fail_on, inputs=level_files)
+        except PaastarError as exc:
+            raise fail(exc) from None
+        except OSError as exc:
+            raise fail(UsageError(f"{html}: cannot write the HTML report: {exc.strerror or exc}")) from None
     reporter.check(run, sys.stdout)
     if run.errors:
         raise typer.Exit(EXIT_ERROR)

@@ -115,7 +115,7 @@ def test_index_has_one_row_per_level_in_order(site, pages):
 
 def test_level_pages_carry_findings_with_their_numbers(site, pages):
     too_high = next(p for p in pages if p.source.endswith("too_high.txt"))
-    page = next(site.glob("levels/*too_high.html")).read_text(encoding="utf-8")
+    page = next(site.glob("levels/*too_high.txt.html")).read_text(encoding="utf-8")
     assert too_high.report.findings
     for f in too_high.report.findings:
         assert f.rule.id in page and f"{f.cell[0]},{f.cell[1]}" in page
@@ -125,7 +125,7 @@ def test_level_pages_carry_findings_with_their_numbers(site, pages):
             assert f.jump.take_off and f"{f.jump.landing[0]},{f.jump.landing[1]}" in page
     detour = next(p for p in pages if p.source.endswith("detour.txt"))
     assert detour.report.reachable_pairs  # all-pairs mode asks for the pairs
-    dpage = next(site.glob("levels/*detour.html")).read_text(encoding="utf-8")
+    dpage = next(site.glob("levels/*detour.txt.html")).read_text(encoding="utf-8")
     assert f"Reachable ledge pairs ({len(detour.report.reachable_pairs)})" in dpage
     assert "Reachable ledge pairs" not in page  # spawn mode: not asked
 
@@ -225,7 +225,7 @@ def test_the_site_in_headless_chromium(site, pages, browser, tmp_path):
                 todo.append(browser.load(url))
     level_urls = {u for u in seen if "/levels/" in u}
     assert len(level_urls) == len(pages)  # every level page is reachable from the index
-    shots["level"] = browser.load(next(site.glob("levels/*too_high.html")).as_uri()).screenshot
+    shots["level"] = browser.load(next(site.glob("levels/*too_high.txt.html")).as_uri()).screenshot
     for name, png in shots.items():
         _not_blank(png)
         (tmp_path / f"{name}.png").write_bytes(png)  # for a person to look at
@@ -234,7 +234,41 @@ def test_the_site_in_headless_chromium(site, pages, browser, tmp_path):
 @needs_chromium
 def test_findings_read_the_same_without_javascript(site, pages, browser):
     page = next(p for p in pages if p.source.endswith("unreachable_platform.txt"))
-    load = browser.load(next(site.glob("levels/*unreachable_platform.html")).as_uri(), javascript=False)
+    load = browser.load(next(site.glob("levels/*unreachable_platform.txt.html")).as_uri(), javascript=False)
     assert not load.errors
     for f in page.report.findings:
         assert f.message in load.text
+
+
+# Through the CLI ----------------------------------------------------------------------
+
+
+def test_check_html_writes_the_site_and_keeps_the_exit_code(tmp_path):
+    from typer.testing import CliRunner
+
+    from paastar_cli.cli import app
+    from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL
+
+    runner = CliRunner()
+    out = tmp_path / "report"
+    bad = tmp_path / "bad.txt"
+    bad.write_text("S.Q\n###\n")
+    files = [str(EXAMPLES[0]), str(bad), *(str(p) for p in EXAMPLES[1:])]
+    r = runner.invoke(app, ["check", *files, "--html", str(out), "--format", "json"])
+    assert r.exit_code == EXIT_ERROR, r.output  # the bad file, as without --html
+    index = (out / "index.html").read_text(encoding="utf-8")
+    for f in files:
+        assert f"{f}</a>" in index
+    assert len(list((out / "levels").glob("*.html"))) == len(files)
+    assert "unknown character" in next(out.glob("levels/002-bad.txt.html")).read_text()
+    assert len(list((out / "img").glob("*.thumb.png"))) == len(files) - 1
+    r2 = runner.invoke(app, ["check", *files[2:], "--html", str(out)])
+    assert r2.exit_code == EXIT_FAIL, r2.output  # findings fail the run; the site is replaced
+    assert len(list((out / "levels").glob("*.html"))) == len(files) - 2
+    # Refused before any work: a folder of the user's.
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "keep.txt").write_text("x")
+    r3 = runner.invoke(app, ["check", *files[2:], "--html", str(mine)])
+    assert r3.exit_code == EXIT_ERROR and "not a paastar report" in r3.stderr
+    assert os.listdir(mine) == ["keep.txt"]

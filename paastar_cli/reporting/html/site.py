@@ -7,9 +7,9 @@ Layout::
 
     DIR/index.html                  one row per level, in the order the levels were given
     DIR/style.css
-    DIR/levels/NNN-<stem>.html      one page per level (NNN: its position, so names are unique)
-    DIR/img/NNN-<stem>.png          the annotated picture (paastar check --image)
-    DIR/img/NNN-<stem>.thumb.png    its thumbnail for the index
+    DIR/levels/NNN-<name>.html      one page per level (NNN: its position, so names are unique)
+    DIR/img/NNN-<name>.png          the annotated picture (paastar check --image)
+    DIR/img/NNN-<name>.thumb.png    its thumbnail for the index
     DIR/.paastar-report             marks DIR as a report paastar may replace
 
 Writing is whole or not at all: the site is built in a temporary folder beside ``DIR`` and
@@ -70,7 +70,7 @@ def _cell(c) -> str:
 
 
 def _slug(source: str, index: int) -> str:
-    stem = Path(source).stem or "level"
+    stem = Path(source).name or "level"  # with its suffix: clean.txt and clean.png differ
     stem = re.sub(r"[^A-Za-z0-9._-]+", "-", stem).strip("-.") or "level"
     return f"{index + 1:03d}-{stem[:60]}"
 
