@@ -13,9 +13,11 @@ error and never fails the task).
   has killed ``allowed-failures`` workers comes back as ``KilledWorker`` and is submitted
   again, up to ``retries`` times, under a new key. Results are keyed by position, so none is
   lost or reported twice.
-* Workers run the tasks in their own working directory and import ``paastar_cli`` there:
-  start ``dask worker`` where the same level paths resolve (a shared filesystem, the same
-  checkout), with the same paastar installed.
+* Workers run the tasks in their own working directory and import ``paastar_cli`` there
+  (and the scheduler unpickles the task graph, so it needs paastar too): start ``dask
+  scheduler`` and ``dask worker`` with the same paastar installed, the workers where the
+  same level paths resolve (a shared filesystem, the same checkout). A task the cluster
+  cannot run is a :class:`ClusterError` (one ``error:`` line, exit 2), not a traceback.
 
 ``dask[distributed]`` is an optional dependency (``pip install 'paastar[dask]'``); without it
 :func:`run_on_cluster` raises a :class:`~paastar_cli.errors.UsageError` saying so.
@@ -38,6 +40,14 @@ R = TypeVar("R")
 LOCAL = "local"
 DEFAULT_RETRIES = 3  # resubmissions of a task whose workers kept dying
 CONNECT_TIMEOUT = "10s"
+
+
+class ClusterError(UsageError):
+    """The cluster could not run the work (not a problem of one level file)."""
+
+
+def _name(item: Any) -> str:
+    return str(getattr(item, "path", item))
 
 
 def _import_distributed():
@@ -137,12 +147,24 @@ def _run(client, func, items, progress, retries) -> Iterator:
             value = fut.result()
         except KilledWorker:
             if attempts[i] >= retries:
-                raise
+                raise ClusterError(
+                    f"{_name(items[i])}: the task killed {retries + 1} rounds of workers; giving up"
+                ) from None
             attempts[i] += 1
             again = submit(i)
             futures[again] = i
             pending.add(again)
             continue
+        except Exception as exc:
+            # Not bad input (the work function returns that as the file's result): the
+            # cluster could not run the task, most often because the scheduler or a worker
+            # lacks paastar or runs another version of it.
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+            raise ClusterError(
+                f"{_name(items[i])}: the cluster could not run the task: "
+                f"{type(exc).__name__}: {first} (do the scheduler and every worker have this "
+                "paastar installed?)"
+            ) from None
         finally:
             fut.release()
         results[i] = value
@@ -154,4 +176,4 @@ def _run(client, func, items, progress, retries) -> Iterator:
             next_out += 1
 
 
-__all__ = ["LOCAL", "client_for", "local_workers", "run_on_cluster"]
+__all__ = ["ClusterError", "LOCAL", "client_for", "local_workers", "run_on_cluster"]
