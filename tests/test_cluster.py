@@ -147,3 +147,11 @@ def test_check_scheduler_local_prints_what_jobs_1_prints(tmp_path):
     assert dask.stderr.count("error: ") == one.stderr.count("error: ") == 1
     both = _cli("check", *EXAMPLES, "--jobs", "2", "--scheduler", "local")
     assert both.exit_code == 2 and "--jobs or --scheduler" in both.stderr
+
+
+def test_a_task_the_cluster_cannot_run_is_one_clear_error(client):
+    from paastar_cli.cluster import ClusterError
+
+    # int("x") raises on the worker: not a level's bad input, so the run stops with a message.
+    with pytest.raises(ClusterError, match=r"x: the cluster could not run the task: ValueError"):
+        list(run_on_cluster(int, ["1", "x"], client))

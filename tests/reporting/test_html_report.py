@@ -272,3 +272,19 @@ def test_check_html_writes_the_site_and_keeps_the_exit_code(tmp_path):
     r3 = runner.invoke(app, ["check", *files[2:], "--html", str(mine)])
     assert r3.exit_code == EXIT_ERROR and "not a paastar report" in r3.stderr
     assert os.listdir(mine) == ["keep.txt"]
+
+
+def test_reachable_pairs_are_all_listed(site, pages):
+    detour = next(p for p in pages if p.source.endswith("detour.txt"))
+    text = next(site.glob("levels/*detour.txt.html")).read_text(encoding="utf-8")
+    table = text[text.index('id="pairs"') :]
+    rows = table.split("<tr>")[2:]  # after the header row
+    listed = []
+    for row in rows:
+        cells = [c.split("</td>")[0] for c in row.split("<td")[1:]]
+        src = cells[0].lstrip(">")
+        targets = cells[2].lstrip(">").split()
+        assert int(cells[1].split(">")[1]) == len(targets)
+        listed += [(src, t) for t in targets]
+    expected = [(f"{a[0]},{a[1]}", f"{b[0]},{b[1]}") for a, b in detour.report.reachable_pairs]
+    assert sorted(listed) == sorted(expected)

@@ -266,16 +266,22 @@ def _level(page: LevelPage, slug: str, index: int, total: int, slugs: list[str],
                 f"<th>message</th></tr></thead><tbody>\n{_finding_rows(r)}\n</tbody></table>"
             )
         else:
-            parts.append("<p>No findings: every platform and the goal can be reached.</p>")
+            parts.append("<p>No findings.</p>")
         parts.append(_verify_section(r.verify))
         if r.reachable_pairs is not None:
+            # One row per take-off ledge, its reachable ledges in one cell (in report order).
+            by_source: dict = {}
+            for a, b in r.reachable_pairs:
+                by_source.setdefault(tuple(a), []).append(b)
             pairs = "".join(
-                f"<tr><td>{_cell(a)}</td><td>{_cell(b)}</td></tr>" for a, b in r.reachable_pairs
+                f"<tr><td>{_cell(a)}</td><td class=\"n\">{len(bs)}</td>"
+                f"<td>{' '.join(_cell(b) for b in bs)}</td></tr>"
+                for a, bs in by_source.items()
             )
             parts.append(
                 f"<h2 id=\"pairs\">Reachable ledge pairs ({len(r.reachable_pairs)})</h2>"
-                "<table class=\"pairs\"><thead><tr><th>from</th><th>to</th></tr></thead>"
-                f"<tbody>{pairs}</tbody></table>"
+                "<table class=\"pairs\"><thead><tr><th>from</th><th>count</th>"
+                f"<th>reaches</th></tr></thead><tbody>{pairs}</tbody></table>"
             )
     parts.append("</main>")
     return _page(f"{page.source} — paastar check", "\n".join(parts), "../style.css")
