@@ -76,3 +76,23 @@ def test_bad_targets_are_refused_before_any_work(tmp_path: Path) -> None:
     r = invoke("path", level, "--inputs", tmp_path / "dir.json")
     assert r.exit_code == EXIT_ERROR and "is a directory" in r.stderr
     assert level.read_text() == (EXAMPLES / "clean.txt").read_text()
+
+
+def test_mario_ai_profile_scripts_in_the_frameworks_buttons_and_ticks(tmp_path: Path) -> None:
+    import pytest
+
+    from paastar_cli import presets
+    from paastar_cli.sim.inputs_script import MARIO_AI
+
+    if "mario-ai-small" not in presets.PROFILES:
+        pytest.skip("no mario-ai-small profile in this build")
+    out = tmp_path / "route.json"
+    r = invoke("path", EXAMPLES / "clean.txt", "--profile", "mario-ai-small", "--inputs", out, "--verify", "--format", "json")
+    assert r.exit_code == EXIT_OK, r.output
+    doc = json.loads(out.read_text())
+    assert doc["controls"] == "mario-ai" and doc["buttons"] == list(MARIO_AI.buttons)
+    assert doc["tick_rate"] == pytest.approx(1000 / 30)  # the framework's 30 ms tick
+    used = {b for t in doc["ticks"] for b in t["buttons"]}
+    assert {"RIGHT", "JUMP"} <= used <= set(MARIO_AI.buttons)
+    assert all("move" not in t for t in doc["ticks"])  # the framework is digital
+    assert json.loads(r.stdout)["verify"]["executed"]
