@@ -49,7 +49,7 @@ def run_check(folder: Path, flags: list[str]) -> float:
     cmd = [sys.executable, "-m", "paastar_cli", "check", str(folder), "--format", "json",
            "--fail-on", "none", *flags]
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=ROOT, check=False)
     elapsed = time.perf_counter() - t0
     if proc.returncode != 0:
         raise SystemExit(f"paastar check {' '.join(flags)} failed ({proc.returncode}): {proc.stderr[-500:]}")

@@ -155,7 +155,7 @@ def _run(client, func, items, progress, retries) -> Iterator:
             futures[again] = i
             pending.add(again)
             continue
-        except Exception as exc:
+        except Exception as exc:  # noqa: BLE001 - any failure of the cluster is one clear line
             # Not bad input (the work function returns that as the file's result): the
             # cluster could not run the task, most often because the scheduler or a worker
             # lacks paastar or runs another version of it.
@@ -176,4 +176,4 @@ def _run(client, func, items, progress, retries) -> Iterator:
             next_out += 1
 
 
-__all__ = ["ClusterError", "LOCAL", "client_for", "local_workers", "run_on_cluster"]
+__all__ = ["LOCAL", "ClusterError", "client_for", "local_workers", "run_on_cluster"]

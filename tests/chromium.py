@@ -205,8 +205,8 @@ class Browser:
     def close(self) -> None:
         try:
             self.call("Browser.close", timeout=5.0)
-        except Exception:
-            pass
+        except (OSError, RuntimeError, TimeoutError):
+            pass  # already gone: the wait below reaps it
         try:
             self.proc.wait(timeout=10)
         except subprocess.TimeoutExpired:
@@ -216,7 +216,7 @@ class Browser:
         os.close(self._resp_r)
         shutil.rmtree(self.profile, ignore_errors=True)
 
-    def __enter__(self) -> Browser:
+    def __enter__(self) -> Browser:  # noqa: PYI034 - not subclassed
         return self
 
     def __exit__(self, *exc) -> None:

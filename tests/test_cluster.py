@@ -16,10 +16,11 @@ import pytest
 
 pytest.importorskip("distributed", reason="dask[distributed] not installed (pip install '.[dask]')")
 
-from paastar_cli.cluster import client_for, run_on_cluster  # noqa: E402
-from paastar_cli.commands.check import _check_one, _Job  # noqa: E402
-from paastar_cli.commands.common import command_line  # noqa: E402
-from paastar_cli.reporting.json_format import check_file_dict  # noqa: E402
+from paastar_cli.cluster import client_for, run_on_cluster
+from paastar_cli.commands.check import _check_one, _Job
+from paastar_cli.commands.common import command_line
+from paastar_cli.pipeline import CheckOptions
+from paastar_cli.reporting.json_format import check_file_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = sorted((ROOT / "examples").glob("*.txt"))
@@ -27,16 +28,15 @@ SMB = ROOT.parent / "shared" / "corpus" / "vglc" / "smb" / "levels"
 
 
 def _jobs(files, **cli) -> list[_Job]:
-    line = command_line(**cli)
-    return [_Job(f, line, None, False, None, None, False, "fast", 100_000, None) for f in files]
+    options = CheckOptions(cli=command_line(**cli), max_states=100_000)
+    return [_Job(f, options, None) for f in files]
 
 
 def _comparable(outcome) -> dict:
     """An outcome as the JSON reporter writes it, without the timings."""
     if outcome.report is None:
         return {"path": outcome.path, "error": outcome.error}
-    d = check_file_dict(outcome.report)
-    d.pop("stats")
+    d = check_file_dict(outcome.report, timings=False)
     return {"path": outcome.path, "warnings": outcome.warnings, "report": d}
 
 
@@ -114,38 +114,20 @@ def test_a_worker_killed_mid_run_loses_and_repeats_nothing(client):
 def test_a_scheduler_that_is_not_there_is_a_usage_error():
     from paastar_cli.errors import UsageError
 
-    with pytest.raises(UsageError, match="cannot connect"):
-        with client_for("tcp://127.0.0.1:9", timeout="1s"):
-            pass
+    with pytest.raises(UsageError, match="cannot connect"), client_for("tcp://127.0.0.1:9", timeout="1s"):
+        pass
 
 
-def _cli(*args):
-    from typer.testing import CliRunner
-
-    from paastar_cli.cli import app
-
-    return CliRunner().invoke(app, [str(a) for a in args], env={"COLUMNS": "200", "NO_COLOR": "1"})
-
-
-def _without_timings(stdout: str) -> dict:
-    import json
-
-    doc = json.loads(stdout)
-    for f in doc["files"]:
-        f.pop("stats", None)
-    return doc
-
-
-def test_check_scheduler_local_prints_what_jobs_1_prints(tmp_path):
+def test_check_scheduler_local_prints_what_jobs_1_prints(tmp_path, cli):
     bad = tmp_path / "bad.txt"
     bad.write_text("S..Q\n####\n")
     files = [*EXAMPLES, bad, *sorted((ROOT / "examples").glob("*.png"))[:2]]
-    one = _cli("check", *files, "--format", "json", "--jobs", "1")
-    dask = _cli("check", *files, "--format", "json", "--scheduler", "local")
+    one = cli("check", *files, "--format", "json", "--jobs", "1", "--no-timings")
+    dask = cli("check", *files, "--format", "json", "--scheduler", "local", "--no-timings")
     assert one.exit_code == dask.exit_code == 2, dask.output  # the bad file's error
-    assert _without_timings(dask.stdout) == _without_timings(one.stdout)
+    assert dask.stdout == one.stdout  # byte for byte
     assert dask.stderr.count("error: ") == one.stderr.count("error: ") == 1
-    both = _cli("check", *EXAMPLES, "--jobs", "2", "--scheduler", "local")
+    both = cli("check", *EXAMPLES, "--jobs", "2", "--scheduler", "local")
     assert both.exit_code == 2 and "--jobs or --scheduler" in both.stderr
 
 
@@ -155,3 +137,21 @@ def test_a_task_the_cluster_cannot_run_is_one_clear_error(client):
     # int("x") raises on the worker: not a level's bad input, so the run stops with a message.
     with pytest.raises(ClusterError, match=r"x: the cluster could not run the task: ValueError"):
         list(run_on_cluster(int, ["1", "x"], client))
+
+
+def test_scheduler_from_the_configuration(tmp_path, cli):
+    from paastar_cli.commands.check import run_scheduler
+
+    level = tmp_path / "levels" / "a.txt"
+    level.parent.mkdir()
+    level.write_text((ROOT / "examples" / "clean.txt").read_text())
+    (tmp_path / "paastar.toml").write_text('scheduler = "tcp://10.0.0.1:8786"\n')
+    assert run_scheduler(None, None, False, [level]) == "tcp://10.0.0.1:8786"
+    assert run_scheduler("local", None, False, [level]) == "local"  # the flag wins
+    assert run_scheduler(None, None, True, [level]) is None  # --no-config
+    other = tmp_path / "other.toml"
+    other.write_text('scheduler = "local"\n')
+    assert run_scheduler(None, other, False, [level]) == "local"  # --config FILE
+    (tmp_path / "paastar.toml").write_text("scheduler = 3\n")
+    r = cli.expect(2, "check", level)
+    assert 'scheduler: must be a Dask scheduler address or "local"' in r.stderr

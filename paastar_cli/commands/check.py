@@ -5,16 +5,12 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import TYPE_CHECKING, Annotated, Optional
 
 import typer
 
-from ..config import parse_fail_on
-from ..errors import PaastarError, UsageError
-from ..exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
-from ..search.filters import DEFAULT_TRAJECTORY
-from ..search.problem import DEFAULT_MAX_EXPANSIONS
-from .inputs import expand, run_all
+from ..defaults import DEFAULT_MAX_EXPANSIONS, DEFAULT_TRAJECTORY
+from ..errors import PaastarError, UsageError, debug_enabled
 from .common import (
     Agent,
     Bottom,
@@ -35,14 +31,16 @@ from .common import (
     Trajectory,
     Verify,
     check_output,
-    shared_options,
+    echo_warnings,
     fail,
     get_reporter,
-    load_configured,
     parse_cell,
-    problem_for,
-    resolver,
+    shared_options,
 )
+from .inputs import expand, run_all
+
+if TYPE_CHECKING:  # the pipeline (and the search under it) loads when a check runs, not for --help
+    from ..pipeline import CheckOptions, FileResult
 
 
 def fail_on_categories(values: list[str] | None) -> tuple[str, ...] | None:
@@ -50,101 +48,27 @@ def fail_on_categories(values: list[str] | None) -> tuple[str, ...] | None:
     else the default, decides)."""
     if not values:
         return None
+    from ..config import parse_fail_on
+
     try:
         return parse_fail_on(values)
     except ValueError as exc:
         raise UsageError(f"--fail-on {exc}") from None
 
 
-def _summary_fail_on(
-    per_file: list[tuple[str, ...]], given: tuple[str, ...] | None
-) -> tuple[str, ...]:
-    """What the summary line names: the flag when given, else every category some file
-    fails on (files may have their own fail-on in their configuration)."""
-    from ..analysis.rules import DEFAULT_FAIL_ON
-
-    if given is not None:
-        return given
-    if not per_file:
-        return DEFAULT_FAIL_ON
-    out: list[str] = []
-    for cats in per_file:
-        out.extend(c for c in cats if c != "none" and c not in out)
-    return tuple(out) if out else ("none",)
-
-
 @dataclass(frozen=True)
 class _Job:
-    """Everything one file's check needs; picklable, so ``--jobs`` can send it to a worker."""
+    """One file's check for a worker: the pipeline's inputs, picklable for ``--jobs``."""
 
     path: Path
-    cli: Any
-    config: Path | None
-    no_config: bool
-    spawn: tuple[int, int] | None
-    goal: tuple[int, int] | None
-    all_pairs: bool
-    engine: str
-    max_states: int
+    options: CheckOptions
     image: Path | None
-    trajectory: str = DEFAULT_TRAJECTORY
-    margin: float = 0.0
-    verify: bool = False
-    picture: bool = False  # --html: return the annotated picture as PNG bytes
 
 
-@dataclass(frozen=True)
-class _Outcome:
-    path: str
-    report: Any = None  # CheckReport, or None when the file could not be checked
-    error: str | None = None
-    warnings: tuple[str, ...] = ()
-    fail_on: tuple[str, ...] = ()
-    picture: bytes | None = None
+def _check_one(job: _Job, progress=None) -> FileResult:
+    from ..pipeline import check_file
 
-
-def _check_one(job: _Job, progress=None) -> _Outcome:
-    """Check one file. Never raises for bad input: the error is this file's outcome, so one
-    bad file never stops the others."""
-    from ..analysis.levelcheck import apply_fail_on, check_level
-
-    try:
-        # A bad configuration is this file's error, like a bad level.
-        settings = resolver(job.config, job.no_config).resolve(job.path, job.cli)
-        level = load_configured(job.path, settings)
-        problem = problem_for(level, settings, job.trajectory, job.margin)
-        report = check_level(
-            problem,
-            job.spawn or level.spawn,
-            job.goal or level.goal,
-            all_pairs=job.all_pairs,
-            engine=job.engine,
-            max_expansions=job.max_states,
-            progress=progress,
-        )
-        apply_fail_on(report, settings.fail_on)
-        if job.verify:
-            from ..sim.verify import verify_check
-
-            # Searches keep --margin's shrunk profile; the replay uses the real one.
-            real = problem if job.margin == 0 else problem_for(level, settings, job.trajectory, 0.0)
-            report.verify = verify_check(real, report)
-        if job.image is not None:
-            from ..reporting.image import render_check, write_png_atomic
-
-            write_png_atomic(render_check(level, report), job.image)
-        picture = None
-        if job.picture:
-            import io
-
-            from ..reporting.image import render_check
-
-            buf = io.BytesIO()
-            render_check(level, report).save(buf, format="PNG")
-            picture = buf.getvalue()
-        return _Outcome(str(job.path), report, None, level.warnings, settings.fail_on, picture)
-    except PaastarError as exc:
-        return _Outcome(str(job.path), None, str(exc))
+    return check_file(job.path, job.options, job.image, progress)
 
 
 def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) -> dict[Path, Path]:
@@ -159,13 +83,17 @@ def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) 
         return {}
     if not image_dir.is_dir():
         raise UsageError(f"{image_dir}: --image-dir must be an existing directory")
+    from ..levels import split_level_name
+
     out: dict[Path, Path] = {}
     used: set[str] = set()
     for f in files:
-        name = f"{f.stem}.png"
+        world, level = split_level_name(f)  # world.ldtk#Level_0 -> world-Level_0.png
+        stem = f"{world.stem}-{level}" if level else f.stem
+        name = f"{stem}.png"
         i = 2
         while name in used:  # the same stem in two folders: keep both pictures
-            name = f"{f.stem}-{i}.png"
+            name = f"{stem}-{i}.png"
             i += 1
         used.add(name)
         out[f] = image_dir / name
@@ -228,10 +156,30 @@ def check(
     trajectory: Trajectory = DEFAULT_TRAJECTORY,
     margin: Margin = 0.0,
     verify: Verify = False,
+    suggest: Annotated[
+        bool,
+        typer.Option(
+            "--suggest",
+            help="For each finding that fails the run, up to three ranked repairs: the fewest tile "
+            "edits that remove it and make no new finding, re-checked and replayed in the simulator.",
+        ),
+    ] = False,
+    suggest_unreachable: Annotated[
+        bool,
+        typer.Option("--suggest-unreachable", help="--suggest, also for every unreachable platform."),
+    ] = False,
     jobs: Annotated[
         int,
         typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
     ] = 1,
+    no_timings: Annotated[
+        bool,
+        typer.Option(
+            "--no-timings",
+            help="Leave measured durations out of the output: the same inputs then give "
+            "byte-identical output on every run and for every --jobs.",
+        ),
+    ] = False,
     html: Annotated[
         Optional[Path],
         typer.Option(
@@ -243,7 +191,7 @@ def check(
         Optional[str],
         typer.Option(
             "--scheduler",
-            help="Check each file as a task on a Dask cluster: a scheduler address (tcp://host:8786), or 'local' for a cluster of this machine's cores [needs paastar[dask]].",
+            help="Check each file as a task on a Dask cluster: a scheduler address (tcp://host:8786), or 'local' for a cluster of this machine's cores [needs paastar[dask]; configuration: scheduler].",
         ),
     ] = None,
 ) -> None:
@@ -255,10 +203,11 @@ def check(
 
     Exit code 0 when nothing fails the run, 1 when a finding does (see --fail-on), 2 for
     usage errors or when a file could not be loaded or configured (the other files are
-    still checked). A LEVEL may be a file, a directory (its level files, recursively) or a
+    still checked), 3 when paastar itself failed on a file (a bug: please report it). A LEVEL may be a file, a directory (its level files, recursively) or a
     quoted glob such as 'levels/**/*.txt'.
     """
-    from ..analysis.levelcheck import ENGINES, CheckRun
+    from ..analysis.engines import ENGINES
+    from ..pipeline import CheckOptions, Summary, exit_code, summary_fail_on
 
     try:
         reporter = get_reporter(fmt)
@@ -275,31 +224,27 @@ def check(
             from ..reporting.html.site import check_site_dir
 
             check_site_dir(html, level_files)
-        if scheduler is not None and jobs > 1:
-            raise UsageError("give --jobs or --scheduler, not both")
         # The shared options are checked once, before any file is read.
         cli = shared_options(locals(), fail_on=categories)
-        settings_for = resolver(config, no_config)
+        scheduler = run_scheduler(scheduler, config, no_config, level_files)
+        if scheduler is not None and jobs > 1:
+            raise UsageError("give --jobs or --scheduler, not both")
     except PaastarError as exc:
         raise fail(exc) from None
 
-    run = CheckRun(
-        reports=[], errors=[], fail_on=(), order={str(f): i for i, f in enumerate(level_files)}
+    options = CheckOptions(
+        cli=cli, config=config, no_config=no_config, spawn=spawn_cell, goal=goal_cell, all_pairs=all_pairs,
+        engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
+        suggest=suggest, suggest_unreachable=suggest_unreachable, picture=html is not None,
     )
-    used_fail_on: list[tuple[str, ...]] = []
-    work = [
-        _Job(f, cli, config, no_config, spawn_cell, goal_cell, all_pairs, engine, max_states, images.get(f),
-             trajectory, margin, verify, html is not None)
-        for f in level_files
-    ]
-    pages = []
+    work = [_Job(f, options, images.get(f)) for f in level_files]
+    results: list[FileResult] = []
     with _progress_bar(enabled=all_pairs or spawn_cell is None or len(work) > 1) as progress:
         if scheduler is not None:
             from ..cluster import run_on_cluster
 
-            overall = progress("levels (dask)")
             try:
-                outcomes = list(run_on_cluster(_check_one, work, scheduler, progress=overall))
+                outcomes = list(run_on_cluster(_check_one, work, scheduler, progress=progress("levels (dask)")))
             except PaastarError as exc:
                 raise fail(exc) from None
         elif jobs > 1 and len(work) > 1:
@@ -312,34 +257,62 @@ def check(
         else:
             outcomes = (_check_one(job, progress(str(job.path))) for job in work)
         for outcome in outcomes:
-            for w in outcome.warnings:
-                typer.echo(f"warning: {w}", err=True)
-            if outcome.error is not None:
+            echo_warnings(outcome.warnings)
+            if outcome.internal:
+                if debug_enabled() and outcome.traceback:
+                    typer.echo(outcome.traceback.rstrip(), err=True)
+                typer.echo(outcome.error, err=True)
+            elif outcome.error is not None:
                 typer.echo(f"error: {outcome.error}", err=True)
-                run.errors.append((outcome.path, outcome.error))
-            else:
-                run.reports.append(outcome.report)
-                used_fail_on.append(outcome.fail_on)
-            if html is not None:
-                from ..reporting.html import LevelPage
-
-                pages.append(
-                    LevelPage(outcome.path, outcome.report, outcome.picture, outcome.error, outcome.warnings)
-                )
-    run.fail_on = _summary_fail_on(used_fail_on, categories)
+            results.append(outcome)
+    summary = Summary(
+        command="check",
+        exit_code=exit_code(results),
+        fail_on=summary_fail_on(results, categories),
+        order={str(f): i for i, f in enumerate(level_files)},
+        timings=not no_timings,
+    )
     if html is not None:
-        from ..reporting.html import write_site
+        write_html(html, results, summary, level_files)
+    reporter.write(results, summary, sys.stdout)
+    raise typer.Exit(summary.exit_code)
 
-        try:
-            write_site(pages, html, run.fail_on, inputs=level_files)
-        except PaastarError as exc:
-            raise fail(exc) from None
-        except OSError as exc:
-            raise fail(UsageError(f"{html}: cannot write the HTML report: {exc.strerror or exc}")) from None
-    reporter.check(run, sys.stdout)
-    if run.errors:
-        raise typer.Exit(EXIT_ERROR)
-    raise typer.Exit(EXIT_FAIL if any(r.failing for r in run.reports) else EXIT_OK)
+
+def run_scheduler(
+    given: str | None, config: Path | None, no_config: bool, level_files: list[Path]
+) -> str | None:
+    """``--scheduler``, else the configuration's ``scheduler`` key: a run-level setting, read
+    from ``--config FILE`` or else from the configuration of the first level (the nearest
+    paastar.toml / pyproject.toml above it); never with ``--no-config``."""
+    if given is not None:
+        if not given.strip():
+            raise UsageError("--scheduler needs an address (tcp://host:8786) or 'local'")
+        return given
+    if no_config:
+        return None
+    from ..pipeline import resolver
+
+    from ..errors import ConfigError
+
+    try:
+        found = resolver(config, no_config).config_for(level_files[0])
+    except ConfigError:
+        return None  # that file's check reports its configuration error
+    value = None if found is None else found.scheduler
+    return None if value is None else value.value
+
+
+def write_html(out: Path, results: list[FileResult], summary, level_files: list[Path]) -> None:
+    """``--html DIR``: the site of the run (raises :func:`fail` on an unwritable DIR)."""
+    from ..reporting.html import LevelPage, write_site
+
+    pages = [LevelPage(r.path, r.report, r.picture, r.error, r.warnings) for r in results]
+    try:
+        write_site(pages, out, summary.fail_on, inputs=level_files)
+    except PaastarError as exc:
+        raise fail(exc) from None
+    except OSError as exc:
+        raise fail(UsageError(f"{out}: cannot write the HTML report: {exc.strerror or exc}")) from None
 
 
 class _progress_bar:

@@ -4,7 +4,8 @@ Each finding becomes ``::error|warning|notice file=PATH,line=ROW,col=COL,title=I
 (rule level error / warning / note), with ``line`` and ``col`` the 1-based row and column of
 the finding's cell (the line and column of a text level; for a PNG, the pixel row and column
 of a one-pixel-per-cell image). A file that could not be loaded is one ``::error`` line (with
-its line and column when the error names one). Nothing else is printed: a clean run prints
+its line and column when the error names one). ``diff`` prints one annotation per change:
+a regression at its rule's level, an improvement as a ``::notice``. Nothing else is printed: a clean run prints
 nothing, as linters do; the verdict is the exit code.
 
 Escaping follows GitHub's workflow-command rules: in the message ``%``, CR and LF become
@@ -51,6 +52,23 @@ def display_path(source: str) -> str:
     return p.as_posix()
 
 
+def level_location(source: str) -> tuple[str, str | None, bool]:
+    """``(file, level, cells_are_lines)``: the file a level lives in, its name inside that
+    file (``world.ldtk#Level_0`` -> ``Level_0``; else ``None``), and whether a cell's row and
+    column are a place in the file (not for the level editors' JSON and scene files, whose
+    annotations are on the file as a whole).
+
+    >>> level_location("maps/world.ldtk#Level_0")
+    ('maps/world.ldtk', 'Level_0', False)
+    >>> level_location("level.txt")
+    ('level.txt', None, True)
+    """
+    from ..levels import EDITOR_SUFFIXES, split_level_name
+
+    path, ident = split_level_name(source)
+    return display_path(str(path)), ident, path.suffix.lower() not in EDITOR_SUFFIXES
+
+
 def split_error(path: str, message: str) -> tuple[int | None, int | None, str]:
     """``(line, col, message)`` from a load error's one line, its ``path:line:col:`` prefix
     taken off (see :func:`paastar_cli.errors.located`).
@@ -87,7 +105,7 @@ def annotation(
 
 
 def route(report: RouteReport, out: TextIO) -> None:
-    """One ``::error`` at the goal cell when no traversable path was found; nothing otherwise."""
+    """``paastar path``: one ``::error`` at the goal cell when no traversable path was found; nothing otherwise."""
     if report.paastar.found:
         return
     rule = RULES["PAA005"] if report.paastar.status == "unknown" else RULES["PAA001"]
@@ -98,18 +116,67 @@ def route(report: RouteReport, out: TextIO) -> None:
     )
 
 
-def check(run, out: TextIO) -> None:
+def check(results, summary, out: TextIO) -> None:
+    """One annotation per finding, then one ``::error`` per file that could not be checked,
+    in the user's file order."""
     lines: list[tuple[int, str]] = []
-    for r in run.reports:
-        file = display_path(r.source)
-        for f in r.findings:
-            lines.append((run.order.get(r.source, 0), annotation(
-                f.rule.level, file, f.message, line=f.cell[1] + 1, col=f.cell[0] + 1,
+    for res in results:
+        if res.report is None:
+            continue
+        r = res.report
+        file, ident, cells_are_lines = level_location(r.source)
+        for i, f in enumerate(r.findings):
+            message = f"{ident}: {f.message}" if ident else f.message
+            lines.append((summary.position(r.source), annotation(
+                f.rule.level, file, message + suggested_change(r.repair_of(i)),
+                line=f.cell[1] + 1 if cells_are_lines else None, col=f.cell[0] + 1,
                 title=f"{f.rule.id} {f.rule.name}",
             )))
-    for path, message in run.errors:
-        line, col, text = split_error(path, message)
-        lines.append((run.order.get(path, 0), annotation("error", display_path(path), text, line=line, col=col)))
+    for res in results:
+        if res.report is None:
+            line, col, text = split_error(res.path, res.error)
+            file, ident, _ = level_location(res.path)
+            lines.append((summary.position(res.path), annotation(
+                "error", file, f"{ident}: {text}" if ident and not text.startswith(ident) else text,
+                line=line, col=col,
+            )))
     lines.sort(key=lambda item: item[0])  # stable: the user's file order, findings in order
     for _, text in lines:
         out.write(text + "\n")
+
+
+def suggested_change(repair) -> str:
+    """``--suggest``: the first suggestion as a suggested change appended to the finding's
+    message — the edits, and for a text level each edited line as it would read (a
+    ```` ```suggestion ```` block, the form GitHub shows as a change to apply)."""
+    if repair is None:
+        return ""
+    if not repair.suggestions:
+        return f"\nrepair: {repair.message}"
+    s = repair.suggestions[0]
+    head = (f"\nsuggested change ({s.cost} tile(s), fixes {', '.join(s.fixes)}, "
+            f"{'verified in the simulator' if s.verified else 'not verified'}): {s.describe()}")
+    if not s.rows:
+        return head
+    blocks = "".join(f"\nline {y + 1}:\n```suggestion\n{text}\n```" for y, text in s.rows)
+    return head + blocks
+
+
+def diff(result, out: TextIO) -> None:
+    """One annotation per change of ``paastar diff``, on the new version's file."""
+    d = result.diff
+    file = display_path(d.new.source)
+    for c in [*d.regressions, *d.improvements]:
+        level = c.rule.level if c.kind == "regression" else "note"
+        out.write(annotation(level, file, f"{c.kind}: {c.message}", line=c.cell[1] + 1, col=c.cell[0] + 1,
+                             title=f"{c.rule.id} {c.rule.name}") + "\n")
+
+
+def write(results, summary, out: TextIO) -> None:
+    """The reporter protocol (see :mod:`paastar_cli.reporting`)."""
+    if summary.command == "check":
+        check(results, summary, out)
+    elif summary.command == "path":
+        route(results[0].report, out)
+    else:
+        diff(results[0], out)

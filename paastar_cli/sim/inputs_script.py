@@ -26,14 +26,12 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import UsageError
-
+from .controller import VerifyResult
 from .simulator import DEFAULT_DT, Simulator, simulator_for
 
 FORMAT = "paastar-inputs"
@@ -308,7 +306,7 @@ def script_for(
     problem, result, dt: float = DEFAULT_DT, controls: Controls = KEYBOARD
 ) -> InputScript:
     """Synthesize the controller's inputs for a found PAA* ``result`` of ``problem``."""
-    return verify_route(problem, result, dt, controls).script
+    return synthesize(problem, result, dt, controls).script
 
 
 @dataclass(frozen=True)
@@ -347,8 +345,7 @@ def replay_script(problem, script: InputScript, sim: Simulator | None = None) ->
     for tick, (move, jump) in zip(script.ticks, script.inputs()):
         sim.step(s, move, jump)
         d = max(abs(s.x / n - tick.x), abs(s.y / n - tick.y))
-        if d > worst:
-            worst = d
+        worst = max(worst, d)
         if first is None and d > POSITION_TOLERANCE:
             first = tick.tick
         if not s.alive:
@@ -366,7 +363,7 @@ class RouteVerification:
     """``--verify`` of one route: the controller's closed-loop replay, the input script it
     produced, and the open-loop replay of that script (the verdict's evidence)."""
 
-    controller: object  # VerifyResult
+    controller: VerifyResult  # the closed-loop replay
     script: InputScript
     replay: ScriptReplay
 
@@ -377,7 +374,7 @@ class RouteVerification:
         return self.replay.reached and self.replay.first_deviation is None
 
 
-def verify_route(
+def synthesize(
     problem, result, dt: float = DEFAULT_DT, controls: Controls = KEYBOARD
 ) -> RouteVerification:
     """Synthesize the inputs of a found PAA* ``result`` and replay them open-loop."""
@@ -412,43 +409,25 @@ def check_script_path(path: Path, inputs: Sequence[Path] = ()) -> None:
 
 def write_script(script: InputScript, path: Path) -> None:
     """Write ``script`` to ``path`` (JSON or CSV by its suffix), whole or not at all."""
-    text = script.render(path.suffix)
-    folder = path.absolute().parent
-    try:
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as exc:
-        raise UsageError(f"{path}: cannot write the input script: {exc.strerror}") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes it 0600; a plain open() would not
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    from ..atomic import write_bytes_atomic
+
+    write_bytes_atomic(path, script.render(path.suffix).encode("utf-8"), what="the input script")
 
 
 __all__ = [
     "CONTROLS",
-    "check_script_path",
-    "write_script",
-    "RouteVerification",
-    "verify_route",
     "KEYBOARD",
     "MARIO_AI",
     "Controls",
     "InputScript",
+    "RouteVerification",
     "ScriptReplay",
     "Tick",
+    "check_script_path",
     "controls_for",
     "replay_script",
     "script_for",
     "script_of",
+    "synthesize",
+    "write_script",
 ]

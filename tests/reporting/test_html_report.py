@@ -15,16 +15,11 @@ from urllib.parse import unquote, urlparse
 
 import pytest
 from chromium import Browser, find_chromium
-from PIL import Image
+from PIL import Image, UnidentifiedImageError
 
-from paastar_cli.analysis.levelcheck import apply_fail_on, check_level
-from paastar_cli.levels import load_level
-from paastar_cli.physics import resolve_profile
+from paastar_cli.pipeline import CheckOptions, check_file
 from paastar_cli.reporting.html import LevelPage, SiteError, write_site
 from paastar_cli.reporting.html.site import MARKER
-from paastar_cli.reporting.image import render_check
-from paastar_cli.search.filters.jump_trajectory_exact import exact_chain_set
-from paastar_cli.search.problem import Problem
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.txt"))
 FAIL_ON = ("goal", "softlock")
@@ -32,15 +27,13 @@ ERROR = "examples/broken.txt:3:4: unknown character 'Q' (legend has #, ., S, G)"
 
 
 def _pages(all_pairs_for: str = "detour.txt") -> list[LevelPage]:
+    """The examples checked by the pipeline with their pictures, as ``--html`` gets them."""
     pages = []
     for p in EXAMPLES:
-        level = load_level(p)
-        problem = Problem(level, resolve_profile(), chains=exact_chain_set())
-        report = check_level(problem, level.spawn, level.goal, all_pairs=p.name == all_pairs_for)
-        apply_fail_on(report, FAIL_ON)
-        buf = io.BytesIO()
-        render_check(level, report).save(buf, format="PNG")
-        pages.append(LevelPage(str(p), report, buf.getvalue()))
+        opts = CheckOptions(all_pairs=p.name == all_pairs_for, verify=p.name == "clean.txt", picture=True)
+        r = check_file(p, opts)
+        assert r.report is not None and r.picture, r.error
+        pages.append(LevelPage(r.path, r.report, r.picture, r.error, r.warnings))
     pages.insert(2, LevelPage("examples/broken.txt", error=ERROR))
     return pages
 
@@ -160,7 +153,7 @@ def test_a_failed_build_leaves_the_previous_report(tmp_path, pages):
     write_site(pages[:2], out)
     before = sorted(str(p.relative_to(out)) for p in out.rglob("*"))
     bad = [pages[0], LevelPage("x.txt", pages[0].report, b"not a png")]
-    with pytest.raises(Exception):
+    with pytest.raises(UnidentifiedImageError):
         write_site(bad, out)
     assert sorted(str(p.relative_to(out)) for p in out.rglob("*")) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
@@ -243,18 +236,14 @@ def test_findings_read_the_same_without_javascript(site, pages, browser):
 # Through the CLI ----------------------------------------------------------------------
 
 
-def test_check_html_writes_the_site_and_keeps_the_exit_code(tmp_path):
-    from typer.testing import CliRunner
-
-    from paastar_cli.cli import app
+def test_check_html_writes_the_site_and_keeps_the_exit_code(tmp_path, cli):
     from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL
 
-    runner = CliRunner()
     out = tmp_path / "report"
     bad = tmp_path / "bad.txt"
     bad.write_text("S.Q\n###\n")
     files = [str(EXAMPLES[0]), str(bad), *(str(p) for p in EXAMPLES[1:])]
-    r = runner.invoke(app, ["check", *files, "--html", str(out), "--format", "json"])
+    r = cli("check", *files, "--html", out, "--format", "json")
     assert r.exit_code == EXIT_ERROR, r.output  # the bad file, as without --html
     index = (out / "index.html").read_text(encoding="utf-8")
     for f in files:
@@ -262,14 +251,14 @@ def test_check_html_writes_the_site_and_keeps_the_exit_code(tmp_path):
     assert len(list((out / "levels").glob("*.html"))) == len(files)
     assert "unknown character" in next(out.glob("levels/002-bad.txt.html")).read_text()
     assert len(list((out / "img").glob("*.thumb.png"))) == len(files) - 1
-    r2 = runner.invoke(app, ["check", *files[2:], "--html", str(out)])
+    r2 = cli("check", *files[2:], "--html", out)
     assert r2.exit_code == EXIT_FAIL, r2.output  # findings fail the run; the site is replaced
     assert len(list((out / "levels").glob("*.html"))) == len(files) - 2
     # Refused before any work: a folder of the user's.
     mine = tmp_path / "mine"
     mine.mkdir()
     (mine / "keep.txt").write_text("x")
-    r3 = runner.invoke(app, ["check", *files[2:], "--html", str(mine)])
+    r3 = cli("check", *files[2:], "--html", mine)
     assert r3.exit_code == EXIT_ERROR and "not a paastar report" in r3.stderr
     assert os.listdir(mine) == ["keep.txt"]
 
@@ -288,3 +277,11 @@ def test_reachable_pairs_are_all_listed(site, pages):
         listed += [(src, t) for t in targets]
     expected = [(f"{a[0]},{a[1]}", f"{b[0]},{b[1]}") for a, b in detour.report.reachable_pairs]
     assert sorted(listed) == sorted(expected)
+
+
+def test_verify_replays_are_on_the_level_page(site, pages):
+    clean = next(p for p in pages if p.source.endswith("clean.txt"))
+    v = clean.report.verify.to_json()
+    assert v["paths"] >= 2
+    text = next(site.glob("levels/*clean.txt.html")).read_text(encoding="utf-8")
+    assert f"{v['paths']} path(s) replayed in the simulator: {v['executed']} executed" in text

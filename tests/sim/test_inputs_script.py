@@ -25,9 +25,9 @@ from paastar_cli.sim.inputs_script import (
     Tick,
     controls_for,
     replay_script,
-    verify_route,
+    synthesize,
 )
-from paastar_cli.sim.verify import verify_path_json
+from paastar_cli.sim.verify import PathVerification, verify_route
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.txt"))
 
@@ -42,7 +42,7 @@ def _route(path: Path, factor: int = 1, dt: float | None = None):
 def _found_examples():
     out = []
     for p in EXAMPLES:
-        _, problem, result = _route(p)
+        result = _route(p)[2]
         if result.found:
             out.append(p)
     return out
@@ -60,7 +60,7 @@ def test_most_examples_have_a_route_to_script():
 @pytest.mark.parametrize("factor", [1, 2])
 def test_the_script_alone_replays_to_the_goal(path, factor):
     level, problem, result = _route(path, factor)
-    rv = verify_route(problem, result)
+    rv = synthesize(problem, result)
     script = rv.script
     assert script.executed and rv.controller.executed
     assert script.tick_rate == pytest.approx(1.0 / rv.controller.dt)
@@ -85,7 +85,7 @@ def test_the_script_alone_replays_to_the_goal(path, factor):
 @pytest.mark.parametrize("path", FOUND[:2], ids=lambda p: p.name)
 def test_json_and_csv_files_replay_the_same(path):
     _, problem, result = _route(path)
-    script = verify_route(problem, result).script
+    script = synthesize(problem, result).script
     doc = json.loads(script.render(".json"))
     assert doc["tick_rate"] == script.tick_rate and doc["controls"] == "keyboard"
     assert set(doc["ticks"][0]) >= {"tick", "buttons", "x", "y"}
@@ -114,11 +114,11 @@ def test_json_and_csv_files_replay_the_same(path):
 
 def test_the_tick_rate_follows_the_simulator_step():
     _, problem, result = _route(FOUND[0])
-    fine = verify_route(problem, result, dt=1.0 / 480.0)
+    fine = synthesize(problem, result, dt=1.0 / 480.0)
     assert fine.script.tick_rate == pytest.approx(480.0)
     assert fine.executed
     # A 240-tick script does not replay in a 480-tick simulator.
-    coarse = verify_route(problem, result)
+    coarse = synthesize(problem, result)
     from paastar_cli.sim.simulator import simulator_for
 
     with pytest.raises(ValueError, match="ticks/s"):
@@ -135,22 +135,36 @@ def _without_jumps(script: InputScript) -> InputScript:
 def test_verify_judges_the_script_it_is_given():
     path = next(p for p in FOUND if p.name == "clean.txt")
     _, problem, result = _route(path)
-    rv = verify_route(problem, result)
-    assert any("jump" in t.buttons for t in rv.script.ticks)
-    ok = verify_path_json(problem, result, verification=rv)
-    assert ok["executed"] and ok["inputs"]["reached"]
-    broken = replace(rv, script=_without_jumps(rv.script))
-    broken = replace(broken, replay=replay_script(problem, broken.script))
-    assert not broken.replay.reached
-    out = verify_path_json(problem, result, verification=broken)
+    v = verify_route(problem, result)
+    assert v.executed and v.script is not None and any("jump" in t.buttons for t in v.script.ticks)
+    assert v.to_json()["inputs"]["reached"]
+    # The same controller replay with the jumps taken out of its script: the verdict follows
+    # the script, not the controller.
+    broken = _without_jumps(v.script)
+    bad = PathVerification(v.replay, v.margins, script=broken, script_replay=replay_script(problem, broken))
+    assert v.replay.executed and not bad.executed
+    out = bad.to_json()
     assert not out["executed"] and not out["inputs"]["reached"]
     assert "input script" in out["divergence"]["reason"]
+
+
+def test_path_inputs_is_the_script_verify_judged(tmp_path):
+    from paastar_cli.pipeline import RouteOptions, route_file
+
+    result = route_file(path_of("clean.txt"), RouteOptions(verify=True, inputs=True))
+    assert result.script is result.report.verify.script  # one object: written and judged
+    alone = route_file(path_of("clean.txt"), RouteOptions(inputs=True))
+    assert alone.report.verify is None and alone.script.inputs() == result.script.inputs()
+
+
+def path_of(name: str) -> Path:
+    return next(p for p in EXAMPLES if p.name == name)
 
 
 def test_jump_is_held_while_rising_and_released_before_landing():
     path = next(p for p in FOUND if p.name == "clean.txt")
     _, problem, result = _route(path)
-    ticks = verify_route(problem, result).script.ticks
+    ticks = synthesize(problem, result).script.ticks
     held = [i for i, t in enumerate(ticks) if "jump" in t.buttons]
     assert len(held) > 1  # more than the take-off tick
     for i in held[1:]:

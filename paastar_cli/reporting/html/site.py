@@ -30,10 +30,15 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 from PIL import Image
 
 from ...analysis.rules import RULES
 from ...errors import UsageError
+
+if TYPE_CHECKING:
+    from ...analysis.levelcheck import CheckReport
 
 MARKER = ".paastar-report"
 THUMB_WIDTH = 200  # px: the index's thumbnails
@@ -52,7 +57,7 @@ class LevelPage:
     bytes, or the one-line error that kept it from being checked."""
 
     source: str
-    report: object | None = None
+    report: CheckReport | None = None
     picture: bytes | None = None
     error: str | None = None
     warnings: tuple[str, ...] = ()
@@ -104,8 +109,8 @@ def _page(title: str, body: str, css: str) -> str:
 
 
 def _thumbnail(png: bytes) -> bytes:
-    with Image.open(io.BytesIO(png)) as im:
-        im = im.convert("RGB")
+    with Image.open(io.BytesIO(png)) as opened:
+        im = opened.convert("RGB")
         im.thumbnail((THUMB_WIDTH, THUMB_HEIGHT), Image.Resampling.LANCZOS)
         out = io.BytesIO()
         im.save(out, format="PNG")
@@ -267,7 +272,7 @@ def _level(page: LevelPage, slug: str, index: int, total: int, slugs: list[str],
             )
         else:
             parts.append("<p>No findings.</p>")
-        parts.append(_verify_section(r.verify))
+        parts.append(_verify_section(None if r.verify is None else r.verify.to_json()))  # type: ignore[attr-defined]
         if r.reachable_pairs is not None:
             # One row per take-off ledge, its reachable ledges in one cell (in report order).
             by_source: dict = {}
