@@ -1,14 +1,16 @@
-"""Dask against --jobs: `paastar check` on generated SMB-size levels (200 x 14 cells, the
-size of a VGLC Super Mario Bros. level) with `--jobs 2` and with `--scheduler local` (a
-LocalCluster of 2 single-threaded worker processes on this 2-core machine), plus the bare
-per-task overhead of each runner on a task that does nothing.
+"""Dask against --jobs: `paastar check`'s per-file work on generated SMB-size levels (200 x 14
+cells, the size of a VGLC Super Mario Bros. level, default profile) on a 2-worker
+LocalCluster (what `--scheduler local` starts on this 2-core machine) and on a pool of 2
+processes (what `--jobs 2` uses), plus each runner's start-up and its overhead on an empty
+task.
 
-Each configuration runs the real command in a subprocess (start-up and, for Dask, the
-cluster's start-up included), `--repeats` times, alternating; the table gives the median
-wall time, levels per second and the overhead per task: (wall time of the configuration -
-wall time of --jobs 2) / levels for the real run, and wall time / tasks for the empty task.
+The machine is shared and its load swings by a factor of two within minutes, so the two
+runners take turns on chunks of `--chunk` levels (the order alternating every round) and
+the table sums the rounds; results are checked equal chunk by chunk. Start-up (pool or
+cluster) is measured apart, once, and is not in the per-level figures. Overhead per task =
+(Dask time - pool time) / levels.
 
-    python benchmarks/bench_dask.py [--levels 1000] [--repeats 1]
+    python benchmarks/bench_dask.py [--levels 1000] [--chunk 100]
 """
 
 from __future__ import annotations
@@ -16,11 +18,10 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import statistics
-import subprocess
 import sys
 import tempfile
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -45,66 +46,74 @@ def write_levels(folder: Path, n: int) -> list[Path]:
     return out
 
 
-def run_check(folder: Path, flags: list[str]) -> float:
-    cmd = [sys.executable, "-m", "paastar_cli", "check", str(folder), "--format", "json",
-           "--fail-on", "none", *flags]
-    t0 = time.perf_counter()
-    proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=ROOT, check=False)
-    elapsed = time.perf_counter() - t0
-    if proc.returncode != 0:
-        raise SystemExit(f"paastar check {' '.join(flags)} failed ({proc.returncode}): {proc.stderr[-500:]}")
-    return elapsed
+def _comparable(results) -> list:
+    from paastar_cli.reporting.json_format import check_file_dict
 
-
-def empty_tasks(n: int) -> dict[str, float]:
-    """Seconds per empty task: ProcessPoolExecutor (2 processes) and a 2-worker LocalCluster
-    (each timed after its workers are up)."""
-    from paastar_cli.cluster import client_for, run_on_cluster
-    from paastar_cli.commands.inputs import run_all
-
-    out = {}
-    t0 = time.perf_counter()
-    list(run_all(_noop, list(range(n)), 2))
-    out["--jobs 2 (pool start included)"] = (time.perf_counter() - t0) / n
-    t0 = time.perf_counter()
-    with client_for("local", n_workers=2) as client:
-        out["cluster start-up, s"] = time.perf_counter() - t0
-        client.run(lambda: None)
-        t1 = time.perf_counter()
-        assert list(run_on_cluster(_noop, list(range(n)), client)) == list(range(n))
-        out["--scheduler local (cluster up)"] = (time.perf_counter() - t1) / n
-    return out
+    return [
+        (r.path, r.error, None if r.report is None else check_file_dict(r.report, timings=False))
+        for r in results
+    ]
 
 
 def main() -> None:
+    from paastar_cli.cluster import client_for, run_on_cluster
+    from paastar_cli.commands.check import _check_one, _Job
+    from paastar_cli.commands.common import command_line
+    from paastar_cli.pipeline import CheckOptions
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--levels", type=int, default=1000)
-    ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--chunk", type=int, default=100)
     args = ap.parse_args()
     print(f"machine: {platform.platform()}, CPython {platform.python_version()}, "
-          f"cpu_count={os.cpu_count()}, loadavg={[round(x, 2) for x in os.getloadavg()]}")
-    configs = {"--jobs 2": ["--jobs", "2"], "--scheduler local": ["--scheduler", "local"]}
-    times: dict[str, list[float]] = {k: [] for k in configs}
+          f"cpu_count={os.cpu_count()}, loadavg={[round(x, 2) for x in os.getloadavg()]}", flush=True)
+    totals = {"--jobs 2 (process pool)": 0.0, "--scheduler local (2 workers)": 0.0}
+    done = 0
     with tempfile.TemporaryDirectory(prefix="paastar-bench-dask-") as tmp:
-        folder = Path(tmp)
-        files = write_levels(folder, args.levels)
-        print(f"{len(files)} generated levels of {WIDTH}x{HEIGHT} cells (seeds 0..{len(files) - 1})")
-        for _ in range(args.repeats):
-            for name, flags in configs.items():
-                times[name].append(run_check(folder, flags))
-                print(f"  {name}: {times[name][-1]:.1f} s", flush=True)
-    base = statistics.median(times["--jobs 2"])
-    print(f"\n{'runner':20} {'levels':>6} {'median s':>9} {'levels/s':>9} {'overhead/task ms':>17}")
-    for name, ts in times.items():
-        med = statistics.median(ts)
-        over = (med - base) / args.levels * 1e3
-        print(f"{name:20} {args.levels:>6} {med:>9.1f} {args.levels / med:>9.2f} {over:>17.1f}")
+        files = write_levels(Path(tmp), args.levels)
+        options = CheckOptions(cli=command_line())
+        jobs = [_Job(f, options, None) for f in files]
+        t0 = time.perf_counter()
+        pool = ProcessPoolExecutor(max_workers=2)
+        list(pool.map(_noop, range(2)))
+        pool_start = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        with client_for("local", n_workers=2) as client:
+            client.run(lambda: None)
+            cluster_start = time.perf_counter() - t0
+            print(f"start-up: process pool {pool_start:.2f} s, LocalCluster {cluster_start:.2f} s", flush=True)
+            for rnd, lo in enumerate(range(0, len(jobs), args.chunk)):
+                chunk = jobs[lo : lo + args.chunk]
+                got = {}
+                order = list(totals) if rnd % 2 == 0 else list(reversed(totals))
+                for name in order:
+                    t1 = time.perf_counter()
+                    if name.startswith("--jobs"):
+                        res = list(pool.map(_check_one, chunk, chunksize=1))
+                    else:
+                        res = list(run_on_cluster(_check_one, chunk, client))
+                    totals[name] += time.perf_counter() - t1
+                    got[name] = _comparable(res)
+                a, b = got.values()
+                assert a == b, "the runners disagree"
+                done += len(chunk)
+                print(f"  round {rnd + 1}: {done} levels, "
+                      + ", ".join(f"{k} {v:.1f} s" for k, v in totals.items())
+                      + f", loadavg {os.getloadavg()[0]:.1f}", flush=True)
+            n = 2000
+            t1 = time.perf_counter()
+            list(pool.map(_noop, range(n), chunksize=1))
+            empty_pool = (time.perf_counter() - t1) / n
+            t1 = time.perf_counter()
+            assert list(run_on_cluster(_noop, list(range(n)), client)) == list(range(n))
+            empty_dask = (time.perf_counter() - t1) / n
+        pool.shutdown()
+    base = totals["--jobs 2 (process pool)"]
+    print(f"\n{'runner':32} {'levels':>6} {'total s':>8} {'levels/s':>9} {'overhead/task ms':>17}")
+    for name, t in totals.items():
+        print(f"{name:32} {done:>6} {t:>8.1f} {done / t:>9.2f} {(t - base) / done * 1e3:>17.1f}")
+    print(f"\nempty task ({n}): process pool {empty_pool * 1e3:.2f} ms, Dask {empty_dask * 1e3:.2f} ms per task")
     print(f"loadavg after: {[round(x, 2) for x in os.getloadavg()]}")
-    n = min(args.levels, 1000)
-    print(f"\nempty tasks ({n}):")
-    for name, v in empty_tasks(n).items():
-        unit = "s" if name.endswith(", s") else "ms/task"
-        print(f"  {name:34} {v if unit == 's' else v * 1e3:8.2f} {unit}")
 
 
 if __name__ == "__main__":
