@@ -6,6 +6,7 @@ error; a worker killed mid-run loses and duplicates nothing. Skipped without Das
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import threading
@@ -152,6 +153,11 @@ def test_scheduler_from_the_configuration(tmp_path, cli):
     other = tmp_path / "other.toml"
     other.write_text('scheduler = "local"\n')
     assert run_scheduler(None, other, False, [level]) == "local"  # --config FILE
+    # --jobs on the command line beats the configuration's scheduler (an address that does not
+    # answer would fail the run): the run is the pool's.
+    (tmp_path / "paastar.toml").write_text('scheduler = "tcp://127.0.0.1:9"\n')
+    r = cli.expect(0, "check", level, "--jobs", "2", "--format", "json")
+    assert json.loads(r.stdout)["summary"]["errors"] == 0
     (tmp_path / "paastar.toml").write_text("scheduler = 3\n")
     r = cli.expect(2, "check", level)
     assert 'scheduler: must be a Dask scheduler address or "local"' in r.stderr

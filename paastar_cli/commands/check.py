@@ -226,9 +226,10 @@ def check(
             check_site_dir(html, level_files)
         # The shared options are checked once, before any file is read.
         cli = shared_options(locals(), fail_on=categories)
-        scheduler = run_scheduler(scheduler, config, no_config, level_files)
         if scheduler is not None and jobs > 1:
             raise UsageError("give --jobs or --scheduler, not both")
+        # --jobs N on the command line beats a scheduler from the configuration.
+        scheduler = run_scheduler(scheduler, config, no_config, level_files) if jobs == 1 else None
     except PaastarError as exc:
         raise fail(exc) from None
 
