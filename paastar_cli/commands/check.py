@@ -305,11 +305,10 @@ def run_scheduler(
 
 def write_html(out: Path, results: list[FileResult], summary, level_files: list[Path]) -> None:
     """``--html DIR``: the site of the run (raises :func:`fail` on an unwritable DIR)."""
-    from ..reporting.html import LevelPage, write_site
+    from ..reporting import html
 
-    pages = [LevelPage(r.path, r.report, r.picture, r.error, r.warnings) for r in results]
     try:
-        write_site(pages, out, summary.fail_on, inputs=level_files)
+        html.write(results, summary, out, inputs=level_files)
     except PaastarError as exc:
         raise fail(exc) from None
     except OSError as exc:

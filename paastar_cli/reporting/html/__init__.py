@@ -8,6 +8,20 @@ fetch nothing from the network and use no JavaScript, so the folder can be zippe
 to a CI run or opened from disk. See :func:`write_site` for how it is written (atomically).
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
 from .site import LevelPage, SiteError, build_site, write_site
 
-__all__ = ["LevelPage", "SiteError", "build_site", "write_site"]
+
+def write(results: Sequence, summary, out: Path, inputs: Sequence[Path] = ()) -> Path:
+    """The reporter protocol's ``write(results, summary, out)`` for a site: ``results`` are
+    ``check``'s :class:`~paastar_cli.pipeline.FileResult` records (with ``picture`` when the
+    run rendered them), ``out`` the folder. Returns the index's path."""
+    pages = [LevelPage(r.path, r.report, r.picture, r.error, r.warnings) for r in results]
+    return write_site(pages, out, summary.fail_on, inputs=inputs)
+
+
+__all__ = ["LevelPage", "SiteError", "build_site", "write", "write_site"]
