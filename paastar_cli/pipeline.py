@@ -349,6 +349,7 @@ class CheckOptions:
     verify: bool = False
     suggest: bool = False  # --suggest: repair the findings that fail the run
     suggest_unreachable: bool = False  # --suggest-unreachable: and every unreachable platform
+    picture: bool = False  # --html: the annotated picture travels back as PNG bytes
 
 
 @dataclass(frozen=True)
@@ -366,6 +367,9 @@ class FileResult:
     # ``internal error: ...`` line and ``traceback`` the text ``--debug`` shows.
     internal: bool = False
     traceback: str | None = None
+    # ``--html``: the level's annotated picture (PNG bytes), rendered where it was checked
+    # (a ``--jobs`` process or a Dask worker) so the site needs no level files afterwards.
+    picture: bytes | None = None
 
     @property
     def failing(self) -> bool:
@@ -385,7 +389,8 @@ def check_file(
         settings = resolver(options.config, options.no_config).resolve(path, options.cli)
         loaded = prepare(path, settings, options.trajectory, options.margin)
         report = check_loaded(loaded, options, image, progress)
-        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on)
+        picture = check_picture_png(loaded, report) if options.picture else None
+        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on, picture=picture)
     except PaastarError as exc:
         from .analysis.messages import xy_text
 
@@ -437,6 +442,18 @@ def check_loaded(
 
         write_image(render_check(level, report, physics=problem.physics, agent=problem.agent), image)
     return report
+
+
+def check_picture_png(loaded: Loaded, report: CheckReport) -> bytes:
+    """The picture ``check --image`` draws, as PNG bytes (for ``--html``)."""
+    import io
+
+    from .reporting.image import render_check
+
+    problem = loaded.problem
+    buf = io.BytesIO()
+    render_check(loaded.level, report, physics=problem.physics, agent=problem.agent).save(buf, format="PNG")
+    return buf.getvalue()
 
 
 def repair_names(path: Path, loaded: Loaded):
@@ -493,15 +510,19 @@ class RouteOptions:
     trajectory: str = DEFAULT_TRAJECTORY
     margin: float = 0.0
     verify: bool = False
+    inputs: bool = False  # --inputs: keep the controller's input script for the path
 
 
 @dataclass(frozen=True)
 class RouteResult:
-    """One ``path`` answer: the route report and the level's load warnings."""
+    """One ``path`` answer: the route report and the level's load warnings; with
+    ``--inputs``, the input script (the same object ``--verify`` judged), None without a
+    path."""
 
     path: str
     report: RouteReport
     warnings: tuple[str, ...] = ()
+    script: Any = None  # paastar_cli.sim.inputs_script.InputScript
 
     @property
     def failing(self) -> bool:
@@ -521,7 +542,24 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
         raise UsageError(f"{path}: no spawn{marker_label(path, settings, 'spawn')} in the level; give --from X,Y")
     if goal is None:
         raise UsageError(f"{path}: no goal{marker_label(path, settings, 'goal')} in the level; give --to X,Y")
-    return RouteResult(str(path), route_loaded(loaded, start, goal, options, image), level.warnings)
+    report = route_loaded(loaded, start, goal, options, image)
+    script = None
+    if options.inputs and report.paastar.found:
+        if report.verify is not None:
+            script = getattr(report.verify, "script", None)  # the script --verify replayed
+        else:
+            from .sim.inputs_script import synthesize
+
+            real = with_physics(loaded.problem, loaded.settings.physics)
+            script = synthesize(real, report.paastar, controls=route_controls(loaded)).script
+    return RouteResult(str(path), report, level.warnings, script)
+
+
+def route_controls(loaded: Loaded):
+    """The button scheme of the level's profile (:func:`~paastar_cli.sim.inputs_script.controls_for`)."""
+    from .sim.inputs_script import controls_for
+
+    return controls_for(loaded.settings["profile"])
 
 
 def route_loaded(
@@ -535,7 +573,12 @@ def route_loaded(
 
         # Replay and judge margins under the real profile: --margin only shrinks the search's.
         real = with_physics(loaded.problem, loaded.settings.physics)
-        report = replace(report, verify=verify_route(real, report.paastar, trajectory=image is not None))
+        report = replace(
+            report,
+            verify=verify_route(
+                real, report.paastar, trajectory=image is not None, controls=route_controls(loaded)
+            ),
+        )
     if image is not None:
         from .reporting.image import render_route
 

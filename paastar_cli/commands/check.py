@@ -183,6 +183,20 @@ def check(
             "byte-identical output on every run and for every --jobs.",
         ),
     ] = False,
+    html: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--html",
+            help="Also write a static HTML report to DIR: an index and a page per level with its picture and findings.",
+        ),
+    ] = None,
+    scheduler: Annotated[
+        Optional[str],
+        typer.Option(
+            "--scheduler",
+            help="Check each file as a task on a Dask cluster: a scheduler address (tcp://host:8786), or 'local' for a cluster of this machine's cores [needs paastar[dask]; configuration: scheduler].",
+        ),
+    ] = None,
 ) -> None:
     """Validate whole levels: goal reachability, unreachable platforms, soft-locks, and the
     exact jump that physics forbids.
@@ -209,20 +223,35 @@ def check(
         if not level_files:
             raise UsageError("no level files to check")
         images = _image_paths(level_files, image, image_dir)
+        if html is not None:
+            from ..reporting.html.site import check_site_dir
+
+            check_site_dir(html, level_files)
         # The shared options are checked once, before any file is read.
         cli = shared_options(locals(), fail_on=categories)
+        if scheduler is not None and jobs > 1:
+            raise UsageError("give --jobs or --scheduler, not both")
+        # --jobs N on the command line beats a scheduler from the configuration.
+        scheduler = run_scheduler(scheduler, config, no_config, level_files) if jobs == 1 else None
     except PaastarError as exc:
         raise fail(exc) from None
 
     options = CheckOptions(
         cli=cli, config=config, no_config=no_config, spawn=spawn_cell, goal=goal_cell, all_pairs=all_pairs,
         engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
-        suggest=suggest, suggest_unreachable=suggest_unreachable,
+        suggest=suggest, suggest_unreachable=suggest_unreachable, picture=html is not None,
     )
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []
     with _progress_bar(enabled=all_pairs or spawn_cell is None or len(work) > 1) as progress:
-        if jobs > 1 and len(work) > 1:
+        if scheduler is not None:
+            from ..cluster import run_on_cluster
+
+            try:
+                outcomes = list(run_on_cluster(_check_one, work, scheduler, progress=progress("levels (dask)")))
+            except PaastarError as exc:
+                raise fail(exc) from None
+        elif jobs > 1 and len(work) > 1:
             overall = progress("levels")
             outcomes = []
             for i, outcome in enumerate(run_all(_check_one, work, jobs)):
@@ -247,8 +276,46 @@ def check(
         order={str(f): i for i, f in enumerate(level_files)},
         timings=not no_timings,
     )
+    if html is not None:
+        write_html(html, results, summary, level_files)
     reporter.write(results, summary, sys.stdout)
     raise typer.Exit(summary.exit_code)
+
+
+def run_scheduler(
+    given: str | None, config: Path | None, no_config: bool, level_files: list[Path]
+) -> str | None:
+    """``--scheduler``, else the configuration's ``scheduler`` key: a run-level setting, read
+    from ``--config FILE`` or else from the configuration of the first level (the nearest
+    paastar.toml / pyproject.toml above it); never with ``--no-config``."""
+    if given is not None:
+        if not given.strip():
+            raise UsageError("--scheduler needs an address (tcp://host:8786) or 'local'")
+        return given
+    if no_config:
+        return None
+    from ..pipeline import resolver
+
+    from ..errors import ConfigError
+
+    try:
+        found = resolver(config, no_config).config_for(level_files[0])
+    except ConfigError:
+        return None  # that file's check reports its configuration error
+    value = None if found is None else found.scheduler
+    return None if value is None else value.value
+
+
+def write_html(out: Path, results: list[FileResult], summary, level_files: list[Path]) -> None:
+    """``--html DIR``: the site of the run (raises :func:`fail` on an unwritable DIR)."""
+    from ..reporting import html
+
+    try:
+        html.write(results, summary, out, inputs=level_files)
+    except PaastarError as exc:
+        raise fail(exc) from None
+    except OSError as exc:
+        raise fail(UsageError(f"{out}: cannot write the HTML report: {exc.strerror or exc}")) from None
 
 
 class _progress_bar:

@@ -73,6 +73,14 @@ def path(
     trajectory: Trajectory = DEFAULT_TRAJECTORY,
     margin: Margin = 0.0,
     verify: Verify = False,
+    inputs: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--inputs",
+            help="Write the controller's per-tick input script for the PAA* path to this "
+            ".json or .csv file (docs/inputs.md); --verify replays exactly this script.",
+        ),
+    ] = None,
 ) -> None:
     """Can the agent get from one cell to another? Prints the PAA* path and why plain A* fails.
 
@@ -88,15 +96,29 @@ def path(
         goal = parse_cell(to, "--to")
         if image is not None:
             check_image_output(image, [level_file])
+        if inputs is not None:
+            from ..sim.inputs_script import check_script_path
+
+            check_script_path(inputs, [level_file, *([image] if image is not None else [])])
         cli = shared_options(locals())
         options = RouteOptions(
             cli=cli, config=config, no_config=no_config, start=start, goal=goal, max_states=max_states,
-            trajectory=trajectory, margin=margin, verify=verify,
+            trajectory=trajectory, margin=margin, verify=verify, inputs=inputs is not None,
         )
         result = route_file(level_file, options, image)
+        if inputs is not None and result.script is not None:
+            from ..sim.inputs_script import write_script
+
+            write_script(result.script, inputs)
     except PaastarError as exc:
         raise fail(exc) from None
     echo_warnings(result.warnings)
+    if inputs is not None and result.script is None:
+        typer.echo(
+            f"warning: {level_file}: no PAA* path ({result.report.paastar.status}): "
+            f"no input script written to {inputs}",
+            err=True,
+        )
     summary = Summary(command="path", exit_code=exit_code([result]), order={result.path: 0})
     reporter.write([result], summary, sys.stdout)
     raise typer.Exit(summary.exit_code)
