@@ -69,8 +69,10 @@ def guess_tile_size(path: Path, limit: int = 64) -> int:
 
     try:
         with Image.open(path) as im:
+            if im.width * im.height > 16_000_000:  # the loader refuses such an image anyway
+                return 1
             arr = np.asarray(im.convert("RGBA"))
-    except (OSError, ValueError):
+    except (OSError, ValueError, Image.DecompressionBombError):
         return 1
     h, w = arr.shape[:2]
     g = math.gcd(h, w)
@@ -262,7 +264,7 @@ def written_by_paastar(path: Path) -> bool:
     try:
         with Image.open(path) as im:
             return str(im.info.get("Software", "")).startswith(IMAGE_SOFTWARE)
-    except (OSError, UnidentifiedImageError, ValueError):
+    except (OSError, UnidentifiedImageError, ValueError, Image.DecompressionBombError):
         return False
 
 

@@ -226,3 +226,33 @@ def test_a_bug_on_one_file_is_that_files_internal_error_and_the_others_are_check
     r = cli("check", bad, good, "--debug")
     assert r.exit_code == EXIT_INTERNAL and "Traceback (most recent call last)" in r.stderr, r.output
     assert "PAASTAR_DEBUG" not in os.environ  # --debug does not leak out of the run
+
+
+def _png_header_only(width: int, height: int) -> bytes:
+    import struct
+    import zlib
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(b"")) + chunk(b"IEND", b"")
+
+
+@pytest.mark.parametrize("flags", [[], ["--image-dir", "pics"]])
+def test_a_png_header_bomb_is_one_error_line_beside_good_files(cli, tmp_path: Path, flags: list[str]) -> None:
+    """Found by the fuzz suite: a PNG whose header claims 6.5 G pixels made the tile-size
+    hint (and the image-output guard) open it with Pillow's bomb check raising, an internal
+    error. It is the file's one error line; the good level beside it is still checked."""
+    bomb = tmp_path / "bomb.png"
+    bomb.write_bytes(_png_header_only(65535, 100000))
+    good = tmp_path / "good.txt"
+    good.write_text("S..G\n####\n")
+    r = cli("check", bomb, good, "--format", "json", *flags)
+    assert r.exit_code == EXIT_ERROR, r.output
+    assert "internal error" not in r.stderr
+    assert [line for line in r.stderr.splitlines() if line.startswith("error:")] == [
+        line for line in r.stderr.splitlines() if line.strip()
+    ] and "bomb.png" in r.stderr
+    files = json.loads(r.stdout)["files"]
+    assert [f.get("error") is None for f in files] == [False, True]
