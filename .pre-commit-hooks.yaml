@@ -11,7 +11,7 @@
 # `paastar-check-godot` (.tscn) and `paastar-check-ogmo` (.json) are separate hooks because
 # a Godot project's other scenes (the player, menus) and a repository's other JSON files are
 # not levels: add them with `files:` narrowed to your levels, e.g. `files: ^levels/.*\.tscn$`.
-# The hooks fail (exit 1) on the findings that `--fail-on` selects (default: goal, softlock)
+# The hooks fail (exit 1) on the findings that `--fail-on` selects (default: goal, softlock, and replay under --verify)
 # and (exit 2) on a file they cannot load; pass options with `args:`.
 - id: paastar-check
   name: paastar check (platformer levels)

@@ -138,7 +138,7 @@ def config(
         Optional[list[str]],
         typer.Option(
             "--fail-on",
-            help="As for check: goal, softlock, unreachable, none [default: goal,softlock].",
+            help="As for check: goal, softlock, unreachable, replay, none [default: goal,softlock,replay].",
         ),
     ] = None,
     agent: Agent = None,

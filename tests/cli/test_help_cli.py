@@ -13,7 +13,7 @@ def test_shell_completion_is_offered_and_prints_a_script(cli) -> None:
     r = cli("--help")
     assert "--install-completion" in r.stdout and "--show-completion" in r.stdout
     r = cli("--show-completion", "bash")
-    assert r.exit_code == 0 and "complete" in r.stdout and "COMP_WORDS" in r.stdout
+    assert r.exit_code == 0 and "complete" in r.stdout and "COMP_WORDS" in r.stdout, r.output
 
 
 @pytest.mark.parametrize("command", COMMANDS)
