@@ -140,14 +140,17 @@ class LazyGroup(TyperGroup):
     def list_commands(self, ctx) -> list[str]:
         return [*COMMANDS, *(n for n in super().list_commands(ctx) if n not in COMMANDS)]
 
-    def get_help_option(self, ctx):
-        # Not given, click's --help is None, which Typer 0.29 coerces through pydantic (an
-        # import that alone costs more than the rest of `paastar check --help`); False is a
-        # bool and passes straight through.
-        option = super().get_help_option(ctx)
-        if option is not None and option.default is None:
-            option.default = False
-        return option
+    def get_params(self, ctx):
+        # Not given, a bool flag of Typer's own (--help, --install-completion,
+        # --show-completion) is None, which Typer 0.29 coerces through pydantic, an import
+        # that alone costs more than the rest of `paastar check --help`; False is a bool and
+        # passes straight through (the flags' callbacks treat both as "not given").
+        params = super().get_params(ctx)
+        for p in params:
+            desc = getattr(p, "type_descriptor", None)
+            if getattr(p, "is_flag", False) and p.default is None and desc is not None and desc.annotation is bool:
+                p.default = False
+        return params
 
     def get_command(self, ctx, cmd_name: str):
         if cmd_name in COMMANDS and cmd_name not in self.commands:
