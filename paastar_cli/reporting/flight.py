@@ -160,6 +160,10 @@ _CAPTIONS: list[tuple[re.Pattern[str], str]] = [
         re.compile(r"needs ([\d.]+) cells? of horizontal travel, a jump covers ([\d.]+)"),
         "needs {0} across, covers {1}",
     ),
+    (
+        re.compile(r"a jump of ([\d.]+) reaches exactly .*?try a jump height of ([\d.]+)"),
+        "level with it only at the apex: try {1} high",
+    ),
     (re.compile(r"exactly as high as the jump .*?goes \(([\d.]+) cells?\)"), "level only at the apex ({0} high)"),
     (re.compile(r"exactly as high as .*?\(([\d.]+) cells?\)"), "level only at the apex ({0} high)"),
     (re.compile(r"gets no nearer than ([\d.]+) cells?"), "misses by {0}"),

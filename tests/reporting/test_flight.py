@@ -88,7 +88,11 @@ def test_captions():
     assert miss_caption("(4, 9) is exactly as high as the jump from (5, 13) goes (4.0 cells): the box") == (
         "level only at the apex (4 high)"
     )
-    assert miss_caption("the agent's body touches the hazard at (14, 32)") == "touches a hazard"
+    assert miss_caption(
+        "a jump of 4.0 reaches exactly the 4.0 cells from 5,13 up to 4,9, level with it only at the "
+        "apex instant, and landing needs more than the apex: try a jump height of 4.1"
+    ) == "level with it only at the apex: try 4.1 high"
+    assert miss_caption("the agent's body touches the hazard at 14,32") == "touches a hazard"
     assert miss_caption(None) == ""
     long = miss_caption("x" * 100)
     assert len(long) <= 56 and long.endswith("…")
