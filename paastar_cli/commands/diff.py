@@ -12,7 +12,6 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import PaastarError, UsageError
-from ..levels import split_level_name
 from ..pipeline import DIFF_FAIL_ON, CheckOptions, Summary, diff_files, exit_code
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
@@ -55,6 +54,8 @@ def old_version(level: Path, rev: str, into: Path) -> Path | None:
     """Write ``level`` as it was at ``rev`` into the folder ``into``; None if it did not
     exist there (a new level). A world's level (``world.ldtk#Level_0``) is the world file at
     ``rev``, named the same way."""
+    from ..levels import split_level_name  # here, not at import: start-up (issue 13)
+
     level, ident = split_level_name(level)
     if ident is not None:
         old = old_version(level, rev, into)
@@ -119,6 +120,8 @@ def diff(
                 if len(levels) != 1:
                     raise UsageError("--rev takes one LEVEL")
                 new_path = levels[0]
+                from ..levels import split_level_name
+
                 if not split_level_name(new_path)[0].exists():
                     raise UsageError(f"{new_path}: no such file")
                 old_path = old_version(new_path, rev, Path(tmp))
