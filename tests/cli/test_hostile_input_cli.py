@@ -239,8 +239,8 @@ def _png_header_only(width: int, height: int) -> bytes:
     return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(b"")) + chunk(b"IEND", b"")
 
 
-@pytest.mark.parametrize("flags", [[], ["--image-dir", "pics"]])
-def test_a_png_header_bomb_is_one_error_line_beside_good_files(cli, tmp_path: Path, flags: list[str]) -> None:
+@pytest.mark.parametrize("pictures", [False, True])
+def test_a_png_header_bomb_is_one_error_line_beside_good_files(cli, tmp_path: Path, pictures: bool) -> None:
     """Found by the fuzz suite: a PNG whose header claims 6.5 G pixels made the tile-size
     hint (and the image-output guard) open it with Pillow's bomb check raising, an internal
     error. It is the file's one error line; the good level beside it is still checked."""
@@ -248,6 +248,7 @@ def test_a_png_header_bomb_is_one_error_line_beside_good_files(cli, tmp_path: Pa
     bomb.write_bytes(_png_header_only(65535, 100000))
     good = tmp_path / "good.txt"
     good.write_text("S..G\n####\n")
+    flags = ["--image-dir", tmp_path / "pics"] if pictures else []
     r = cli("check", bomb, good, "--format", "json", *flags)
     assert r.exit_code == EXIT_ERROR, r.output
     assert "internal error" not in r.stderr
