@@ -15,6 +15,7 @@ it into its file's error so one bad file never stops the others. The commands in
 from __future__ import annotations
 
 import copy
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -57,12 +58,48 @@ def is_png(path: Path) -> bool:
         return False  # load_level reports it
 
 
+def guess_tile_size(path: Path, limit: int = 64) -> int:
+    """The largest ``N`` (up to ``limit``) such that the PNG at ``path`` is made of whole
+    ``N`` x ``N`` blocks of one colour each: an upscaled level drawn ``N`` pixels a cell.
+    1 when it is not, or when the image cannot be read."""
+    import math
+
+    import numpy as np
+    from PIL import Image
+
+    try:
+        with Image.open(path) as im:
+            if im.width * im.height > 16_000_000:  # the loader refuses such an image anyway
+                return 1
+            arr = np.asarray(im.convert("RGBA"))
+    except (OSError, ValueError, Image.DecompressionBombError):
+        return 1
+    h, w = arr.shape[:2]
+    g = math.gcd(h, w)
+    for n in sorted((d for d in range(2, min(g, limit) + 1) if g % d == 0), reverse=True):
+        blocks = arr.reshape(h // n, n, w // n, n, 4)
+        if (blocks == blocks[:, :1, :, :1, :]).all():
+            return n
+    return 1
+
+
 def load(path: Path, settings: Settings) -> Level:
     """Load a level with the legend of ``settings`` (the text legend, or for a PNG its
     colour legend and tile size; for the level editors' formats their ``[ldtk]``,
     ``[godot]``, ``[ogmo]`` names), markers as the file gives them."""
     if is_png(path):
-        return load_png(path, settings.tile_size, settings.png_legend())
+        try:
+            return load_png(path, settings.tile_size, settings.png_legend())
+        except LevelError as exc:
+            # A PNG drawn N pixels a cell, loaded one pixel a cell, fails on its markers
+            # ("two spawns ... in 16 pixels"): say what would load it.
+            n = guess_tile_size(path) if settings.tile_size == 1 else 1
+            if n > 1:
+                raise LevelError(
+                    f"{exc}; the image is drawn in {n}x{n}-pixel blocks: give --tile-size {n} "
+                    f"(or tile_size = {n} in [physics] of paastar.toml)"
+                ) from None
+            raise
     return load_level(
         path, tile_size=settings.tile_size, legend=settings.text_legend(), editors=settings.editor_options()
     )
@@ -213,6 +250,86 @@ def marker_label(path: Path, settings: Settings, name: str) -> str:
     return f" {value!r}" if len(value) == 1 else ""
 
 
+# Images -----------------------------------------------------------------------------------
+
+# Every picture paastar writes says so in a PNG text chunk: a later run may replace a file
+# that carries it, and refuses to replace any other (a level, a tileset, a photo).
+IMAGE_SOFTWARE = "paastar"
+
+
+def written_by_paastar(path: Path) -> bool:
+    """Whether ``path`` is a PNG that paastar wrote (its ``Software`` text chunk)."""
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(path) as im:
+            return str(im.info.get("Software", "")).startswith(IMAGE_SOFTWARE)
+    except (OSError, UnidentifiedImageError, ValueError, Image.DecompressionBombError):
+        return False
+
+
+def write_image(image: Any, path: Path) -> None:
+    """Write a picture as a PNG, whole or not at all, creating its folder; tagged as
+    paastar's so a later run may replace it."""
+    from PIL.PngImagePlugin import PngInfo
+
+    from . import __version__
+    from .atomic import write_atomic
+
+    info = PngInfo()
+    info.add_text("Software", f"{IMAGE_SOFTWARE} {__version__}")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot write the image: {exc.strerror or exc}") from None
+    write_atomic(path, lambda fh: image.save(fh, format="PNG", pnginfo=info), what="the image")
+
+
+def check_image_target(out: Path, inputs: Sequence[Path], flag: str = "--image") -> None:
+    """An image target must end in ``.png``, must not be an input of the run, and must not
+    replace a file paastar did not write (a sibling PNG level, a tileset)."""
+    target = out.resolve()
+    for p in inputs:
+        if p.exists() and p.resolve() == target:
+            raise UsageError(f"{out}: refusing to overwrite the input level with an image")
+    if out.suffix.lower() != ".png":
+        raise UsageError(f"{flag} {out}: paastar writes PNG images; give a name ending in .png")
+    if out.is_dir():
+        raise UsageError(f"{out}: cannot write the image: it is a directory")
+    if out.exists() and not written_by_paastar(out):
+        raise UsageError(
+            f"{out}: refusing to overwrite a file paastar did not write (a level or an image of "
+            f"yours?); choose another name"
+        )
+
+
+def image_names(files: Sequence[Path], image_dir: Path) -> dict[Path, Path]:
+    """Where ``--image-dir`` puts each level's picture: the level's path relative to the
+    folder all the levels share, kept under ``image_dir``, as ``<stem>.png``; two levels
+    of one stem in one folder (``clean.txt``, ``clean.png``) become ``clean.txt.png`` and
+    ``clean.png.png``, so every picture maps back to its level."""
+    from .levels import split_level_name
+
+    # A level of a multi-level project (world.ldtk#Level_0) is named world-Level_0.
+    split = {f: split_level_name(f) for f in files}
+    parents = [world.resolve().parent for world, _ in split.values()]
+    base = Path(os.path.commonpath(parents)) if parents else Path(".")
+    named: dict[Path, tuple[Path, str, str]] = {}  # folder, stem, name
+    for f, (world, level) in split.items():
+        r = world.resolve().relative_to(base)
+        stem = f"{r.stem}-{level}" if level else r.stem
+        name = f"{r.name}-{level}" if level else r.name
+        named[f] = (r.parent, stem, name)
+    stems: dict[tuple[Path, str], int] = {}
+    for folder, stem, _ in named.values():
+        stems[(folder, stem)] = stems.get((folder, stem), 0) + 1
+    out = {}
+    for f, (folder, stem, name) in named.items():
+        clash = stems[(folder, stem)] > 1
+        out[f] = image_dir / folder / (f"{name}.png" if clash else f"{stem}.png")
+    return out
+
+
 # check ------------------------------------------------------------------------------------
 
 
@@ -234,6 +351,7 @@ class CheckOptions:
     verify: bool = False
     suggest: bool = False  # --suggest: repair the findings that fail the run
     suggest_unreachable: bool = False  # --suggest-unreachable: and every unreachable platform
+    picture: bool = False  # --html: the annotated picture travels back as PNG bytes
 
 
 @dataclass(frozen=True)
@@ -251,6 +369,9 @@ class FileResult:
     # ``internal error: ...`` line and ``traceback`` the text ``--debug`` shows.
     internal: bool = False
     traceback: str | None = None
+    # ``--html``: the level's annotated picture (PNG bytes), rendered where it was checked
+    # (a ``--jobs`` process or a Dask worker) so the site needs no level files afterwards.
+    picture: bytes | None = None
 
     @property
     def failing(self) -> bool:
@@ -270,9 +391,12 @@ def check_file(
         settings = resolver(options.config, options.no_config).resolve(path, options.cli)
         loaded = prepare(path, settings, options.trajectory, options.margin)
         report = check_loaded(loaded, options, image, progress)
-        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on)
+        picture = check_picture_png(loaded, report) if options.picture else None
+        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on, picture=picture)
     except PaastarError as exc:
-        return FileResult(str(path), None, str(exc))
+        from .analysis.messages import xy_text
+
+        return FileResult(str(path), None, xy_text(str(exc)))
     except MemoryError:  # past --max-memory's address-space cap: this file only, never a kill
         return FileResult(str(path), None, out_of_memory(path))
     except Exception as exc:  # noqa: BLE001 - a bug in one file never stops the others
@@ -302,21 +426,36 @@ def check_loaded(
         problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
         max_expansions=options.max_states, progress=progress,
     )
-    report = with_fail_on(report, settings.fail_on)
-    if options.suggest or options.suggest_unreachable:
-        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options))
     if options.verify:
+        from .analysis.findings import replay_findings
         from .sim.verify import verify_paths
 
         # The paths behind the verdicts, replayed under the real profile (--margin only
-        # shrinks the search's).
+        # shrinks the search's); each one the simulator cannot fly is a PAA006 finding.
         real = with_physics(problem, settings.physics)
-        report = replace(report, verify=verify_paths(real, report, engine.path))
+        verification = verify_paths(real, report, engine.path)
+        found = replay_findings(report.platforms, report.goal, verification.replays)
+        report = replace(report, verify=verification, findings=[*report.findings, *found])
+    report = with_fail_on(report, settings.fail_on)
+    if options.suggest or options.suggest_unreachable:
+        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options))
     if image is not None:
-        from .reporting.image import render_check, write_png_atomic
+        from .reporting.image import render_check
 
-        write_png_atomic(render_check(level, report, physics=problem.physics, agent=problem.agent), image)
+        write_image(render_check(level, report, physics=problem.physics, agent=problem.agent), image)
     return report
+
+
+def check_picture_png(loaded: Loaded, report: CheckReport) -> bytes:
+    """The picture ``check --image`` draws, as PNG bytes (for ``--html``)."""
+    import io
+
+    from .reporting.image import render_check
+
+    problem = loaded.problem
+    buf = io.BytesIO()
+    render_check(loaded.level, report, physics=problem.physics, agent=problem.agent).save(buf, format="PNG")
+    return buf.getvalue()
 
 
 def repair_names(path: Path, loaded: Loaded):
@@ -373,20 +512,25 @@ class RouteOptions:
     trajectory: str = DEFAULT_TRAJECTORY
     margin: float = 0.0
     verify: bool = False
+    inputs: bool = False  # --inputs: keep the controller's input script for the path
 
 
 @dataclass(frozen=True)
 class RouteResult:
-    """One ``path`` answer: the route report and the level's load warnings."""
+    """One ``path`` answer: the route report and the level's load warnings; with
+    ``--inputs``, the input script (the same object ``--verify`` judged), None without a
+    path."""
 
     path: str
     report: RouteReport
     warnings: tuple[str, ...] = ()
+    script: Any = None  # paastar_cli.sim.inputs_script.InputScript
 
     @property
     def failing(self) -> bool:
-        """No traversable path was found (proved unreachable, or unknown)."""
-        return not self.report.paastar.found
+        """No traversable path was found (proved unreachable, or unknown), or under
+        ``--verify`` the simulator could not fly the one found (PAA006)."""
+        return not self.report.paastar.found or self.report.replay_failed
 
 
 def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> RouteResult:
@@ -400,7 +544,24 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
         raise UsageError(f"{path}: no spawn{marker_label(path, settings, 'spawn')} in the level; give --from X,Y")
     if goal is None:
         raise UsageError(f"{path}: no goal{marker_label(path, settings, 'goal')} in the level; give --to X,Y")
-    return RouteResult(str(path), route_loaded(loaded, start, goal, options, image), level.warnings)
+    report = route_loaded(loaded, start, goal, options, image)
+    script = None
+    if options.inputs and report.paastar.found:
+        if report.verify is not None:
+            script = getattr(report.verify, "script", None)  # the script --verify replayed
+        else:
+            from .sim.inputs_script import synthesize
+
+            real = with_physics(loaded.problem, loaded.settings.physics)
+            script = synthesize(real, report.paastar, controls=route_controls(loaded)).script
+    return RouteResult(str(path), report, level.warnings, script)
+
+
+def route_controls(loaded: Loaded):
+    """The button scheme of the level's profile (:func:`~paastar_cli.sim.inputs_script.controls_for`)."""
+    from .sim.inputs_script import controls_for
+
+    return controls_for(loaded.settings["profile"])
 
 
 def route_loaded(
@@ -414,11 +575,16 @@ def route_loaded(
 
         # Replay and judge margins under the real profile: --margin only shrinks the search's.
         real = with_physics(loaded.problem, loaded.settings.physics)
-        report = replace(report, verify=verify_route(real, report.paastar, trajectory=image is not None))
+        report = replace(
+            report,
+            verify=verify_route(
+                real, report.paastar, trajectory=image is not None, controls=route_controls(loaded)
+            ),
+        )
     if image is not None:
-        from .reporting.image import render_route, write_png_atomic
+        from .reporting.image import render_route
 
-        write_png_atomic(render_route(loaded.level, report), image)
+        write_image(render_route(loaded.level, report), image)
     return report
 
 
@@ -467,7 +633,8 @@ def diff_files(
         loaded = prepare(p, settings, options.trajectory, options.margin)
         warnings.extend(loaded.level.warnings)
         report = check_level(loaded.problem, loaded.level.spawn, loaded.level.goal, max_expansions=options.max_states)
-        reports.append(report)
+        # Each version's own verdict ("ok" in JSON) under the categories the diff judges by.
+        reports.append(with_fail_on(report, fail_on))
     old, new = reports
     assert new is not None
     if old is not None and old_label is not None:

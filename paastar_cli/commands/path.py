@@ -13,6 +13,7 @@ from ..pipeline import RouteOptions, Summary, exit_code, route_file
 from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
+    LEVEL_FORMATS,
     Agent,
     Bottom,
     ConfigFileOpt,
@@ -31,7 +32,7 @@ from .common import (
     TileSize,
     Trajectory,
     Verify,
-    check_output,
+    check_image_output,
     echo_warnings,
     fail,
     get_reporter,
@@ -42,13 +43,13 @@ from .common import (
 
 def path(
     level_file: Annotated[
-        Path, typer.Argument(metavar="LEVEL", help="A text or PNG level.", show_default=False)
+        Path, typer.Argument(metavar="LEVEL", help=f"One level: {LEVEL_FORMATS[:-1]}.", show_default=False)
     ],
     from_: Annotated[
-        Optional[str], typer.Option("--from", help="Start cell X,Y [default: the level's spawn S].")
+        Optional[str], typer.Option("--from", metavar="X,Y", help="Start cell X,Y [default: the level's spawn S].")
     ] = None,
     to: Annotated[
-        Optional[str], typer.Option("--to", help="Goal cell X,Y [default: the level's goal G].")
+        Optional[str], typer.Option("--to", metavar="X,Y", help="Goal cell X,Y [default: the level's goal G].")
     ] = None,
     profile: Profile = None,
     legend: LegendName = None,
@@ -65,13 +66,21 @@ def path(
     fmt: Format = "table",
     image: Annotated[
         Optional[Path],
-        typer.Option("--image", help="Also draw the level with both paths to this PNG."),
+        typer.Option("--image", metavar="FILE.png", help="Also draw the level with both paths to this PNG."),
     ] = None,
     config: ConfigFileOpt = None,
     no_config: NoConfig = False,
     trajectory: Trajectory = DEFAULT_TRAJECTORY,
     margin: Margin = 0.0,
     verify: Verify = False,
+    inputs: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--inputs",
+            help="Write the controller's per-tick input script for the PAA* path to this "
+            ".json or .csv file (docs/inputs.md); --verify replays exactly this script.",
+        ),
+    ] = None,
 ) -> None:
     """Can the agent get from one cell to another? Prints the PAA* path and why plain A* fails.
 
@@ -86,16 +95,30 @@ def path(
         start = parse_cell(from_, "--from")
         goal = parse_cell(to, "--to")
         if image is not None:
-            check_output(image, [level_file])
+            check_image_output(image, [level_file])
+        if inputs is not None:
+            from ..sim.inputs_script import check_script_path
+
+            check_script_path(inputs, [level_file, *([image] if image is not None else [])])
         cli = shared_options(locals())
         options = RouteOptions(
             cli=cli, config=config, no_config=no_config, start=start, goal=goal, max_states=max_states,
-            trajectory=trajectory, margin=margin, verify=verify,
+            trajectory=trajectory, margin=margin, verify=verify, inputs=inputs is not None,
         )
         result = route_file(level_file, options, image)
+        if inputs is not None and result.script is not None:
+            from ..sim.inputs_script import write_script
+
+            write_script(result.script, inputs)
     except PaastarError as exc:
         raise fail(exc) from None
     echo_warnings(result.warnings)
+    if inputs is not None and result.script is None:
+        typer.echo(
+            f"warning: {level_file}: no PAA* path ({result.report.paastar.status}): "
+            f"no input script written to {inputs}",
+            err=True,
+        )
     summary = Summary(command="path", exit_code=exit_code([result]), order={result.path: 0})
     reporter.write([result], summary, sys.stdout)
     raise typer.Exit(summary.exit_code)

@@ -7,6 +7,7 @@ script as a subprocess under a 2 GB address-space limit and a timeout. No case m
 from __future__ import annotations
 
 import sys
+import json
 from collections import Counter
 from pathlib import Path
 
