@@ -23,7 +23,7 @@ Sections:
 4. ``jumpgraph.build_batch`` against ``build_scalar`` on the same levels (``build_ms``), with
    a check that nodes and edges are identical.
 
-Every run starts cold: ``problem.ctx.trajectory_cache`` and ``reach_cache`` are cleared first.
+Every run starts cold: the problem's memo caches (``problem.clear_caches()``) are cleared first.
 Within one run they fill as they would in ``paastar check`` (the pairwise engine shares them
 between its searches; so does the sampled pairwise run of section 3).
 
@@ -60,8 +60,7 @@ TARGET_200x15_S = 0.5
 
 
 def cold(problem: Problem) -> None:
-    problem.ctx.trajectory_cache.clear()
-    problem.ctx.reach_cache.clear()
+    problem.clear_caches()
 
 
 def run_check(problem: Problem, level, all_pairs: bool, engine: str, max_states: int):
@@ -159,8 +158,8 @@ class PairwiseSampler:
     def run(self, pairs: list, start: int, budget_s: float | None = None, min_pairs: int = 0) -> int:
         """Search ``pairs[start:]`` until ``budget_s`` is spent (at least ``min_pairs``);
         returns the index to continue from."""
-        ctx = self.problem.ctx
-        for live, saved in zip((ctx.trajectory_cache, ctx.reach_cache), self._caches):
+        caches = self.problem.caches
+        for live, saved in zip((caches.trajectory, caches.reach), self._caches):
             live.clear()
             live.update(saved)
         gc.collect()
@@ -175,7 +174,7 @@ class PairwiseSampler:
             self.results.append((a, b, res.status, (time.perf_counter() - t0) * 1e3))
             i += 1
         self.elapsed_s += time.perf_counter() - t_start
-        self._caches = (dict(ctx.trajectory_cache), dict(ctx.reach_cache))
+        self._caches = (dict(caches.trajectory), dict(caches.reach))
         return i
 
     def summary(self, fast_pairs: set) -> dict:

@@ -12,7 +12,7 @@ with both algorithms:
   Python down several times, so it never overlaps a timed run). It is the peak of memory
   allocated by the call (its open list, closed set, parents, path, and the memo entries it
   adds), in KiB — measured, where the paper estimated memory analytically;
-* PAA* is measured cold: ``problem.ctx.trajectory_cache`` and ``reach_cache`` (pure memo
+* PAA* is measured cold: the problem's memo caches (``problem.clear_caches()``) (pure memo
   dicts shared between searches) are cleared before every PAA* run, timed or traced.
 
 Then: how many queries each algorithm answered ``found``, how many plain-A* paths survive
@@ -61,8 +61,7 @@ def ledge_pairs(problem: Problem, max_pairs: int, seed: int) -> tuple[list, int]
 
 
 def cold(problem: Problem) -> None:
-    problem.ctx.trajectory_cache.clear()
-    problem.ctx.reach_cache.clear()
+    problem.clear_caches()
 
 
 def timed(fn, *args) -> tuple[float, object]:

@@ -58,11 +58,9 @@ from paastar_cli.levels.model import Level, Tile
 from paastar_cli.physics import PhysicsProfile
 from paastar_cli.search import jumpgraph
 from paastar_cli.search.filters import PAPER
-from paastar_cli.search.filters.jump_trajectory_exact import (
-    exact_chain_ids,
-    exact_chain_set,
-    tables,
-)
+from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
+from paastar_cli.search.chains import exact_chain_ids
+from paastar_cli.search.filters.jump_trajectory_exact import tables
 from paastar_cli.search.problem import Problem
 from paastar_cli.search.state import FALLING, GROUNDED, JUMPING
 from paastar_cli.sim.controller import Air, plan, verify_path
@@ -117,14 +115,8 @@ def sprinkle(level, seed: int):
 
 
 def exact_chains():
-    """The chains ``--trajectory exact`` runs: the registry's when it has them, else the
-    filter module's own (the same ids, see ``exact_chain_ids``)."""
-    try:
-        from paastar_cli.search.filters import TRAJECTORY_MODES
-
-        return TRAJECTORY_MODES["exact"]
-    except (ImportError, KeyError):
-        return exact_chain_set()
+    """The chains ``--trajectory exact`` runs (built from ``exact_chain_ids``)."""
+    return EXACT_CHAINSET
 
 
 def chain_warning() -> str | None:

@@ -18,7 +18,7 @@ How each number is measured:
   overlaps a timed run). It is what the call allocates: open and closed sets, parents, the
   path, and the memo entries it adds. The paper *estimated* memory analytically (C#); this
   is measured Python allocation.
-* **cold** — PAA*'s ``problem.ctx.trajectory_cache`` and ``reach_cache`` are pure memo dicts
+* **cold** — PAA*'s memo caches (``problem.caches``, cleared by ``problem.clear_caches()``) are pure
   shared between searches; they are cleared before every PAA* run, timed or traced.
 * **validated** — an A* query counts as validated when A* found a path and
   ``problem.validate(path) == []`` (no impossible jump). PAA*'s paths are traversable by
@@ -134,8 +134,7 @@ def ratio(num: float, den: float) -> float:
 
 def cold(problem: Problem) -> None:
     """Forget PAA*'s memo dicts, so the next query is measured cold."""
-    problem.ctx.trajectory_cache.clear()
-    problem.ctx.reach_cache.clear()
+    problem.clear_caches()
 
 
 def timed(fn: Callable, *args) -> tuple[float, object]:

@@ -1,15 +1,38 @@
-"""What filters may read: the collision grids, the physics profile and pure caches.
+"""What filters may read: the collision grids, the physics profile, and the caches of the
+problem that built the context.
 
-The context is built once per level, agent, physics and factor. Its caches only memoise pure
-functions of those inputs, so sharing a context between searches never changes an answer.
+The context is built once per level, agent, physics and factor. The caches belong to the
+problem (:class:`SearchCaches`, cleared in one place: :meth:`SearchCaches.clear`); they only
+memoise pure functions of those inputs, so sharing them between searches never changes an
+answer.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..body import BodyGrid
 from ..physics import PhysicsProfile
+
+
+@dataclass(eq=False)
+class SearchCaches:
+    """Every memo the filters keep for one problem. ``clear()`` empties all of them (the
+    benchmark's cold start); nothing else in the search keeps per-problem state."""
+
+    reach: dict = field(default_factory=dict)  # jump-reachability: (dx, dy, v0y) -> verdict
+    trajectory: dict = field(default_factory=dict)  # jump-trajectory: take-off, cell -> verdict
+    exact: Any = None  # jump-trajectory-exact: the sweep tables (built on first use)
+    # ChainSet.bound_for: (chain set, its chains' bound checks without the filters that do
+    # not apply here). Bound methods resolved once: attribute look-ups are the hot loop's cost.
+    bound_chains: tuple = (None, None)
+
+    def clear(self) -> None:
+        self.reach.clear()
+        self.trajectory.clear()
+        self.exact = None
+        self.bound_chains = (None, None)
 
 
 @dataclass(eq=False)
@@ -29,11 +52,7 @@ class FilterContext:
     width: int = field(init=False)
     height: int = field(init=False)
     jump_v0y: float = field(init=False)
-    trajectory_cache: dict = field(init=False, repr=False, default_factory=dict)
-    reach_cache: dict = field(init=False, repr=False, default_factory=dict)
-    # ChainSet.bound_for: (chain set, its chains' bound checks without the filters that do
-    # not apply here). Bound methods resolved once: attribute look-ups are the hot loop's cost.
-    bound_chains: tuple = field(init=False, repr=False, default=(None, None))
+    caches: SearchCaches = field(default_factory=SearchCaches, repr=False)
 
     def __post_init__(self) -> None:
         # Python lists: scalar look-ups on numpy arrays cost ~10x more in the hot loop.

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .filters import Reject
+from .filters import NoBatch, Reject
 from .problem import Problem
 from .state import FALLING, GROUNDED, JUMPING, State
 
@@ -211,10 +211,6 @@ class BatchGrid:
         return first
 
 
-class NoBatch(Exception):
-    """A filter in the chain has no batch form; use the scalar builder."""
-
-
 def _run_batch(problem: Problem, grid: BatchGrid, state: State, cand: State, origins: np.ndarray):
     chains = problem.chains
     branches = [(cand, origins)]
@@ -223,15 +219,12 @@ def _run_batch(problem: Problem, grid: BatchGrid, state: State, cand: State, ori
         for c, org in branches:
             if not len(org):
                 continue
-            if getattr(f, "grid_free", False):
+            if f.grid_free:
                 r = f.check(state, c, grid.ctx)
                 if r.__class__ is not Reject:
                     out.append((r, org))
             else:
-                batch = getattr(f, "batch", None)
-                if batch is None:
-                    raise NoBatch(f.id)
-                out.extend(batch(state, c, grid, org))
+                out.extend(f.batch(state, c, grid, org))
         branches = out
     return [(c, org) for c, org in branches if len(org)]
 
@@ -296,12 +289,18 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     )
 
 
+def batchable(problem: Problem) -> bool:
+    """Every filter of the problem's chains is grid-free or has a batch form."""
+    return all(
+        f.grid_free or f.has_batch for chain in (*problem.chains.chains, problem.chains.post) for f in chain
+    )
+
+
 def build(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     """The batch builder when every filter supports it, else the scalar one."""
-    try:
-        return build_batch(problem, watch)
-    except NoBatch:
+    if not batchable(problem):
         return build_scalar(problem, watch)
+    return build_batch(problem, watch)
 
 
-__all__ = ["GroundGraph", "air_time", "build", "build_batch", "build_scalar", "reach_from", "FALLING"]
+__all__ = ["NoBatch", "batchable", "GroundGraph", "air_time", "build", "build_batch", "build_scalar", "reach_from", "FALLING"]

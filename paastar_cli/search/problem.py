@@ -19,8 +19,12 @@ from ..errors import UsageError
 from ..levels.model import BottomEdge, Cell, Level
 from ..physics import PhysicsProfile
 from . import astar as core
-from .context import FilterContext
-from .filters import MOVES, PAPER, ChainSet, Reject
+from .chains import MOVES, PAPER, ChainSet
+from .context import FilterContext, SearchCaches
+from .filters import Reject
+from .filters.jump_reachability import reach
+from .filters.jump_trajectory import bonk, plan, trajectory
+from .filters.jump_trajectory_exact import exact_verdict
 from .state import FALLING, GROUNDED, MODE_NAMES, State
 
 
@@ -102,7 +106,16 @@ class Problem:
             self.body = BodyGrid.build(
                 level.subdivided(factor), (agent[0] * factor, agent[1] * factor), bottom
             )
-        self.ctx = FilterContext(self.body, physics.scaled(factor), factor)
+        # Every memo of the filters, owned here and cleared in one place (clear_caches).
+        self.caches = SearchCaches()
+        self.ctx = FilterContext(self.body, physics.scaled(factor), factor, caches=self.caches)
+
+    def clear_caches(self) -> None:
+        """Forget every memo of the filters (a cold start: benchmarks): the problem's own, and
+        the per-process memos of the paper arc's pure geometry (``plan``, ``bonk``)."""
+        self.caches.clear()
+        plan.cache_clear()
+        bonk.cache_clear()
 
     @property
     def precompute_ms(self) -> float:
@@ -300,9 +313,6 @@ class Problem:
     def jump_verdict(self, take_off: tuple[int, int], landing: tuple[int, int]) -> Reject | None:
         """Can a full jump from ``take_off`` land on ``landing`` (fine cells), by the
         kinematics and the approximated arc alone? None when it can."""
-        from .filters.jump_reachability import reach
-        from .filters.jump_trajectory import trajectory
-
         (gx, gy), (x, y) = take_off, landing
         v0y = self.ctx.jump_v0y
         verdict = reach(self.ctx.physics, x - gx, y - gy, v0y)
@@ -312,8 +322,6 @@ class Problem:
         # The arc check of this problem's own chains: the exact sweep when --trajectory exact.
         exact = any(f.id == "jump-trajectory-exact" for chain in self.chains.chains for f in chain)
         if exact:
-            from .filters.jump_trajectory_exact import exact_verdict
-
             verdict = exact_verdict(self.ctx, gx, gy, x, y, v0y)
         else:
             verdict = trajectory(self.ctx, gx, gy, x, y, v0y, rising=False)

@@ -10,7 +10,7 @@ from paastar_cli.analysis.levelcheck import check_level
 from paastar_cli.levels.generate import generate
 from paastar_cli.physics import PhysicsProfile
 from paastar_cli.search.filters import PAPER
-from paastar_cli.search.filters.jump_trajectory_exact import exact_chain_set
+from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
 from paastar_cli.search.problem import Problem
 from paastar_cli.sim.groundtruth import GroundTruth, ledge_cells
 
@@ -37,7 +37,7 @@ def test_exact_mode_has_no_false_positive_on_seeded_levels():
         truth = GroundTruth(level, phys, agent=agent, bottom=bottom).reachable_pairs(
             ledge_cells(level, agent, bottom), "strict"
         )
-        exact = pairs(Problem(level, phys, agent=agent, bottom=bottom, chains=exact_chain_set()))
+        exact = pairs(Problem(level, phys, agent=agent, bottom=bottom, chains=EXACT_CHAINSET))
         paper = pairs(Problem(level, phys, agent=agent, bottom=bottom, chains=PAPER))
         exact_fp += len(exact - truth)
         paper_fp += len(paper - truth)

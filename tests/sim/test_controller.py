@@ -14,13 +14,13 @@ from paastar_cli.analysis.levelcheck import check_level
 from paastar_cli.levels import load_level
 from paastar_cli.physics import resolve_profile
 from paastar_cli.search.filters import PAPER
-from paastar_cli.search.filters.jump_trajectory_exact import exact_chain_set
+from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
 from paastar_cli.search.problem import Problem
 from paastar_cli.sim.controller import Air, Walk, plan, verify_path
 from paastar_cli.sim.verify import verify_check, verify_path_json
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.txt"))
-MODES = {"paper": PAPER, "exact": exact_chain_set()}
+MODES = {"paper": PAPER, "exact": EXACT_CHAINSET}
 
 GAP = """
 .....

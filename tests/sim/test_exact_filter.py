@@ -17,16 +17,14 @@ from paastar_cli.levels.generate import generate
 from paastar_cli.physics import PhysicsProfile, resolve_profile
 from paastar_cli.search import jumpgraph
 from paastar_cli.search.filters import PAPER_CHAINS, ChainSet, Reject, get
-from paastar_cli.search.filters.jump_trajectory_exact import (
-    JumpTrajectoryExact,
-    exact_chain_ids,
-    exact_chain_set,
-)
+from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
+from paastar_cli.search.chains import exact_chain_ids
+from paastar_cli.search.filters.jump_trajectory_exact import JumpTrajectoryExact
 from paastar_cli.search.problem import Problem
 from paastar_cli.search.state import FALLING, GROUNDED, JUMPING, State
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.txt"))
-EXACT = exact_chain_set()
+EXACT = EXACT_CHAINSET
 
 GAP = """
 .....
@@ -118,7 +116,7 @@ def test_batch_builder_equals_scalar_builder_with_exact_chains(
 ):
     def fresh():
         return Problem(
-            level, phys, agent=agent, factor=factor, bottom=bottom, chains=exact_chain_set()
+            level, phys, agent=agent, factor=factor, bottom=bottom, chains=EXACT_CHAINSET
         )
 
     a, b = jumpgraph.build_scalar(fresh()), jumpgraph.build_batch(fresh())
@@ -130,7 +128,7 @@ def test_batch_builder_equals_scalar_builder_with_exact_chains(
 def test_check_and_batch_decide_alike(path):
     """For every ground take-off cell and every relative candidate in a window, with a jump
     and a walk-off, the scalar check and the batch check agree cell by cell."""
-    problem = Problem(load_level(path), resolve_profile(), chains=exact_chain_set())
+    problem = Problem(load_level(path), resolve_profile(), chains=EXACT_CHAINSET)
     grid = jumpgraph.BatchGrid(problem)
     f = JumpTrajectoryExact()
     ctx = problem.ctx
@@ -175,10 +173,8 @@ def test_the_registered_exact_chains_are_exact_chain_ids():
     """``--trajectory exact`` must also sweep the move that starts an air time (grounded
     chain): without it a one-move hop onto a ledge under a low ceiling passes, and exact
     mode keeps the paper's 'one-move air time' false positives (69 on the fpfn suite)."""
-    filters = pytest.importorskip("paastar_cli.search.filters")
-    modes = getattr(filters, "TRAJECTORY_MODES", None)
-    if modes is None or "exact" not in modes:
-        pytest.skip("--trajectory exact is not registered yet")
+    from paastar_cli.search.chains import TRAJECTORY_MODES as modes
+
     want = exact_chain_ids()
     got = {
         m: tuple(f.id for f in chain)

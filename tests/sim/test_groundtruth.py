@@ -10,7 +10,7 @@ from helpers import level_of, problem_for
 from test_kinematics import ROOFED_STEP, pit_level, step_level
 
 from paastar_cli.physics import PhysicsProfile
-from paastar_cli.search.filters.jump_trajectory_exact import exact_chain_set
+from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
 from paastar_cli.sim.groundtruth import GroundTruth, _pieces
 
 P = PhysicsProfile.from_jump(3.5, 6.5)
@@ -57,7 +57,7 @@ def test_a_roof_over_the_run_up_blocks_the_step():
     ],
 )
 def test_the_exact_filter_agrees_with_the_strict_truth(text, bottom):
-    problem = problem_for(text, bottom=bottom, chains=exact_chain_set())
+    problem = problem_for(text, bottom=bottom, chains=EXACT_CHAINSET)
     level = problem.level
     assert problem.paastar(level.spawn, level.goal).found is truth(text, bottom=bottom)
 

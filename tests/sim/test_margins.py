@@ -7,7 +7,7 @@ from helpers import problem_for
 from test_kinematics import pit_level, step_level
 
 from paastar_cli.physics import PhysicsProfile
-from paastar_cli.search.filters.jump_trajectory_exact import exact_chain_set
+from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
 from paastar_cli.search.problem import Problem
 from paastar_cli.sim.margins import jump_margins, with_margin
 
@@ -16,7 +16,7 @@ P = PhysicsProfile.from_jump(3.5, 6.5)
 
 def margins(text, bottom="floor", physics=P):
     p = Problem(
-        problem_for(text, bottom=bottom).level, physics, bottom=bottom, chains=exact_chain_set()
+        problem_for(text, bottom=bottom).level, physics, bottom=bottom, chains=EXACT_CHAINSET
     )
     r = p.paastar(p.level.spawn, p.level.goal)
     return r, (jump_margins(p, r) if r.found else [])

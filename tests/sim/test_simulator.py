@@ -12,7 +12,7 @@ import pytest
 from paastar_cli.levels import load_level
 from paastar_cli.levels.model import Tile
 from paastar_cli.physics import PhysicsProfile, resolve_profile
-from paastar_cli.search.filters.jump_trajectory_exact import exact_chain_set
+from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
 from paastar_cli.search.problem import Problem
 from paastar_cli.sim.controller import verify_path
 from paastar_cli.sim.groundtruth import GroundTruth, ledge_cells
@@ -125,7 +125,7 @@ def test_one_way_tiles_hold_from_above_only_and_hazards_kill():
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
 def test_halving_dt_changes_no_replay_outcome(path):
     level = load_level(path)
-    for chains in (None, exact_chain_set()):
+    for chains in (None, EXACT_CHAINSET):
         problem = Problem(level, resolve_profile(), **({"chains": chains} if chains else {}))
         result = problem.paastar(level.spawn, level.goal)
         if not result.found:

@@ -8,7 +8,7 @@ filter's id onto the :class:`Reject` (as yamllint's linter stamps ``problem.rule
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, Protocol
+from typing import Any, ClassVar
 
 from ..context import FilterContext
 from ..state import State
@@ -52,10 +52,48 @@ def scale_values(values: dict[str, Any], factor: int) -> dict[str, Any]:
     return out
 
 
-class Filter(Protocol):
-    id: ClassVar[str]
+class NoBatch(Exception):
+    """A filter of the chain has no batch form (the jump graph then uses its scalar builder)."""
 
-    def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject: ...
+
+class Filter:
+    """The whole contract of a filter, with the defaults of every optional hook.
+
+    A filter overrides :meth:`check` and, where it can say more, the hooks below. Every hook
+    only lets an engine skip work: it must never change an answer or a rejection.
+    """
+
+    #: The stable id chains name the filter by (``jump-reachability``).
+    id: ClassVar[str] = ""
+    #: True when :meth:`check` reads no grid, only the state and the candidate relative to
+    #: take-off: the jump graph then runs it once per relative state for every take-off cell.
+    grid_free: ClassVar[bool] = False
+
+    def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
+        """Accept (``cand``), transform (a new state) or reject (a :class:`Reject`)."""
+        raise NotImplementedError
+
+    @staticmethod
+    def allows_move(dx: int, dy: int, side: int) -> bool:
+        """False when the filter rejects the move ``(dx, dy)`` on it and on ``side =
+        sign(x - x_g)`` alone, whatever the level (``ChainSet.moves`` then never builds it)."""
+        return True
+
+    @staticmethod
+    def applies(ctx: FilterContext) -> bool:
+        """False when the filter accepts every candidate unchanged in ``ctx`` (``hazard`` on
+        a level without hazards): the chain then leaves it out there."""
+        return True
+
+    def batch(self, state: State, cand: State, grid: Any, origins: Any) -> list:
+        """The decision of :meth:`check` for every take-off cell in ``origins`` at once
+        (``cand`` relative to take-off; see :mod:`paastar_cli.search.jumpgraph`): a list of
+        ``(state, origins that get it)``. The default says there is no batch form."""
+        raise NoBatch(self.id)
+
+    @property
+    def has_batch(self) -> bool:
+        return type(self).batch is not Filter.batch
 
 
 def sign(v: int) -> int:

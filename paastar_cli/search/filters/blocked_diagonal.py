@@ -16,10 +16,10 @@ from __future__ import annotations
 
 from ..context import FilterContext
 from ..state import State
-from .base import Reject
+from .base import Filter, Reject
 
 
-class BlockedDiagonal:
+class BlockedDiagonal(Filter):
     id = "blocked-diagonal"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:

@@ -16,10 +16,10 @@ from __future__ import annotations
 
 from ..context import FilterContext
 from ..state import State
-from .base import Reject
+from .base import Filter, Reject
 
 
-class DownwardOnly:
+class DownwardOnly(Filter):
     id = "downward-only"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

@@ -4,10 +4,11 @@ the take-off cell and ``v0`` of the air time it belongs to."""
 from __future__ import annotations
 
 from ..context import FilterContext
+from .base import Filter
 from ..state import FALLING, State
 
 
-class FallingMovement:
+class FallingMovement(Filter):
     id = "falling-movement"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

@@ -15,10 +15,11 @@ Example: from A, moving right onto the ledge's edge starts a fall::
 from __future__ import annotations
 
 from ..context import FilterContext
+from .base import Filter
 from ..state import FALLING, GROUNDED, JUMPING, State
 
 
-class GroundedMovement:
+class GroundedMovement(Filter):
     id = "grounded-movement"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State:

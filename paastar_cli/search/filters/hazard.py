@@ -32,10 +32,10 @@ from __future__ import annotations
 
 from ..context import FilterContext
 from ..state import State
-from .base import Reject
+from .base import Filter, Reject
 
 
-class Hazard:
+class Hazard(Filter):
     id = "hazard"
 
     @staticmethod

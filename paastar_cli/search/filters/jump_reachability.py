@@ -34,7 +34,7 @@ from __future__ import annotations
 from ...physics import EPS, PhysicsProfile
 from ..context import FilterContext
 from ..state import State
-from .base import Reject
+from .base import Filter, Reject
 
 _MISSING = object()
 
@@ -80,14 +80,14 @@ def reach(physics: PhysicsProfile, dx: int, dy: int, v0y: float) -> Reject | Non
     return None
 
 
-class JumpReachability:
+class JumpReachability(Filter):
     id = "jump-reachability"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
         key = (cand.x - cand.gx, cand.y - cand.gy, cand.v0y)
-        verdict = ctx.reach_cache.get(key, _MISSING)
+        verdict = ctx.caches.reach.get(key, _MISSING)
         if verdict is _MISSING:
-            verdict = ctx.reach_cache[key] = reach(ctx.physics, *key)
+            verdict = ctx.caches.reach[key] = reach(ctx.physics, *key)
         return cand if verdict is None else verdict  # type: ignore[return-value]

@@ -50,7 +50,7 @@ from ...physics import EPS, PhysicsProfile
 from ..context import FilterContext
 from ..geometry import line_offsets
 from ..state import JUMPING, State
-from .base import Reject, sign
+from .base import Filter, Reject, sign
 from .jump_reachability import adjusted_run
 
 _MISSING = object()
@@ -231,15 +231,15 @@ def trajectory(ctx: FilterContext, gx: int, gy: int, x: int, y: int, v0y: float,
     )
 
 
-class JumpTrajectory:
+class JumpTrajectory(Filter):
     id = "jump-trajectory"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
         rising = cand.mode == JUMPING
         key = (cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising)
-        verdict = ctx.trajectory_cache.get(key, _MISSING)
+        verdict = ctx.caches.trajectory.get(key, _MISSING)
         if verdict is _MISSING:
-            verdict = ctx.trajectory_cache[key] = trajectory(
+            verdict = ctx.caches.trajectory[key] = trajectory(
                 ctx, cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising
             )
         return cand if verdict is None else verdict  # type: ignore[return-value]

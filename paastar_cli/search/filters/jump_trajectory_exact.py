@@ -38,7 +38,7 @@ there). Each take-off cell's reachable sets are computed once and cached; ``batc
 for many take-off cells from the same sets (see :mod:`paastar_cli.search.jumpgraph`), so
 scalar and batch decisions are identical by construction (tests hold them to it).
 
-The exact chains (:func:`exact_chain_ids`) also run it in the grounded chain: there the
+The exact chains (:func:`paastar_cli.search.chains.exact_chain_ids`) also run it in the grounded chain: there the
 paper never checks the first cell of an air time, so a one-move hop onto a ledge under a low
 ceiling passes.
 
@@ -69,14 +69,13 @@ from __future__ import annotations
 
 import bisect
 import math
-import weakref
 
 import numpy as np
 
 from ...physics import EPS
 from ..context import FilterContext
 from ..state import GROUNDED, State
-from .base import Reject
+from .base import Filter, Reject
 
 DELTA = 1e-7  # open ends of x intervals are stored this far inside
 
@@ -331,13 +330,11 @@ def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int) -> list[Inte
     return _merge(out)
 
 
-_TABLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
 def tables(ctx: FilterContext) -> _Exact:
-    t = _TABLES.get(ctx)
+    """The sweep tables of ``ctx``, built on first use and kept in the problem's caches."""
+    t = ctx.caches.exact
     if t is None:
-        t = _TABLES[ctx] = _Exact(ctx)
+        t = ctx.caches.exact = _Exact(ctx)
     return t
 
 
@@ -407,7 +404,7 @@ def exact_verdict(
     )
 
 
-class JumpTrajectoryExact:
+class JumpTrajectoryExact(Filter):
     id = "jump-trajectory-exact"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
@@ -448,39 +445,3 @@ def _build_index(t: _Exact, grid, v0y: float):
             for rel in cells:
                 acc[which].setdefault(rel, []).append(pad)
     return tuple({k: np.array(sorted(v), dtype=np.int64) for k, v in a.items()} for a in acc)
-
-
-def exact_chain_ids() -> dict[int, tuple[str, ...]]:
-    """The chains of ``--trajectory exact``, as ids: the paper's, with ``jump-trajectory``
-    replaced by ``jump-trajectory-exact``, which also closes the grounded chain. In the
-    paper's grounded chain the first cell of an air time is never swept, so a diagonal
-    step up onto a ledge under a low ceiling (the box fits there only at one instant of the
-    rise) is accepted; here the move that starts the air time is checked too (walks pass)."""
-    from ..state import FALLING, GROUNDED, JUMPING
-    from . import PAPER_CHAINS
-
-    out = {
-        m: tuple("jump-trajectory-exact" if i == "jump-trajectory" else i for i in PAPER_CHAINS[m])
-        for m in (GROUNDED, JUMPING, FALLING)
-    }
-    if "jump-trajectory-exact" not in out[GROUNDED]:
-        out[GROUNDED] = (*out[GROUNDED], "jump-trajectory-exact")
-    return out
-
-
-def exact_chain_set():
-    """:func:`exact_chain_ids` resolved to filter objects (built without the registry, so
-    it works before ``jump-trajectory-exact`` is registered)."""
-    from ..state import FALLING, GROUNDED, JUMPING
-    from . import PAPER_POST, ChainSet, get
-
-    exact = JumpTrajectoryExact()
-
-    def resolve(fid: str):
-        if fid in ("jump-trajectory", JumpTrajectoryExact.id):
-            return exact
-        return get(fid)
-
-    ids = exact_chain_ids()
-    chains = tuple(tuple(resolve(i) for i in ids[m]) for m in (GROUNDED, JUMPING, FALLING))
-    return ChainSet(chains=chains, post=tuple(get(i) for i in PAPER_POST))  # type: ignore[arg-type]

@@ -11,10 +11,11 @@ Example: J rises to J, then the move right turns the state to F::
 from __future__ import annotations
 
 from ..context import FilterContext
+from .base import Filter
 from ..state import FALLING, JUMPING, State
 
 
-class JumpingMovement:
+class JumpingMovement(Filter):
     id = "jumping-movement"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

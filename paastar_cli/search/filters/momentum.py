@@ -17,10 +17,10 @@ from __future__ import annotations
 
 from ..context import FilterContext
 from ..state import State
-from .base import Reject, sign
+from .base import Filter, Reject, sign
 
 
-class MomentumPreservation:
+class MomentumPreservation(Filter):
     id = "momentum-preservation"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

@@ -54,10 +54,10 @@ from __future__ import annotations
 
 from ..context import FilterContext
 from ..state import State
-from .base import Reject
+from .base import Filter, Reject
 
 
-class OneWayPlatform:
+class OneWayPlatform(Filter):
     id = "one-way-platform"
 
     @staticmethod

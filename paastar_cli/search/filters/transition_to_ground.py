@@ -4,10 +4,11 @@ becomes Grounded there, with the jump origin reset to it and ``v0 = (0, 0)``."""
 from __future__ import annotations
 
 from ..context import FilterContext
+from .base import Filter
 from ..state import GROUNDED, State
 
 
-class TransitionToGround:
+class TransitionToGround(Filter):
     id = "transition-to-ground"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State:

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 from ..context import FilterContext
 from ..state import State
-from .base import Reject
+from .base import Filter, Reject
 
 
-class ValidCell:
+class ValidCell(Filter):
     id = "valid-cell"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:

@@ -137,3 +137,54 @@ def test_exact_mode_swaps_the_trajectory_filter_only():
     assert chains_for("paper") is PAPER
     with pytest.raises(KeyError, match="known: paper, exact"):
         chains_for("wobbly")
+
+
+def test_every_filter_declares_its_hooks_on_the_base_class():
+    """The optional hooks are declared on ``Filter`` with their defaults; a filter that
+    overrides one changes what the engines skip, never an answer."""
+    from paastar_cli.search.filters.base import Filter
+
+    for fid in IDS:
+        f = filters.get(fid)
+        assert isinstance(f, Filter), fid
+        assert isinstance(f.grid_free, bool)
+        assert f.allows_move(1, 0, 0) in (True, False)
+    # grid-free filters run once per relative state; the others need a batch form there
+    assert {fid for fid in IDS if filters.get(fid).grid_free} == {
+        "jumping-movement", "falling-movement", "downward-only", "momentum-preservation",
+        "jump-reachability",
+    }
+    assert all(filters.get(fid).has_batch or filters.get(fid).grid_free for fid in IDS)
+
+
+def test_a_filter_without_batch_form_sends_the_graph_to_the_scalar_builder():
+    from helpers import problem_for
+
+    from paastar_cli.search import jumpgraph
+    from paastar_cli.search.filters.base import Filter, NoBatch
+
+    class Plain(Filter):
+        id = "plain"
+
+        def check(self, state, cand, ctx):
+            return cand
+
+    with pytest.raises(NoBatch):
+        Plain().batch(None, None, None, None)
+    chains = ChainSet(
+        chains=tuple((*c, Plain()) for c in PAPER.chains), post=PAPER.post
+    )
+    p = problem_for(". . G\nS . .\n# # #", chains=chains)
+    assert not jumpgraph.batchable(p)
+    assert jumpgraph.build(p).builder == "scalar"
+    assert jumpgraph.build(problem_for(". . G\nS . .\n# # #")).builder == "batch"
+
+
+def test_the_problem_owns_the_caches_and_clears_them_in_one_place():
+    from helpers import problem_for
+
+    p = problem_for(". . . . G\nS . . . .\n# # # # #")
+    assert p.paastar(p.level.spawn, p.level.goal).found
+    assert p.ctx.caches is p.caches and p.caches.reach
+    p.clear_caches()
+    assert not p.caches.reach and not p.caches.trajectory and p.caches.exact is None
