@@ -16,6 +16,32 @@ Defaults (``DEFAULT_*``): H = 4 cells, D = 6 cells, g = 50 cells/s^2, so a full 
 0.8 s. They are a round, deliberately modest profile — the sample profile of the project's
 configuration design, and of the order of small Mario's jump in Super Mario Bros (about four
 tiles high); they are not measured from a game. Game presets with sourced numbers live apart.
+
+Mechanics beyond the paper's (issue 10), each a setting with a unit, its default and why:
+
+* ``jump_speed_min`` (``jump_height_min``, cells): a *variable jump*. The jump's take-off
+  speed is any value from ``jump_speed_min`` to ``jump_speed`` (a short press gives a low
+  arc), so the apex is anywhere from ``jump_height_min`` to ``jump_height``; the search
+  chooses. It tries the apexes in :attr:`PhysicsProfile.jump_speeds`: ``jump_height``,
+  ``jump_height_min`` and every whole cell between — a whole-cell apex is the highest arc
+  under a ceiling that many cells up, which is what a grid can tell apart. Unset (the
+  library's profile, and the paper's) is the fixed impulse; the command line's default
+  profile sets 1 cell (``DEFAULT_JUMP_HEIGHT_MIN``: nearly every platformer has a short hop;
+  small Mario's shortest is 1.63 of 4.16 tiles, ../specs/mario-ai-framework-physics.md).
+  The arc is a parabola with the chosen take-off speed: a game whose rise is cut when the
+  button is released is described exactly by a stepped profile (``paastar_cli.stepped``).
+* ``air_control`` (``none | steer | full``): ``steer`` is the paper's (any horizontal speed
+  up to the run speed, never reversing in the air); ``full`` also lets the agent turn back
+  in the air; ``none`` is ballistic (the horizontal speed of the take-off is kept: the
+  search tries :data:`BALLISTIC_SPEEDS` fractions of the run speed, so every arc it accepts
+  is a real one). Default ``steer``: the paper's, and the most conservative of the two
+  that steer (a path found with ``steer`` exists with ``full``).
+* ``max_fall_speed`` (cells/s, unset = none): terminal velocity. Falls are a parabola until
+  the downward speed reaches it, then uniform.
+* ``coyote_time`` (s, default 0): a jump may still start after walking off a ledge. The
+  search uses the instant the body clears the ledge (any positive value allows it).
+
+Units: speeds in cells/s, accelerations in cells/s², times in seconds.
 """
 
 from __future__ import annotations
@@ -26,6 +52,10 @@ from dataclasses import dataclass
 DEFAULT_JUMP_HEIGHT = 4.0  # cells
 DEFAULT_JUMP_DISTANCE = 6.0  # cells
 DEFAULT_GRAVITY = 50.0  # cells / s^2; sets the time scale only
+DEFAULT_JUMP_HEIGHT_MIN = 1.0  # cells; the command line's default profile (see above)
+AIR_CONTROLS = ("none", "steer", "full")
+DEFAULT_AIR_CONTROL = "steer"
+BALLISTIC_SPEEDS = 8  # air_control "none": take-off speeds tried, v0x * k / 8 for k = 0..8
 
 EPS = 1e-9  # slack for float comparisons of distances in cells
 
@@ -37,12 +67,31 @@ class PhysicsProfile:
     gravity: float  # cells / s^2, downward
     run_speed: float  # v0x, cells / s
     jump_speed: float  # |v0y|, cells / s
+    jump_speed_min: float | None = None  # cells / s; None: the fixed impulse (jump_speed)
+    air_control: str = DEFAULT_AIR_CONTROL  # none | steer | full
+    max_fall_speed: float | None = None  # cells / s; None: no terminal velocity
+    coyote_time: float = 0.0  # s
 
     def __post_init__(self) -> None:
         for name in ("gravity", "run_speed", "jump_speed"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number of cells/s, got {value!r}")
+        for name in ("jump_speed_min", "max_fall_speed"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a positive number of cells/s, got {value!r}")
+        if self.jump_speed_min is not None and self.jump_speed_min > self.jump_speed + EPS:
+            raise ValueError(
+                f"jump_height_min ({self.jump_speed_min**2 / (2 * self.gravity):.3g} cells) must "
+                f"not exceed jump_height ({self.jump_height:.3g} cells)"
+            )
+        if self.air_control not in AIR_CONTROLS:
+            raise ValueError(
+                f"air_control must be one of {', '.join(AIR_CONTROLS)}, got {self.air_control!r}"
+            )
+        if not (math.isfinite(self.coyote_time) and self.coyote_time >= 0):
+            raise ValueError(f"coyote_time must be a number of seconds >= 0, got {self.coyote_time!r}")
 
     @classmethod
     def from_jump(
@@ -87,13 +136,54 @@ class PhysicsProfile:
         """Horizontal cells covered by a full-speed jump landing at take-off height."""
         return self.run_speed * self.air_time
 
+    @property
+    def jump_height_min(self) -> float:
+        """Apex of the lowest jump, cells (``jump_height`` for a fixed impulse)."""
+        v = self.jump_speed if self.jump_speed_min is None else self.jump_speed_min
+        return v * v / (2.0 * self.gravity)
+
+    @property
+    def variable_jump(self) -> bool:
+        return self.jump_speed_min is not None and self.jump_speed_min < self.jump_speed - EPS
+
+    @property
+    def jump_speeds(self) -> tuple[float, ...]:
+        """The take-off speeds (|v0y|, highest first) the search tries: the full jump, the
+        lowest, and every whole-cell apex between (see the module docstring).
+
+        >>> p = PhysicsProfile.from_jump(4.5, 6.0, 50.0)
+        >>> [round(v * v / 100, 6) for v in PhysicsProfile(50.0, p.run_speed, p.jump_speed, 10.0).jump_speeds]
+        [4.5, 4.0, 3.0, 2.0, 1.0]
+        """
+        if not self.variable_jump:
+            return (self.jump_speed,)
+        lo, hi = self.jump_height_min, self.jump_height
+        apexes = [hi] + [float(k) for k in range(math.ceil(hi - EPS) - 1, 0, -1) if lo + EPS < k < hi - EPS]
+        apexes.append(lo)
+        return tuple(math.sqrt(2.0 * self.gravity * a) for a in apexes)
+
+    @property
+    def air_speeds(self) -> tuple[float, ...]:
+        """``air_control = "none"``: the horizontal take-off speeds tried (cells/s)."""
+        return tuple(self.run_speed * k / BALLISTIC_SPEEDS for k in range(BALLISTIC_SPEEDS, -1, -1))
+
     def scaled(self, factor: int) -> PhysicsProfile:
         """The same motion measured in cells ``factor`` times smaller (``--factor``)."""
         return PhysicsProfile(
             gravity=self.gravity * factor,
             run_speed=self.run_speed * factor,
             jump_speed=self.jump_speed * factor,
+            jump_speed_min=None if self.jump_speed_min is None else self.jump_speed_min * factor,
+            air_control=self.air_control,
+            max_fall_speed=None if self.max_fall_speed is None else self.max_fall_speed * factor,
+            coyote_time=self.coyote_time,
         )
+
+    def with_mechanics(self, **changes) -> PhysicsProfile:
+        """This profile with some mechanics changed (``dataclasses.replace``)."""
+        from dataclasses import replace
+
+        return replace(self, **changes)
 
     # Kinematics ---------------------------------------------------------------------------
 
@@ -116,17 +206,45 @@ class PhysicsProfile:
         early = (-v0y - root) / g
         if late < 0:
             return None
+        vmax = self.max_fall_speed
+        if vmax is not None and late * g + v0y > vmax:
+            # terminal velocity reached before this height on the way down: uniform from there
+            t_c = (vmax - v0y) / g
+            y_c = v0y * t_c + 0.5 * g * t_c * t_c
+            late = t_c + (drop - y_c) / vmax
         return (max(early, 0.0), late)
+
+    def fall_time(self, v: float, distance: float) -> float:
+        """Seconds to fall ``distance`` cells starting downward at ``v`` >= 0 (terminal
+        velocity included)."""
+        g, vmax = self.gravity, self.max_fall_speed
+        if vmax is not None and v >= vmax:
+            return distance / vmax
+        t = (-v + math.sqrt(v * v + 2.0 * g * distance)) / g
+        if vmax is not None and v + g * t > vmax:
+            t_c = (vmax - v) / g
+            d_c = v * t_c + 0.5 * g * t_c * t_c
+            return t_c + (distance - d_c) / vmax
+        return t
 
     def rise_limit(self, v0y: float) -> float:
         """Highest point above the origin reachable with initial vertical speed ``v0y``."""
         return v0y * v0y / (2.0 * self.gravity) if v0y < 0 else 0.0
 
     def describe(self) -> str:
+        extra = ""
+        if self.variable_jump:
+            extra += f", lowest jump {self.jump_height_min:.2f} cells"
+        if self.air_control != DEFAULT_AIR_CONTROL:
+            extra += f", air control {self.air_control}"
+        if self.max_fall_speed is not None:
+            extra += f", max fall speed {self.max_fall_speed:.3g} cells/s"
+        if self.coyote_time:
+            extra += f", coyote time {self.coyote_time:g} s"
         return (
             f"jump height {self.jump_height:.2f} cells, jump distance "
             f"{self.jump_distance:.2f} cells (g {self.gravity:g} cells/s², run "
-            f"{self.run_speed:.3g} cells/s, jump {self.jump_speed:.3g} cells/s)"
+            f"{self.run_speed:.3g} cells/s, jump {self.jump_speed:.3g} cells/s){extra}"
         )
 
 
@@ -136,6 +254,10 @@ def resolve_profile(
     gravity: float | None = None,
     run_speed: float | None = None,
     jump_speed: float | None = None,
+    jump_height_min: float | None = None,
+    air_control: str | None = None,
+    max_fall_speed: float | None = None,
+    coyote_time: float | None = None,
 ) -> PhysicsProfile:
     """Combine the designer flags and the advanced flags into one profile.
 
@@ -164,4 +286,21 @@ def resolve_profile(
         if not (math.isfinite(d) and d > 0):
             raise ValueError(f"jump_distance must be a positive number of cells, got {d!r}")
         run_speed = d / (2.0 * jump_speed / g)
-    return PhysicsProfile(gravity=g, run_speed=run_speed, jump_speed=jump_speed)
+    speed_min = None
+    if jump_height_min is not None:
+        if not (math.isfinite(jump_height_min) and jump_height_min > 0):
+            raise ValueError(
+                f"jump_height_min must be a positive number of cells, got {jump_height_min!r}"
+            )
+        speed_min = math.sqrt(2.0 * g * jump_height_min)
+        if speed_min > jump_speed:  # a lowest jump above the full one: the fixed impulse
+            speed_min = jump_speed
+    return PhysicsProfile(
+        gravity=g,
+        run_speed=run_speed,
+        jump_speed=jump_speed,
+        jump_speed_min=speed_min,
+        air_control=DEFAULT_AIR_CONTROL if air_control is None else air_control,
+        max_fall_speed=max_fall_speed,
+        coyote_time=0.0 if coyote_time is None else coyote_time,
+    )

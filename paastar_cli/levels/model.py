@@ -34,6 +34,14 @@ class BottomEdge:
     ALL = (FLOOR, PIT)
 
 
+class TopEdge:
+    """What the rows above the grid mean (the ``--top`` setting)."""
+
+    SOLID = "solid"  # the paper's reading: the edge of the map is a ceiling
+    OPEN = "open"  # sky: arcs may rise above the map (and come down on top of it)
+    ALL = (SOLID, OPEN)
+
+
 @dataclass(frozen=True, eq=False)
 class Level:
     """A loaded level. ``tiles`` is a read-only ``uint8`` array of :class:`Tile` values."""
@@ -107,6 +115,20 @@ class Level:
         not_top = (np.arange(tiles.shape[0]) % factor) != 0
         tiles[one_way & not_top[:, None]] = Tile.EMPTY
         return Level(tiles=tiles, source=self.source, warnings=self.warnings)
+
+    def padded_top(self, rows: int) -> Level:
+        """The level with ``rows`` empty rows added above it (markers moved with it)."""
+        if rows <= 0:
+            return self
+        tiles = np.concatenate([np.zeros((rows, self.width), dtype=np.uint8), self.tiles])
+
+        def down(c: Cell | None) -> Cell | None:
+            return None if c is None else (c[0], c[1] + rows)
+
+        return Level(
+            tiles=tiles, source=self.source, spawn=down(self.spawn), goal=down(self.goal),
+            warnings=self.warnings,
+        )
 
     def mirrored(self) -> Level:
         """Left-right mirror image (used by the symmetry property tests)."""

@@ -261,8 +261,8 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
                 for c, o in zip(cells, grid.to_flat(origins[hits]).tolist()):
                     watched[c].add(o)
         x, y, mode, gx, gy, v0y = rel
-        for dx, dy, _ in problem.chains.moves[mode][(x > gx) - (x < gx) + 1]:
-            cand = State(x + dx, y + dy, mode, gx, gy, v0y)
+        for dx, dy, _, v in problem.moves[mode][(x > gx) - (x < gx) + 1]:
+            cand = State(x + dx, y + dy, mode, gx, gy, v0y if v is None else v)
             for nxt, org in _run_batch(problem, grid, rel, cand, origins):
                 if nxt.mode == GROUNDED:
                     src_parts.append(org)

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 from ..body import BodyGrid, explain_invalid
 from ..errors import UsageError
-from ..levels.model import BottomEdge, Cell, Level
+from ..levels.model import BottomEdge, Cell, Level, TopEdge
 from ..physics import PhysicsProfile
 from . import astar as core
 from .chains import MOVES, PAPER, ChainSet
@@ -75,6 +75,39 @@ class PathResult:
         return self.status == "found"
 
 
+def open_rows(physics: PhysicsProfile, agent: tuple[int, int]) -> int:
+    """File rows of sky added above the map for ``top = open``: more than the highest rise
+    plus the body, so no arc reaches the edge above them."""
+    return int(math.ceil(physics.jump_height + EPS_ROWS)) + agent[1] + 1
+
+
+EPS_ROWS = 1e-9
+
+
+def expanded_moves(chains: ChainSet, ctx: FilterContext) -> tuple:
+    """The moves worth building per movement state and side of take-off (``ChainSet``'s
+    ``allows_move`` pruning, by the filters that apply in ``ctx``), each with the take-off
+    speed of the candidate it builds: ``(dx, dy, cost, v0y)``, ``v0y`` None to keep the
+    state's. From the ground an upward move is one entry per take-off speed of the profile
+    (``physics.jump_speeds``)."""
+    physics = ctx.physics
+    out = []
+    for mode, chain in enumerate(chains.chains):
+        live = [f for f in chain if f.applies(ctx)]
+        sides = []
+        for side in (-1, 0, 1):
+            entries = []
+            moves = [m for m in MOVES if all(f.allows_move(m[0], m[1], side) for f in live)]
+            for dx, dy, cost in moves:
+                if mode == GROUNDED and dy < 0:
+                    entries.extend((dx, dy, cost, -v) for v in physics.jump_speeds)
+                else:
+                    entries.append((dx, dy, cost, None))
+            sides.append(tuple(entries))
+        out.append(tuple(sides))
+    return tuple(out)
+
+
 def _status(outcome: core.SearchOutcome) -> str:
     return {core.FOUND: "found", core.EXHAUSTED: "unreachable", core.LIMIT: "unknown"}[outcome.status]
 
@@ -88,7 +121,10 @@ class Problem:
         factor: int = 1,
         bottom: str = BottomEdge.FLOOR,
         chains: ChainSet = PAPER,
+        top: str = TopEdge.SOLID,
     ) -> None:
+        if top not in TopEdge.ALL:
+            raise UsageError(f"--top must be one of {', '.join(TopEdge.ALL)}, got {top!r}")
         if factor < 1:
             raise UsageError(f"--factor must be a whole number >= 1, got {factor}")
         if bottom not in BottomEdge.ALL:
@@ -99,16 +135,23 @@ class Problem:
         self.factor = factor
         self.bottom = bottom
         self.chains = chains
+        self.top = top
         self.coarse_body = BodyGrid.build(level, agent, bottom)
-        if factor == 1:
+        # ``top = open``: the rows above the map are sky. The search runs on the level with
+        # enough empty rows on top that no arc reaches the (solid) edge above them; cells
+        # above the map have negative y in file cells.
+        self.top_rows = open_rows(physics, agent) if top == TopEdge.OPEN else 0
+        self.grid_level = level.padded_top(self.top_rows) if self.top_rows else level
+        if factor == 1 and not self.top_rows:
             self.body = self.coarse_body
         else:
             self.body = BodyGrid.build(
-                level.subdivided(factor), (agent[0] * factor, agent[1] * factor), bottom
+                self.grid_level.subdivided(factor), (agent[0] * factor, agent[1] * factor), bottom
             )
         # Every memo of the filters, owned here and cleared in one place (clear_caches).
         self.caches = SearchCaches()
         self.ctx = FilterContext(self.body, physics.scaled(factor), factor, caches=self.caches)
+        self.moves = expanded_moves(self.chains, self.ctx)
 
     def clear_caches(self) -> None:
         """Forget every memo of the filters (a cold start: benchmarks): the problem's own, and
@@ -126,11 +169,11 @@ class Problem:
 
     def to_fine(self, cell: Cell) -> Cell:
         n = self.factor
-        return (cell[0] * n, cell[1] * n + n - 1)
+        return (cell[0] * n, (cell[1] + self.top_rows) * n + n - 1)
 
     def to_coarse(self, fine: tuple[int, int]) -> Cell:
         n = self.factor
-        return (fine[0] // n, fine[1] // n)
+        return (fine[0] // n, fine[1] // n - self.top_rows)
 
     def check_cell(self, cell: Cell, what: str) -> None:
         """Raise a one-line UsageError if the agent cannot stand at ``cell``."""
@@ -158,21 +201,27 @@ class Problem:
             return State(x, y, GROUNDED, x, y, 0.0)
         return State(x, y, FALLING, x, y, 0.0)  # placed in mid-air: drops from rest
 
-    def step(self, state: State, dx: int, dy: int) -> State | Reject:
-        cand = State(state.x + dx, state.y + dy, state.mode, state.gx, state.gy, state.v0y)
+    def step(self, state: State, dx: int, dy: int, v0y: float | None = None) -> State | Reject:
+        """One move through the chains. ``v0y`` is the take-off speed a jump from the ground
+        starts with (a variable jump has several); by default the full jump."""
+        if v0y is None:
+            v0y = self.ctx.jump_v0y if state.mode == GROUNDED and dy < 0 else state.v0y
+        cand = State(state.x + dx, state.y + dy, state.mode, state.gx, state.gy, v0y)
         return self.chains.step(state, cand, self.ctx)
 
     def successors(self, state: State) -> list[tuple[State, float]]:
         """Physics-aware neighbours (paper, Section 3.1): each of the 8 directions becomes a
-        candidate that the chain of the current movement state accepts, transforms or drops."""
+        candidate that the chain of the current movement state accepts, transforms or drops.
+        From the ground an upward move is one candidate per take-off speed of a variable
+        jump (the candidate carries its ``v0y``)."""
         step = self.chains.step
         ctx = self.ctx
         x, y, mode, gx, gy, v0y = state
         new = tuple.__new__  # State(...) without NamedTuple's Python-level __new__
         out = []
         side = (x > gx) - (x < gx)
-        for dx, dy, cost in self.chains.moves[mode][side + 1]:
-            nxt = step(state, new(State, (x + dx, y + dy, mode, gx, gy, v0y)), ctx)
+        for dx, dy, cost, v in self.moves[mode][side + 1]:
+            nxt = step(state, new(State, (x + dx, y + dy, mode, gx, gy, v0y if v is None else v)), ctx)
             if nxt.__class__ is not Reject:
                 out.append((nxt, cost))
         return out
@@ -281,7 +330,10 @@ class Problem:
             if max(abs(dx), abs(dy)) != 1:
                 raise ValueError(f"path cells {fine_cells[i]} and {fine_cells[i + 1]} are not neighbours")
             assert state is not None
-            out = self.step(state, dx, dy)
+            if state.mode == GROUNDED and dy < 0 and len(self.ctx.physics.jump_speeds) > 1:
+                out = self._take_off(state, fine_cells, i)
+            else:
+                out = self.step(state, dx, dy)
             if out.__class__ is not Reject:
                 state = out  # type: ignore[assignment]
                 states.append(state)
@@ -310,11 +362,39 @@ class Problem:
             states[-1] = state
         return states, jumps
 
+    def _take_off(self, state: State, cells: Sequence[tuple[int, int]], i: int) -> State | Reject:
+        """A variable jump's first move on a replayed path: the highest take-off speed whose
+        air time follows the path to its next ground cell (the full jump's verdict when
+        none does)."""
+        (x0, y0), (x1, y1) = cells[i], cells[i + 1]
+        first: State | Reject | None = None
+        for speed in self.ctx.physics.jump_speeds:
+            out = self.step(state, x1 - x0, y1 - y0, -speed)
+            if first is None:
+                first = out
+            cur, j = out, i + 1
+            while cur.__class__ is not Reject and cur.mode != GROUNDED and j + 1 < len(cells):  # type: ignore[union-attr]
+                (ax, ay), (bx, by) = cells[j], cells[j + 1]
+                cur = self.step(cur, bx - ax, by - ay)  # type: ignore[arg-type]
+                j += 1
+            if cur.__class__ is not Reject:
+                return out
+        assert first is not None
+        return first
+
     def jump_verdict(self, take_off: tuple[int, int], landing: tuple[int, int]) -> Reject | None:
         """Can a full jump from ``take_off`` land on ``landing`` (fine cells), by the
         kinematics and the approximated arc alone? None when it can."""
         (gx, gy), (x, y) = take_off, landing
-        v0y = self.ctx.jump_v0y
+        first: Reject | None = None
+        for speed in self.ctx.physics.jump_speeds:  # the full jump first
+            verdict = self._jump_verdict(gx, gy, x, y, -speed)
+            if verdict is None:
+                return None
+            first = first or verdict
+        return first
+
+    def _jump_verdict(self, gx: int, gy: int, x: int, y: int, v0y: float) -> Reject | None:
         verdict = reach(self.ctx.physics, x - gx, y - gy, v0y)
         if verdict is not None:
             verdict.filter = "jump-reachability"

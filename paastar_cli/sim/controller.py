@@ -39,6 +39,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..physics import BALLISTIC_SPEEDS
 from ..search.state import GROUNDED, JUMPING, State
 from .groundtruth import find_gt_platforms
 from .simulator import DEFAULT_DT, Event, SimState, Simulator, simulator_for
@@ -69,6 +70,7 @@ class Air:
     landing: tuple[int, int]
     waypoints: tuple[Waypoint, ...]
     index: int  # position of the take-off state on the path
+    speed: float | None = None  # a jump's take-off speed |v0y| (search cells/s), from the path
 
 
 @dataclass
@@ -172,7 +174,8 @@ def plan(states: list[State]) -> list[Walk | Air]:
         kind = "jump" if (n.v0y < 0 if n.mode != GROUNDED else n.y < s.y) else "fall"
         wps = tuple(Waypoint(st.x, st.y, st.mode == JUMPING) for st in states[i + 1 : j])
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
-        out.append(Air(kind, (s.x, s.y), land, wps, i))
+        speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0) else None
+        out.append(Air(kind, (s.x, s.y), land, wps, i, speed))
         i = j
     return out
 
@@ -183,20 +186,21 @@ def plan(states: list[State]) -> list[Walk | Air]:
 class Replayer:
     """Replays plans in ``sim``; ``factor`` converts search cells to file cells in reports."""
 
-    def __init__(self, sim: Simulator, factor: int = 1) -> None:
+    def __init__(self, sim: Simulator, factor: int = 1, top_rows: int = 0) -> None:
         self.sim = sim
         self.factor = factor
+        self.top_rows = top_rows  # sky rows above the map (``top = open``): reports subtract them
         self.platforms = find_gt_platforms(sim.world, sim.agent)
         self.trajectory: list[tuple[float, float, float]] = []
 
     # helpers
     def coarse(self, c: tuple[int, int]) -> tuple[int, int]:
         n = self.factor
-        return (c[0] // n, c[1] // n)
+        return (c[0] // n, c[1] // n - self.top_rows)
 
     def _record(self, s: SimState) -> None:
         n = self.factor
-        self.trajectory.append((s.t, s.x / n, s.y / n))
+        self.trajectory.append((s.t, s.x / n, s.y / n - self.top_rows))
 
     def platform_at(self, cell: tuple[int, int]):
         x, y = cell
@@ -217,7 +221,7 @@ class Replayer:
 
     def describe_cell(self, s: SimState) -> tuple[int, int]:
         n = self.factor
-        return (math.floor(s.x / n + 1e-9), math.ceil(s.y / n - 1e-9) - 1)
+        return (math.floor(s.x / n + 1e-9), math.ceil(s.y / n - 1e-9) - 1 - self.top_rows)
 
     def walk_to(self, s: SimState, x: int, limit: float = 60.0) -> str | None:
         """Walk (grounded) until aligned with column ``x``; None on success, else a reason."""
@@ -262,18 +266,25 @@ class Replayer:
         n = self.factor
         ctx = {"k": 0, "dir": 0, "t0": st.t}
         first = True
+        reverse = sim.physics.air_control == "full"
+        press = True if air.speed is None else air.speed
+        airborne = not st.grounded
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
             move = policy(st, ctx)
             if ctx["dir"] == 0 and abs(move) > 1e-12:
                 ctx["dir"] = 1 if move > 0 else -1
-            if ctx["dir"] and move * ctx["dir"] < 0:
+            if ctx["dir"] and move * ctx["dir"] < 0 and not reverse:
                 move = 0.0
             jump = first and air.kind == "jump"
-            ev = sim.step(st, move, jump)
+            ev = sim.step(st, move, press if jump else False)
             first = False
             events.extend(ev)
-            traj.append((st.t, st.x / n, st.y / n))
-            if st.grounded and not jump:
+            traj.append((st.t, st.x / n, st.y / n - self.top_rows))
+            if not st.grounded:
+                airborne = True
+            elif airborne or (not jump and air.kind != "fall"):
+                break
+            elif st.t - ctx["t0"] > 2.0:  # a (ballistic) walk-off that never left the ground
                 break
         return st, events, traj
 
@@ -286,11 +297,13 @@ class Replayer:
         wps = list(air.waypoints)
         if not wps or (wps[-1].x, wps[-1].y) != air.landing:
             wps.append(Waypoint(air.landing[0], air.landing[1], False))
-        heading = _sign(air.landing[0] - air.take_off[0])
+        heading = 0 if p.air_control == "full" else _sign(air.landing[0] - air.take_off[0])
+
+        take_off = p.jump_speed if air.speed is None else air.speed
 
         def policy(st: SimState, ctx) -> float:
             vy = (
-                -p.jump_speed
+                -take_off
                 if (ctx.get("fresh", True) and air.kind == "jump" and st.grounded)
                 else st.vy
             )
@@ -342,12 +355,17 @@ class Replayer:
         return policy
 
     def strategies(self, air: Air):
+        p = self.sim.physics
+        if p.air_control == "none":  # ballistic: only the take-off speed can be chosen
+            fracs = sorted({k / BALLISTIC_SPEEDS for k in range(BALLISTIC_SPEEDS + 1)}
+                           | {i / EVEN_STEPS for i in range(EVEN_STEPS + 1)}, reverse=True)
+            for f in fracs:
+                yield "even", self.even_policy(air, f)
+            return
         yield "track", self.tracking_policy(air)
         yield "eager", self.tracking_policy(air, eager=True)
-        p = self.sim.physics
-        horizon = (
-            2.0 * p.jump_speed / p.gravity if air.kind == "jump" else math.sqrt(2.0 * 2 / p.gravity)
-        )
+        speed = p.jump_speed if air.speed is None else air.speed
+        horizon = 2.0 * speed / p.gravity if air.kind == "jump" else math.sqrt(2.0 * 2 / p.gravity)
         for i in range(LATE_STEPS):
             yield "late", self.late_policy(air, horizon * i / LATE_STEPS)
         for i in range(EVEN_STEPS, 0, -1):
@@ -382,7 +400,7 @@ class Replayer:
             n = self.factor
             cell = (
                 math.floor(at_event.x / n + 1e-9),
-                math.ceil(at_event.y / n - 1e-9) - 1,
+                math.ceil(at_event.y / n - 1e-9) - 1 - self.top_rows,
             )
             t = at_event.t
         else:
@@ -438,7 +456,8 @@ class Replayer:
                 first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
                 side = _sign(first.x - gx) or 1
                 why = self.walk_to(s, gx)
-                if why is None:
+                if why is None and sim.physics.air_control != "none":
+                    # (ballistic: the walk-off speed is the air speed, so the policy walks it)
                     why = self.walk_to(s, gx + side)
                 if why is not None:
                     return fail(why)
@@ -487,7 +506,7 @@ def verify_path(problem, result, dt: float = DEFAULT_DT) -> VerifyResult:
     ``problem`` in the simulator. ``executed`` is False with a divergence when some air
     time of the path could not be flown onto its landing platform."""
     sim = simulator_for(problem, dt)
-    return Replayer(sim, problem.factor).replay(list(result.fine_path))
+    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(list(result.fine_path))
 
 
 def _time_to_line(y: float, vy: float, g: float, line: float, rising: bool) -> float:

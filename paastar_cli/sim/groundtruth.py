@@ -19,9 +19,14 @@ same order of operations (x-move, then y-move, swept per axis), same tile rules 
   for any ``x`` in it. This replaces quantising ``x`` (to 1/8 cell, say): quantisation
   errs both ways, since ``v0x dt`` is not a multiple of the quantum.
 
-Air control follows the model: a jump picks a side and never reverses (``"no-reverse"``,
-the default); ``"free"`` allows reversing in the air (a common game rule the model does
-not claim). A walk-off keeps the direction it walked.
+Air control follows the profile's ``air_control`` unless given: ``steer`` is
+``"no-reverse"`` (a jump picks a side and never reverses; a walk-off keeps the direction it
+walked), ``full`` is ``"free"`` (reversing in the air allowed), ``none`` is ``"ballistic"``
+(the take-off speed is kept: every fraction ``k / 16`` of the run speed is tried, a superset
+of the model's eighths). A variable jump tries every take-off speed of the model
+(``physics.jump_speeds``) and the apexes at every quarter cell between, so the truth
+allows at least what the model may claim. ``max_fall_speed`` caps the falling speed
+exactly as the simulator does.
 
 **What "reaching ledge (x, y)" means.** paastar's position (x, y) is the box aligned with
 the cell, feet on its bottom edge. Two readings of the continuous game:
@@ -47,12 +52,14 @@ from dataclasses import dataclass, field
 
 from ..levels.model import Level
 from ..physics import PhysicsProfile
-from .simulator import DEFAULT_DT, SimState, Simulator
+from .simulator import DEFAULT_DT, SimState, Simulator, fall_step
 from .world import EPS, World
 
 DELTA = 1e-7  # an open end of an x interval is stored this far inside its bound
 READINGS = ("strict", "lenient")
-AIR_CONTROL = ("no-reverse", "free")
+AIR_CONTROL = ("no-reverse", "free", "ballistic")
+_FROM_PROFILE = {"steer": "no-reverse", "full": "free", "none": "ballistic"}
+BALLISTIC_TRUTH = 16  # air_control "none": take-off speed fractions k / 16 tried
 
 
 @dataclass(frozen=True)
@@ -77,12 +84,14 @@ class GroundTruth:
     agent: tuple[int, int] = (1, 1)
     bottom: str = "floor"
     dt: float = DEFAULT_DT
-    air_control: str = "no-reverse"
+    air_control: str | None = None  # None: from the profile's air_control
     platforms: list[GTPlatform] = field(init=False)
     edges: dict[str, dict[int, set[int]]] = field(init=False, default_factory=dict)
     stats: dict = field(init=False, default_factory=dict)
 
     def __post_init__(self) -> None:
+        if self.air_control is None:
+            self.air_control = _FROM_PROFILE[self.physics.air_control]
         if self.air_control not in AIR_CONTROL:
             raise ValueError(f"air_control must be one of {AIR_CONTROL}")
         self.world = World(self.level.tiles, self.bottom)
@@ -112,39 +121,61 @@ class GroundTruth:
         cache = self.edges.setdefault(reading, {})
         if p.index in cache:
             return cache[p.index]
-        vj = self.physics.jump_speed
         dirs = (0,) if self.air_control == "free" else (1, -1)
         take_off = [(p.x0, p.x1)] if reading == "strict" else [(p.lo, p.hi)]
         base = p.y + 1.0
         landed: set[int] = set()
-        for d in dirs:
-            self._fly(base, -vj, d, take_off, reading, landed)
+        fracs = (
+            [k / BALLISTIC_TRUTH for k in range(BALLISTIC_TRUTH + 1)]
+            if self.air_control == "ballistic"
+            else [None]
+        )
+        for vj in self.jump_speeds():
+            for d in dirs:
+                for f in fracs:
+                    self._fly(base, -vj, d, take_off, reading, landed, frac=f)
         step = self.physics.run_speed * self.dt
-        if p.walk_right:
-            hi = self._probe_x(p.x1 + 1.0, base, step)
-            self._fly(
-                base,
-                0.0,
-                1 if self.air_control != "free" else 0,
-                [(p.x1 + 1.0, hi)],
-                reading,
-                landed,
-                walked=True,
-            )
-        if p.walk_left:
-            lo = self._probe_x(p.x0 - 1.0, base, -step)
-            self._fly(
-                base,
-                0.0,
-                -1 if self.air_control != "free" else 0,
-                [(lo, p.x0 - 1.0)],
-                reading,
-                landed,
-                walked=True,
-            )
+        for f in fracs:
+            sp = step if f is None else step * f
+            if p.walk_right:
+                hi = self._probe_x(p.x1 + 1.0, base, sp)
+                self._fly(
+                    base,
+                    0.0,
+                    1 if self.air_control != "free" else 0,
+                    [(p.x1 + 1.0, hi)],
+                    reading,
+                    landed,
+                    walked=True,
+                    frac=f,
+                )
+            if p.walk_left:
+                lo = self._probe_x(p.x0 - 1.0, base, -sp)
+                self._fly(
+                    base,
+                    0.0,
+                    -1 if self.air_control != "free" else 0,
+                    [(lo, p.x0 - 1.0)],
+                    reading,
+                    landed,
+                    walked=True,
+                    frac=f,
+                )
         landed.discard(p.index)
         cache[p.index] = landed
         return landed
+
+    def jump_speeds(self) -> list[float]:
+        """Take-off speeds tried: the model's, and every quarter-cell apex between."""
+        p = self.physics
+        speeds = set(p.jump_speeds)
+        if p.variable_jump:
+            g = p.gravity
+            a = math.ceil(p.jump_height_min * 4 - 1e-9) / 4
+            while a < p.jump_height - 1e-9:
+                speeds.add(math.sqrt(2.0 * g * a))
+                a += 0.25
+        return sorted(speeds, reverse=True)
 
     def reachable_from(self, p: GTPlatform, reading: str = "strict") -> set[int]:
         seen = {p.index}
@@ -201,12 +232,17 @@ class GroundTruth:
         reading: str,
         landed: set[int],
         walked: bool = False,
+        frac: float | None = None,
     ) -> None:
         """Every step of one air time: from height ``base`` (bottom edge) with vertical
         speed ``v``, air direction ``d`` (+1 right, -1 left, 0 either way), ``x`` in
-        ``intervals``. Landings go into ``landed``; bonks start new branches."""
+        ``intervals``. Landings go into ``landed``; bonks start new branches. ``frac`` (the
+        ballistic reading): every x moves by ``frac`` of the run speed each step, toward
+        ``d``, instead of anywhere up to it."""
         _sim, g, dt = self.sim, self.physics.gravity, self.dt
+        vmax = self.physics.max_fall_speed
         step = self.physics.run_speed * dt
+        shift = 0.0 if frac is None else step * frac
         pit = self.world.bottom == "pit"
         height = self.world.height
         todo = [(base, v, d, _normalise(list(intervals)))]
@@ -221,18 +257,27 @@ class GroundTruth:
                 # x-move at the current height: each interval widens toward dd, cut by walls
                 nxt = []
                 for lo, hi in ivs:
-                    if dd >= 0:
-                        hi = self._probe_x(hi, y, step)
-                    if dd <= 0:
-                        lo = self._probe_x(lo, y, -step)
+                    if frac is not None:  # ballistic: the whole set moves (walls stop ends)
+                        if shift:
+                            lo = self._probe_x(lo, y, shift * dd)
+                            hi = self._probe_x(hi, y, shift * dd)
+                    else:
+                        if dd >= 0:
+                            hi = self._probe_x(hi, y, step)
+                        if dd <= 0:
+                            lo = self._probe_x(lo, y, -step)
                     nxt.append((lo, hi))
                 ivs = _normalise(nxt)
-                # y-move: exact sample of the parabola
+                # y-move: exact sample of the parabola (the simulator's step, capped fall)
                 k += 1
-                t = k * dt
-                y_new = b + v0 * t + 0.5 * g * t * t
+                if vmax is None:
+                    t = k * dt
+                    y_new = b + v0 * t + 0.5 * g * t * t
+                    vy_new = v0 + g * t
+                else:
+                    step_dy, vy_new = fall_step(vy, dt, g, vmax)
+                    y_new = y + step_dy
                 dy = y_new - y
-                vy_new = v0 + g * t
                 if _crosses(y, dy, self.agent[1]):
                     cont = []
                     for lo, hi in ivs:

@@ -7,14 +7,19 @@ cells/s and a ``grounded`` flag. Each step of ``dt`` seconds takes an input ``mo
 are the keyboard) and ``jump`` (pressed or not), and does, in this order:
 
 1. ``vx = move * v0x`` — the horizontal speed is instant, no acceleration (as in the model:
-   uniform motion at up to ``v0x``).
-2. A grounded agent that presses jump gets ``vy = -jump_speed`` and leaves the ground.
+   uniform motion at up to ``v0x``). With ``air_control = "none"`` an airborne agent keeps
+   the ``vx`` it had when it left the ground (ballistic); ``steer`` and ``full`` differ only
+   in what the model allows the input to do (no reversal), not in the simulator.
+2. A grounded agent that presses jump gets ``vy = -jump_speed`` and leaves the ground. A
+   variable jump's press carries the take-off speed (``jump`` a number of cells/s, clamped
+   to ``[jump_speed_min, jump_speed]``).
 3. x-move by ``vx * dt``, swept against the cells beside the box: a solid cell stops it
    flush against the cell (*wall stop*), a hazard kills it, one-way cells do not block.
 4. Grounded: if nothing is under the box any more it leaves the ground (walked off a
    ledge; it falls from rest from the next step). Airborne: y-move by
    ``vy dt + g dt^2 / 2`` then ``vy += g dt`` — exact for constant gravity, so every sample
-   lies on the true parabola — swept against the cells above or below: moving down, the
+   lies on the true parabola; with ``max_fall_speed`` the downward speed stops growing at
+   it, within the step — swept against the cells above or below: moving down, the
    first solid or one-way top the bottom edge crosses stops it (*landing*: grounded,
    ``vy = 0``); moving up, the first solid cell the top edge enters stops it flush below
    the cell (*bonk*: ``vy = 0``, it falls from there); a hazard on the way kills it.
@@ -92,17 +97,23 @@ class Simulator:
 
     # One step -----------------------------------------------------------------------------
 
-    def step(self, s: SimState, move: float = 0.0, jump: bool = False) -> list[Event]:
-        """Advance ``s`` (in place) by one step; returns what happened."""
+    def step(self, s: SimState, move: float = 0.0, jump: bool | float = False) -> list[Event]:
+        """Advance ``s`` (in place) by one step; returns what happened. ``jump`` True is
+        the full jump; a number is the take-off speed of a variable jump (cells/s)."""
         ev: list[Event] = []
         if not s.alive:
             return ev
         w, _h = self.agent
         p, dt, world = self.physics, self.dt, self.world
         move = -1.0 if move < -1.0 else 1.0 if move > 1.0 else float(move)
-        s.vx = move * p.run_speed
+        if s.grounded or p.air_control != "none":
+            s.vx = move * p.run_speed
         if jump and s.grounded:
-            s.vy = -p.jump_speed
+            speed = p.jump_speed
+            if jump is not True:
+                lo = p.jump_speed if p.jump_speed_min is None else p.jump_speed_min
+                speed = min(max(float(jump), lo), p.jump_speed)
+            s.vy = -speed
             s.grounded = False
             ev.append(Event("jump", s.t, s.x, s.y))
         # x-move, swept against the columns beside the box
@@ -120,8 +131,7 @@ class Simulator:
                     s.vy = 0.0
                     ev.append(Event("leave", s.t + dt, s.x, s.y))
             else:
-                dy = s.vy * dt + 0.5 * p.gravity * dt * dt
-                s.vy += p.gravity * dt
+                dy, s.vy = fall_step(s.vy, dt, p.gravity, p.max_fall_speed)
                 if dy > 0:
                     self._move_down(s, dy, ev)
                 elif dy < 0:
@@ -236,6 +246,21 @@ class Simulator:
         return out
 
 
+def fall_step(vy: float, dt: float, g: float, vmax: float | None) -> tuple[float, float]:
+    """(displacement, new vertical speed) over ``dt`` under gravity ``g``, the downward speed
+    capped at ``vmax`` (None: no cap).
+
+    >>> fall_step(0.0, 1.0, 2.0, None), fall_step(0.0, 1.0, 2.0, 1.0)
+    ((1.0, 2.0), (0.75, 1.0))
+    """
+    if vmax is None or vy + g * dt <= vmax:
+        return vy * dt + 0.5 * g * dt * dt, vy + g * dt
+    if vy >= vmax:
+        return vmax * dt, vmax
+    tau = (vmax - vy) / g
+    return vy * tau + 0.5 * g * tau * tau + vmax * (dt - tau), vmax
+
+
 def _column_hit(world: World, c: int, band: range) -> tuple[int, int] | None:
     """The first solid (or, failing that, hazard) cell of column ``c`` in rows ``band``."""
     hazard = None
@@ -252,7 +277,8 @@ def simulator_for(problem, dt: float = DEFAULT_DT) -> Simulator:
     """A simulator of ``problem``'s level, agent and physics, in its search cells (fine
     cells when ``factor`` > 1: the same motion, measured in smaller cells)."""
     n = problem.factor
-    world = World.of(problem.level, problem.bottom, n)
+    # the level the search runs on: with ``top = open`` it has sky rows above the map
+    world = World.of(getattr(problem, "grid_level", problem.level), problem.bottom, n)
     return Simulator(
         world, problem.physics.scaled(n), (problem.agent[0] * n, problem.agent[1] * n), dt
     )

@@ -149,7 +149,7 @@ def bonk(physics: PhysicsProfile, p: Plan, v0y: float, index: int) -> Bonk:
         )
     rise_times = physics.times_at_drop(v0y, -rise)
     t_bonk = rise_times[0] if rise_times else 0.0
-    covered = physics.run_speed * (t_bonk + math.sqrt(2.0 * drop / physics.gravity))
+    covered = physics.run_speed * (t_bonk + physics.fall_time(0.0, drop))
     need = float(adjusted_run(end[0], v0y))
     if need > covered + EPS:
         return Bonk(

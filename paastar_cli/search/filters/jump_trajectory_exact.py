@@ -72,7 +72,7 @@ import math
 
 import numpy as np
 
-from ...physics import EPS
+from ...physics import BALLISTIC_SPEEDS, EPS
 from ..context import FilterContext
 from ..state import GROUNDED, State
 from .base import Filter, Reject
@@ -155,12 +155,22 @@ class _Exact:
         h = self.h
         self.pair: dict[int, _Runs] = {}
         self.down: dict[int, _Runs] = {}
+        # Rising, only solid stops the box (a bonk: it falls from rest); where the body fits
+        # but touches a hazard it dies. ``solid_pair`` is ``pair`` without the hazards.
+        solid_free = np.asarray(ctx.body.valid, dtype=bool)
+        self.solid_pair: dict[int, _Runs] = {}
         empty = np.zeros(self.w, dtype=bool)
         for r in range(-1, h):
             a = valid[r] if 0 <= r < h else empty
             b = valid[r + 1] if 0 <= r + 1 < h else empty
             both = a & b
             self.pair[r] = _Runs(both)
+            if clear is not None and ctx.has_hazard:
+                sa = solid_free[r] if 0 <= r < h else empty
+                sb = solid_free[r + 1] if 0 <= r + 1 < h else empty
+                self.solid_pair[r] = _Runs(sa & sb)
+            else:
+                self.solid_pair[r] = self.pair[r]
             gr = ground[r] if 0 <= r < h else empty
             self.down[r] = _Runs(both & ~gr)
         self._none = _Runs(empty)
@@ -171,6 +181,9 @@ class _Exact:
 
     def pair_runs(self, r: int) -> _Runs:
         return self.pair.get(r, self._none)
+
+    def solid_pair_runs(self, r: int) -> _Runs:
+        return self.solid_pair.get(r, self._none)
 
     def down_runs(self, r: int) -> _Runs:
         return self.down.get(r, self._none)
@@ -217,21 +230,38 @@ class _Exact:
     def _reach(self, gx: int, gy: int, v0y: float, run_speed: float | None = None):
         cells: set[tuple[int, int]] = set()
         near: set[tuple[int, int]] = set()
-        self._v0x = self.physics.run_speed if run_speed is None else run_speed
-        for d in (1, -1):
+        p = self.physics
+        top = p.run_speed if run_speed is None else run_speed
+        # The horizontal motion: ``steer`` (any speed up to v0x, one way: the x set grows
+        # toward the air direction ``d``), ``full`` (either way: it grows both ways, d = 0),
+        # ``none`` (a constant take-off speed: the x set shifts, once per speed tried).
+        if p.air_control == "none":
+            self._shift = True
+            n = BALLISTIC_SPEEDS
+            plans = [(d, top * k / n) for d in (1, -1) for k in range(n, -1, -1)]
+        else:
+            self._shift = False
+            plans = [(d, top) for d in ((0,) if p.air_control == "full" else (1, -1))]
+        for d, speed in plans:
+            self._v0x = speed
+            starts: list[tuple[int, list[Interval]]] = []
             if v0y < 0:
-                pieces = [(gy, 0.0, v0y, [(float(gx), float(gx))])]
+                starts.append((d, [(float(gx), float(gx))]))
             elif self.is_ground(gx, gy):
-                x = gx + d
-                if not self.is_valid(x, gy) or self.is_ground(x, gy):
-                    continue
-                pieces = [(gy, 0.0, 0.0, [(float(x), float(x))])]
+                for side in ((1, -1) if d == 0 else (d,)):
+                    x = gx + side
+                    if self.is_valid(x, gy) and not self.is_ground(x, gy):
+                        starts.append((d, [(float(x), float(x))]))
             else:  # placed in mid-air: drops from rest where it is
-                pieces = [(gy, 0.0, 0.0, [(float(gx), float(gx))])]
-            while pieces:
-                level, t0, v, ivs = pieces.pop()
-                self._piece(level, t0, v, ivs, d, gx, gy, cells, near, pieces)
+                starts.append((d, [(float(gx), float(gx))]))
+            for dd, ivs in starts:
+                pieces = [(gy, 0.0, 0.0 if v0y >= 0 else v0y, ivs)]
+                while pieces:
+                    level, t0, v, piece = pieces.pop()
+                    self._piece(level, t0, v, piece, dd, gx, gy, cells, near, pieces)
         return cells, near
+
+    _shift = False
 
     def _instants(self, level: int, t0: float, v: float):
         """(time, row, phase) of every grid-line instant from ``level`` on: phase "up" when
@@ -249,8 +279,9 @@ class _Exact:
         apex = level - rise
         t_apex = t0 + (-v / g if v < 0 else 0.0)
         m = math.floor(apex + EPS) + 1
+        fall_time = self.physics.fall_time
         while m <= self.h:
-            yield (t_apex + math.sqrt(2.0 * max(m - apex, 0.0) / g), m, "down")
+            yield (t_apex + fall_time(0.0, max(m - apex, 0.0)), m, "down")
             m += 1
 
     def _piece(self, level, t0, v, ivs, d, gx, gy, cells, near, pieces) -> None:
@@ -260,7 +291,7 @@ class _Exact:
             if prev is not None:
                 # the stretch just flown: x sets only grow, so ``ivs`` now holds every x
                 # the box had in it, between levels prev[2] and prev[2] + 1
-                ivs = _expand(ivs, prev[1], v0x * (t - prev[0]), d)
+                ivs = _expand(ivs, prev[1], v0x * (t - prev[0]), d, self._shift)
                 for lo, hi in ivs:
                     for c in range(math.floor(lo - 1 + EPS) + 1, math.ceil(hi + 1 - EPS)):
                         near.add((c - gx, prev[2] - gy))
@@ -293,7 +324,9 @@ class _Exact:
                 ivs = _merge(self.down_runs(row).intersect(ivs))
             else:
                 band, top = self.pair_runs(row - 1), row - 1
-                bonked = _merge(band.subtract(ivs))
+                # the part whose top hits solid bonks and falls from rest; the part that
+                # fits but touches a hazard dies (a hazard is no ceiling to bounce off)
+                bonked = _merge(self.solid_pair_runs(row - 1).subtract(ivs))
                 if bonked:
                     pieces.append((row, t, 0.0, bonked))
                 ivs = _merge(band.intersect(ivs))
@@ -315,7 +348,10 @@ def _merge(ivs: list[Interval]) -> list[Interval]:
     return out
 
 
-def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int) -> list[Interval]:
+def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int, shift: bool = False) -> list[Interval]:
+    """The x set after ``reach`` cells of horizontal motion inside its run: grown toward
+    ``d`` (both ways when ``d`` is 0), or, ``shift``, moved by ``reach`` toward ``d`` and
+    stopped at the run's end (a ballistic box stops at a wall)."""
     out = []
     for lo, hi in ivs:
         run = runs.containing(lo, hi)
@@ -323,10 +359,17 @@ def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int) -> list[Inte
             out.append((lo, hi))
             continue
         a, b = run
-        if d > 0:
+        if shift:
+            if d > 0:
+                out.append((min(float(b), lo + reach), min(float(b), hi + reach)))
+            else:
+                out.append((max(float(a), lo - reach), max(float(a), hi - reach)))
+        elif d > 0:
             out.append((lo, min(float(b), hi + reach)))
-        else:
+        elif d < 0:
             out.append((max(float(a), lo - reach), hi))
+        else:
+            out.append((max(float(a), lo - reach), min(float(b), hi + reach)))
     return _merge(out)
 
 

@@ -1,6 +1,7 @@
 """Jumping and falling chains ``momentum-preservation`` (paper, Figure 5c): no horizontal
 reversal in the air, ``sign(x - x_g) * sign(dx) = -1`` is rejected. Straight above the
-take-off cell the agent may still choose either side.
+take-off cell the agent may still choose either side. With ``air_control = "full"`` the
+agent may turn back, and the filter does not apply.
 
 PASS (J drifts further right of take-off G)::
 
@@ -24,6 +25,11 @@ class MomentumPreservation(Filter):
     id = "momentum-preservation"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True
+
+    @staticmethod
+    def applies(ctx: FilterContext) -> bool:
+        """``air_control = "full"`` lets the agent turn back in the air: nothing to check."""
+        return ctx.physics.air_control != "full"
 
     @staticmethod
     def allows_move(dx: int, dy: int, side: int) -> bool:
