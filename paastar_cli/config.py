@@ -22,7 +22,12 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     agent = "1x1"                     # WxH cells
     factor = 1                        # 1..8
     bottom = "floor"                  # floor | pit
+    top = "open"                      # open | solid (sky or a ceiling above the map)
     tile_size = 1                     # PNG pixels per cell
+    jump_height_min = 1.0             # cells: the lowest jump (= jump_height: fixed impulse)
+    air_control = "steer"             # none | steer | full
+    max_fall_speed = "none"           # cells/s, or "none"
+    coyote_time = 0.0                 # s a jump may start after walking off a ledge
 
     [profiles.swim]                   # named profiles: [physics], then these keys
     jump_height = 6.0                 # (a profile may have its own preset)
@@ -81,9 +86,12 @@ from .physics import (
     DEFAULT_GRAVITY,
     DEFAULT_JUMP_DISTANCE,
     DEFAULT_JUMP_HEIGHT,
+    DEFAULT_JUMP_HEIGHT_MIN,
     PhysicsProfile,
     resolve_profile,
 )
+from .physics import AIR_CONTROLS, DEFAULT_AIR_CONTROL
+from .levels.model import TopEdge
 
 CONFIG_FILE = "paastar.toml"
 PYPROJECT = "pyproject.toml"
@@ -98,6 +106,12 @@ PHYSICS_KEYS = (
     "factor",
     "bottom",
     "tile_size",
+    # issue 10's mechanics (documented in paastar_cli/physics.py)
+    "jump_height_min",
+    "air_control",
+    "max_fall_speed",
+    "coyote_time",
+    "top",
 )
 PHYSICS_DEFAULTS: dict[str, Any] = {
     "jump_height": DEFAULT_JUMP_HEIGHT,
@@ -109,6 +123,15 @@ PHYSICS_DEFAULTS: dict[str, Any] = {
     "factor": 1,
     "bottom": BottomEdge.FLOOR,
     "tile_size": 1,
+    # A variable jump by default (nearly every platformer has one): raising jump_height
+    # never takes a reachable target away (tests/search/test_monotonic.py).
+    "jump_height_min": DEFAULT_JUMP_HEIGHT_MIN,
+    "air_control": DEFAULT_AIR_CONTROL,
+    "max_fall_speed": None,  # no terminal velocity (the paper's parabola)
+    "coyote_time": 0.0,
+    # The rows above a level are sky, as in most platformers (Super Mario Bros. among them);
+    # a level that wants a ceiling draws it, or says top = "solid" (the paper's reading).
+    "top": TopEdge.OPEN,
 }
 # Each replaces the other: the higher layer's wins.
 PAIRS = (("jump_height", "jump_speed"), ("jump_distance", "run_speed"))
@@ -198,6 +221,24 @@ def check_physics_value(key: str, value: Any) -> Any:
         if value not in BottomEdge.ALL:
             raise ValueError(f"must be one of {', '.join(BottomEdge.ALL)}, got {value!r}")
         return value
+    if key == "top":
+        if value not in TopEdge.ALL:
+            raise ValueError(f"must be one of {', '.join(TopEdge.ALL)}, got {value!r}")
+        return value
+    if key == "jump_height_min":
+        return _positive(value, "cells")
+    if key == "air_control":
+        if value not in AIR_CONTROLS:
+            raise ValueError(f"must be one of {', '.join(AIR_CONTROLS)}, got {value!r}")
+        return value
+    if key == "max_fall_speed":
+        if value is None or value == "none":
+            return None
+        return _positive(value, "cells/s")
+    if key == "coyote_time":
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+            raise ValueError(f"must be a number of seconds >= 0, got {value!r}")
+        return float(value)
     raise KeyError(key)
 
 
@@ -899,8 +940,16 @@ class Settings:
         name of the profile they came from)."""
         v = self.physics_value
         return resolve_profile(
-            v("jump_height"), v("jump_distance"), v("gravity"), v("run_speed"), v("jump_speed")
+            v("jump_height"), v("jump_distance"), v("gravity"), v("run_speed"), v("jump_speed"),
+            jump_height_min=v("jump_height_min"),
+            air_control=v("air_control"),
+            max_fall_speed=v("max_fall_speed"),
+            coyote_time=v("coyote_time"),
         )
+
+    @property
+    def top(self) -> str:
+        return str(self.physics_value("top"))
 
     @property
     def agent(self) -> tuple[int, int]:

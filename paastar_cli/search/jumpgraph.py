@@ -212,9 +212,8 @@ class BatchGrid:
 
 
 def _run_batch(problem: Problem, grid: BatchGrid, state: State, cand: State, origins: np.ndarray):
-    chains = problem.chains
     branches = [(cand, origins)]
-    for f in (*chains.chains[state.mode], *chains.post):
+    for f in problem.live_filters[state.mode]:
         out = []
         for c, org in branches:
             if not len(org):

@@ -152,6 +152,12 @@ class Problem:
         self.caches = SearchCaches()
         self.ctx = FilterContext(self.body, physics.scaled(factor), factor, caches=self.caches)
         self.moves = expanded_moves(self.chains, self.ctx)
+        # per movement state, the chain and post-filters that apply here (the jump graph's
+        # batch builder runs these, as ChainSet.step does)
+        self.live_filters = tuple(
+            tuple(f for f in (*chain, *self.chains.post) if f.applies(self.ctx))
+            for chain in self.chains.chains
+        )
 
     def clear_caches(self) -> None:
         """Forget every memo of the filters (a cold start: benchmarks): the problem's own, and

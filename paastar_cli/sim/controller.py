@@ -333,6 +333,22 @@ class Replayer:
 
         return policy
 
+    def detour_policy(self, air: Air, via: int):
+        """``full`` air control: run to column ``via`` first, and once there and no lower
+        than the landing (or already falling), run to the landing column."""
+        v0x, dt = self.sim.physics.run_speed, self.sim.dt
+        line = air.landing[1] + 1.0
+
+        def policy(st: SimState, ctx) -> float:
+            if not ctx.get("back"):
+                if abs(st.x - via) < 1e-9 and (st.y <= line + 1e-9 or st.vy > 0):
+                    ctx["back"] = True
+                else:
+                    return max(-1.0, min(1.0, (via - st.x) / (v0x * dt)))
+            return max(-1.0, min(1.0, (air.landing[0] - st.x) / (v0x * dt)))
+
+        return policy
+
     def late_policy(self, air: Air, hold: float):
         v0x, dt = self.sim.physics.run_speed, self.sim.dt
         target = float(air.landing[0])
@@ -364,6 +380,10 @@ class Replayer:
             return
         yield "track", self.tracking_policy(air)
         yield "eager", self.tracking_policy(air, eager=True)
+        if p.air_control == "full":  # out round an obstacle and back: via each column first
+            cols = {w.x for w in air.waypoints} | {air.take_off[0] + k for k in (-2, -1, 1, 2)}
+            for c in sorted(cols - {air.landing[0]}, key=lambda c: abs(c - air.landing[0])):
+                yield "detour", self.detour_policy(air, c)
         speed = p.jump_speed if air.speed is None else air.speed
         horizon = 2.0 * speed / p.gravity if air.kind == "jump" else math.sqrt(2.0 * 2 / p.gravity)
         for i in range(LATE_STEPS):

@@ -82,7 +82,13 @@ def with_margin(physics: PhysicsProfile, margin: float) -> PhysicsProfile:
             f"--margin {margin:g} leaves no jump (height {physics.jump_height:.2f}, distance "
             f"{physics.jump_distance:.2f} cells)"
         )
-    return PhysicsProfile.from_jump(h, d, physics.gravity)
+    shrunk = PhysicsProfile.from_jump(h, d, physics.gravity)
+    low = physics.jump_speed_min
+    if low is not None:
+        low = min(low, shrunk.jump_speed)
+    return physics.with_mechanics(
+        run_speed=shrunk.run_speed, jump_speed=shrunk.jump_speed, jump_speed_min=low
+    )
 
 
 def _bisect(ok, hi: float, steps: int) -> float:
