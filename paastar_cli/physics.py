@@ -23,8 +23,9 @@ Mechanics beyond the paper's (issue 10), each a setting with a unit, its default
   speed is any value from ``jump_speed_min`` to ``jump_speed`` (a short press gives a low
   arc), so the apex is anywhere from ``jump_height_min`` to ``jump_height``; the search
   chooses. It tries the apexes in :attr:`PhysicsProfile.jump_speeds`: ``jump_height``,
-  ``jump_height_min`` and every whole cell between — a whole-cell apex is the highest arc
-  under a ceiling that many cells up, which is what a grid can tell apart. Unset (the
+  ``jump_height_min`` and every whole cell of the level between (at ``--factor 2`` still
+  every whole level cell, not every fine cell) — a whole-cell apex is the highest arc under
+  a ceiling that many cells up, which is what a grid of that level tells apart. Unset (the
   library's profile, and the paper's) is the fixed impulse; the command line's default
   profile sets 1 cell (``DEFAULT_JUMP_HEIGHT_MIN``: nearly every platformer has a short hop;
   small Mario's shortest is 1.63 of 4.16 tiles, ../specs/mario-ai-framework-physics.md).
@@ -71,6 +72,10 @@ class PhysicsProfile:
     air_control: str = DEFAULT_AIR_CONTROL  # none | steer | full
     max_fall_speed: float | None = None  # cells / s; None: no terminal velocity
     coyote_time: float = 0.0  # s
+    # the variable jump's apexes are tried every ``apex_step`` cells (whole cells of the
+    # level file: ``scaled`` keeps the step in file cells, so a finer --factor does not
+    # multiply the jumps tried)
+    apex_step: float = 1.0
 
     def __post_init__(self) -> None:
         for name in ("gravity", "run_speed", "jump_speed"):
@@ -157,8 +162,12 @@ class PhysicsProfile:
         """
         if not self.variable_jump:
             return (self.jump_speed,)
-        lo, hi = self.jump_height_min, self.jump_height
-        apexes = [hi] + [float(k) for k in range(math.ceil(hi - EPS) - 1, 0, -1) if lo + EPS < k < hi - EPS]
+        lo, hi, step = self.jump_height_min, self.jump_height, self.apex_step
+        apexes = [hi]
+        k = math.ceil(hi / step - EPS) - 1
+        while k * step > lo + EPS:
+            apexes.append(k * step)
+            k -= 1
         apexes.append(lo)
         return tuple(math.sqrt(2.0 * self.gravity * a) for a in apexes)
 
@@ -177,6 +186,7 @@ class PhysicsProfile:
             air_control=self.air_control,
             max_fall_speed=None if self.max_fall_speed is None else self.max_fall_speed * factor,
             coyote_time=self.coyote_time,
+            apex_step=self.apex_step * factor,
         )
 
     def with_mechanics(self, **changes) -> PhysicsProfile:

@@ -11,7 +11,8 @@ which part is at fault — the preset, the legend or the engine — as far as we
 
 Physics: ``smb-small-mario`` for every game (the only game preset shipped; Pit's and Mega
 Man's jumps are not modelled), at its factor 2 for Super Mario Bros. and at factor 1 for the
-taller Kid Icarus and Mega Man levels, which keeps the whole module to about 20 s of CPU.
+taller Kid Icarus and Mega Man levels, in the command line's default mode: ``--trajectory
+exact`` and the default mechanics (a variable jump, open sky above the map).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from paastar_cli.analysis.levelcheck import CheckReport, check_level
 from paastar_cli.commands.common import load_configured, problem_for
 from paastar_cli.config import CommandLine, Settings, resolve
 from paastar_cli.levels import Level
+from paastar_cli.search.chains import DEFAULT_TRAJECTORY
 
 CORPUS = Path(__file__).resolve().parents[2].parent / "shared" / "corpus"
 VGLC = CORPUS / "vglc"
@@ -44,9 +46,18 @@ LADDER = (
     "is beside one); paastar has no ladder mechanic, so vglc-megaman reads ladders as air, as "
     "documented. Not the preset."
 )
+SHAFT = (
+    "legend/engine: the reference route climbs the 2-wide shaft at x 148-149 from row 59 to "
+    "row 47 (12 rows, no ledge in it), which no jump of the preset can rise; in the game "
+    "that is a climb, and the VGLC file marks no ladder there. The only route cell left "
+    "unreached is (150, 48), the top of the pillar beside the shaft's top. (Paper mode "
+    "reported it reached through its approximated arc lines; the exact sweep does not.)"
+)
 KNOWN = {
     "kidicarus_1": WRAP,
     "kidicarus_3": WRAP,
+    "kidicarus_4": WRAP,  # the route at row 57 runs from column 0 into columns 11-15
+    "megaman_1_5": SHAFT,
     "megaman_1_1": LADDER,
     "megaman_1_10": LADDER,
     "megaman_1_2": LADDER,
@@ -83,7 +94,11 @@ def _checked(game: str, name: str, factor: int | None) -> tuple[Level, Settings,
     settings = resolve(path, None, cli)
     level = load_configured(path, settings)
     report = check_level(
-        problem_for(level, settings), level.spawn, level.goal, engine="fast", explain=game == "smb"
+        problem_for(level, settings, DEFAULT_TRAJECTORY),
+        level.spawn,
+        level.goal,
+        engine="fast",
+        explain=game == "smb",
     )
     return level, settings, report
 
@@ -144,12 +159,12 @@ def test_reference_route_is_reachable(
 @pytest.mark.xfail(
     strict=True,
     reason=(
-        "engine, at factor 1: from the top of the staircase (70, 9) the only arc paastar "
-        "allows rises the full 5 rows and hits the brick at (75, 5); VGLC's route goes under "
-        "it with a 4-row hop, and in the game Mario can cut his jump short (let go of A) or "
-        "overhang the ledge. paastar's jumps have a fixed impulse (the paper's model) and at "
-        "factor 1 whole-cell positions; the preset's factor 2 lets the body overhang half a "
-        "tile and finds the route. Not the legend; the preset's numbers are the game's."
+        "engine, at factor 1: positions are whole cells, so the body cannot overhang a "
+        "ledge, and the route's take-offs from the staircase after (70, 9) need the half-tile "
+        "overhang that Mario's 0.5-tile box has (the variable jump gives the 4-row hop under "
+        "the brick at (75, 5), but not the overhang). The preset's factor 2 lets the body "
+        "overhang half a tile and finds the route. Not the legend; the preset's numbers are "
+        "the game's."
     ),
 )
 def test_smb_3_1_goal_at_factor_1() -> None:

@@ -472,7 +472,10 @@ class JumpTrajectoryExact(Filter):
         for which, mask in ((0, on_ground), (1, ~on_ground)):
             members = index[which].get((cand.x, cand.y))
             if members is not None:
-                keep |= mask & np.isin(origins, members)
+                # membership in a sorted array (np.isin sorts both sides every call)
+                at = np.searchsorted(members, origins)
+                at[at == len(members)] = 0
+                keep |= mask & (members[at] == origins)
         return [(cand, origins[keep])]
 
 
