@@ -71,6 +71,26 @@ from paastar_cli.sim.world import subdivide
 PROFILES = [(4.0, 6.0), (3.5, 6.5), (2.0, 6.0), (5.0, 5.0), (4.5, 8.5)]  # (H, D) cells
 AGENTS = [(1, 1), (1, 1), (1, 2), (2, 1)]
 MODES = ("paper", "exact")
+# issue 10's mechanics, each applied to every profile of the suite (--mechanic NAME, or
+# --mechanics for the per-mechanic table). Values: PhysicsProfile changes (speeds in cells/s
+# of the profile's own jump height: "hop" is a 1-cell lowest jump) and the top edge.
+MECHANICS = {
+    "none": ({}, "solid"),
+    "variable-jump": ({"jump_height_min": 1.0}, "solid"),
+    "air-full": ({"air_control": "full"}, "solid"),
+    "air-none": ({"air_control": "none"}, "solid"),
+    "max-fall-speed": ({"max_fall_speed": 12.0}, "solid"),
+    "top-open": ({}, "open"),
+    "default": ({"jump_height_min": 1.0}, "open"),  # the command line's default profile
+}
+
+
+def with_mechanic(phys: PhysicsProfile, mechanic: str) -> PhysicsProfile:
+    changes = dict(MECHANICS[mechanic][0])
+    hmin = changes.pop("jump_height_min", None)
+    if hmin is not None:
+        changes["jump_speed_min"] = min((2 * phys.gravity * hmin) ** 0.5, phys.jump_speed)
+    return phys.with_mechanics(**changes) if changes else phys
 READINGS = ("strict", "lenient")
 
 
@@ -204,16 +224,17 @@ def classify_fn(problem: Problem, reach: dict, gt: GroundTruth, pair) -> str:
 
 
 def run_level(args):
-    (name, spec, (H, D), agent, bottom, eps, sample, dt, factor) = args
+    (name, spec, (H, D), agent, bottom, eps, sample, dt, factor, mechanic) = args
     t0 = time.perf_counter()
     level = load(spec)
-    phys = PhysicsProfile.from_jump(H, D)
+    top = MECHANICS[mechanic][1]
+    phys = with_mechanic(PhysicsProfile.from_jump(H, D), mechanic)
     ledges = ledge_cells(level, agent, bottom)
     pairs = [(a, b) for a in ledges for b in ledges if a != b]
     problems = {
-        "paper": Problem(level, phys, agent=agent, bottom=bottom, factor=factor, chains=PAPER),
+        "paper": Problem(level, phys, agent=agent, bottom=bottom, factor=factor, chains=PAPER, top=top),
         "exact": Problem(
-            level, phys, agent=agent, bottom=bottom, factor=factor, chains=exact_chains()
+            level, phys, agent=agent, bottom=bottom, factor=factor, chains=exact_chains(), top=top
         ),
     }
     said = {}
@@ -232,13 +253,15 @@ def run_level(args):
             if which not in truths:
                 prof = {
                     "nominal": phys,
-                    "weak": PhysicsProfile.from_jump(H - eps, D - eps),
-                    "strong": PhysicsProfile.from_jump(H + eps, D + eps),
+                    "weak": with_mechanic(PhysicsProfile.from_jump(H - eps, D - eps), mechanic),
+                    "strong": with_mechanic(PhysicsProfile.from_jump(H + eps, D + eps), mechanic),
                 }[which]
                 # At factor N the truth plays the same game measured in 1/N cells, so that
-                # "aligned" means aligned with a fine cell, as PAA*'s positions are.
+                # "aligned" means aligned with a fine cell, as PAA*'s positions are; with an
+                # open top, on the level with the problem's sky rows (the same fine cells).
                 n = factor
-                fine_level = Level(tiles=subdivide(level.tiles, n)) if n > 1 else level
+                grid = problems["paper"].grid_level
+                fine_level = Level(tiles=subdivide(grid.tiles, n)) if n > 1 else grid
                 truths[which] = GroundTruth(
                     fine_level,
                     prof.scaled(n) if n > 1 else prof,
@@ -390,6 +413,43 @@ def rate(num: int, den: int) -> str:
     return "-" if den == 0 else f"{100.0 * num / den:.2f}%"
 
 
+def mechanics_table(a, argv) -> int:
+    """One suite run per mechanic; the strict reading's FP and FN of both modes, and the
+    replays of the exact mode's sampled true positives."""
+    info = machine_info()
+    print(f"machine: {info['platform']}, {info['implementation']} {info['python']}, cpu_count={info['cpu_count']}")
+    cmd = "python benchmarks/fpfn.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    print(f"command: {cmd.strip()}")
+    header = f"{'mechanic':<15} {'pairs':>6} {'true':>6} {'exact':>6} {'FP':>4} {'FN':>5} {'FN rate':>8} {'paper FP':>8} {'replays':>9} {'s':>5}"
+    print(header)
+    print("-" * len(header))
+    for mech in MECHANICS:
+        t0 = time.perf_counter()
+        items = [
+            (name, spec, prof, agent, bottom, a.epsilon, a.replay_sample, a.dt, a.factor, mech)
+            for name, spec, prof, agent, bottom in suite(a.levels, a.seed0, a.tiles)
+            if not (a.no_examples and spec[0] == "file")
+        ]
+        if a.jobs > 1:
+            with multiprocessing.Pool(a.jobs) as pool:
+                results = pool.map(run_level, items, chunksize=4)
+        else:
+            results = [run_level(it) for it in items]
+        ex, pa, rep = Counter(), Counter(), Counter()
+        for r in results:
+            ex.update(r["rows"][("exact", "strict")])
+            pa.update(r["rows"][("paper", "strict")])
+            rep.update(r["replays"])
+        flown = rep[("exact", "tp", "executed")]
+        tried = flown + rep[("exact", "tp", "failed")]
+        fn_den = ex["true"] - ex["borderline_true"]
+        print(
+            f"{mech:<15} {ex['pairs']:>6} {ex['true']:>6} {ex['said']:>6} {ex['fp']:>4} {ex['fn']:>5} "
+            f"{rate(ex['fn'], fn_den):>8} {pa['fp']:>8} {f'{flown}/{tried}':>9} {time.perf_counter() - t0:>5.0f}"
+        )
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--levels", type=int, default=500)
@@ -410,6 +470,10 @@ def main(argv=None) -> int:
         help="sprinkle one-way platforms and hazards on the generated levels",
     )
     ap.add_argument("--list", action="store_true", help="list every FP and FN of both readings")
+    ap.add_argument("--mechanic", choices=sorted(MECHANICS), default="none",
+                    help="apply one of issue 10's mechanics to every profile")
+    ap.add_argument("--mechanics", action="store_true",
+                    help="instead: the exact mode's strict FP/FN per mechanic (one suite run each)")
     ap.add_argument("--json", type=Path)
     ap.add_argument(
         "--dt-study",
@@ -422,9 +486,11 @@ def main(argv=None) -> int:
         dt_study(a.dt_study, a.seed0, a.jobs)
         return 0
 
+    if a.mechanics:
+        return mechanics_table(a, argv)
     t0 = time.perf_counter()
     items = [
-        (name, spec, prof, agent, bottom, a.epsilon, a.replay_sample, a.dt, a.factor)
+        (name, spec, prof, agent, bottom, a.epsilon, a.replay_sample, a.dt, a.factor, a.mechanic)
         for name, spec, prof, agent, bottom in suite(a.levels, a.seed0, a.tiles)
         if not (a.no_examples and spec[0] == "file")
     ]
