@@ -157,7 +157,7 @@ def test_check_and_batch_decide_alike(path):
 
 
 def test_registration_lines_work():
-    """What filters/__init__.py will do: the filter resolves and the chains build by id."""
+    """The exact filter and the chains of exact_chain_ids() build a working chain set by id."""
     exact = JumpTrajectoryExact()
     chains = exact_chain_ids()
     resolved = tuple(

@@ -1,0 +1,640 @@
+"""The core pipeline: one level walked forward once, for ``check``, ``path`` and ``diff``.
+
+    path ─settings─▶ Settings ─load─▶ Level ─grid─▶ Problem (one collision grid)
+         ─markers─▶ spawn, goal ─engine─▶ CheckReport / RouteReport ─replay─▶ verification
+         ─▶ FileResult / RouteResult / DiffResult ─▶ a reporter
+
+Settings are resolved once per file; the collision grid is built once (the legend's spawn
+and goal placements use the problem's own ground grid); ``--verify`` replays the paths the
+engine already found (see :mod:`paastar_cli.sim.verify`). Nothing here prints or exits:
+bad input raises :class:`~paastar_cli.errors.PaastarError`, and :func:`check_file` turns
+it into its file's error so one bad file never stops the others. The commands in
+``paastar_cli/commands/`` parse options, call these functions and pick a reporter.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from . import presets
+from .analysis.diff import LevelDiff, diff_reports
+from .analysis.engines import make_engine
+from .analysis.levelcheck import CheckReport, check_level, with_fail_on
+from .analysis.route import RouteReport, analyse_route
+from .analysis.rules import DEFAULT_FAIL_ON
+from .config import CommandLine, Resolver, Settings, show
+from .errors import LevelError, PaastarError, UsageError, internal_error_line
+from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
+from .levels import Level, load_level
+from .levels.image import PNG_SIGNATURE, load_png
+from .levels.model import Cell
+from .physics import PhysicsProfile
+from .search.context import FilterContext
+from .search.filters import DEFAULT_TRAJECTORY
+from .search.problem import DEFAULT_MAX_EXPANSIONS, Problem
+
+Progress = Callable[[int, int], None]
+
+# Settings, loading and the problem ----------------------------------------------------------
+
+
+def resolver(config: Path | None, no_config: bool) -> Resolver:
+    """The configuration resolver: ``config`` for every level, none with ``no_config``,
+    else the nearest ``paastar.toml`` / ``pyproject.toml [tool.paastar]`` above each level."""
+    return Resolver(config=config, isolated=no_config)
+
+
+def is_png(path: Path) -> bool:
+    """Whether ``path`` starts with the PNG signature (an unreadable file is not)."""
+    try:
+        with path.open("rb") as f:
+            return f.read(len(PNG_SIGNATURE)) == PNG_SIGNATURE
+    except OSError:
+        return False  # load_level reports it
+
+
+def load(path: Path, settings: Settings) -> Level:
+    """Load a level with the legend of ``settings`` (the text legend, or for a PNG its
+    colour legend and tile size; for the level editors' formats their ``[ldtk]``,
+    ``[godot]``, ``[ogmo]`` names), markers as the file gives them."""
+    if is_png(path):
+        return load_png(path, settings.tile_size, settings.png_legend())
+    return load_level(
+        path, tile_size=settings.tile_size, legend=settings.text_legend(), editors=settings.editor_options()
+    )
+
+
+def problem_for(level: Level, settings: Settings, trajectory: str = "paper", margin: float = 0.0) -> Problem:
+    """The search problem for ``level`` under ``settings``, with the ``--trajectory`` mode's
+    chains and the physics shrunk by ``--margin`` cells."""
+    from .search.filters import chains_for
+    from .sim.margins import with_margin
+
+    try:
+        physics = with_margin(settings.physics, margin)
+        chains = chains_for(trajectory)
+    except (ValueError, KeyError) as exc:
+        raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
+    check_physics_fits(level, settings)
+    check_memory(level, settings.factor)
+    try:
+        return Problem(level, physics, settings.agent, settings.factor, settings.bottom, chains=chains, top=settings.top)
+    except ValueError as exc:
+        raise LevelError(f"{level.source}: {exc}") from None
+
+
+def check_physics_fits(level: Level, settings: Settings) -> None:
+    """The one place where what the profile derives is checked against the level (issue 17):
+    :func:`paastar_cli.physics.level_bound_error`, with the keys and flags that set the
+    profile named in the message."""
+    from .physics import level_bound_error
+
+    problem = level_bound_error(settings.physics, level.height, level.width)
+    if problem is not None:
+        raise UsageError(f"{level.source or 'level'}: {problem} ({physics_sources(settings)})")
+
+
+def check_memory(level: Level, factor: int) -> None:
+    """Refuse a level whose search cells alone would exceed the --max-memory budget
+    (:mod:`paastar_cli.memory`, step 1), before anything is allocated for them."""
+    from . import memory
+
+    what = f"{level.source or 'level'}: {level.width} x {level.height} cells at factor {factor}"
+    refusal = memory.over_budget(what, memory.grid_estimate(level.width, level.height, factor), memory.budget())
+    if refusal is not None:
+        raise LevelError(refusal)
+
+
+def check_graph_memory(path: Path, problem: Problem) -> None:
+    """Step 2 of the estimate, before the fast engine builds its ground graph."""
+    from . import memory
+
+    refusal = memory.over_budget(f"{path}: the ground graph", memory.reach_estimate(problem), memory.budget())
+    if refusal is not None:
+        raise LevelError(refusal)
+
+
+def out_of_memory(path: Path | str) -> str:
+    """The error for a level whose search ran out of the --max-memory budget anyway."""
+    from . import memory
+
+    return (
+        f"{path}: out of memory within the --max-memory budget of {memory.show_size(memory.budget())} "
+        "(the estimate was too low); raise --max-memory, or lower --factor"
+    )
+
+
+def physics_sources(settings: Settings) -> str:
+    """``"set by jump_height = 1e+20 from command line (--jump-height)"``: the profile's
+    inputs that are not defaults, with where each came from."""
+    given = []
+    for key in ("jump_height", "jump_distance", "gravity", "run_speed", "jump_speed"):
+        s = settings.values.get(f"physics.{key}")
+        if s is not None and s.value is not None and s.source != "default":
+            given.append(f"{key} = {s.value:g} from {s.source}")
+    return "set by " + ", ".join(given) if given else "the default profile"
+
+
+def with_physics(problem: Problem, physics: PhysicsProfile) -> Problem:
+    """``problem`` under another profile, sharing its collision grid (``--verify`` with
+    ``--margin`` replays the shrunk profile's paths under the real one)."""
+    if physics == problem.physics:
+        return problem
+    other = copy.copy(problem)
+    other.physics = physics
+    other.ctx = FilterContext(problem.body, physics.scaled(problem.factor), problem.factor)
+    return other
+
+
+def place_markers(level: Level, settings: Settings, problem: Problem, png: bool) -> Level:
+    """``level`` with the spawn or goal the legend asks to place (``leftmost``, ...) put
+    among the agent's ground positions of ``problem``'s grid."""
+    spawn, goal = settings.placements(png)
+    if spawn is None and goal is None:
+        return level
+    return presets.place_markers(level, spawn, goal, problem.coarse_body.ground)
+
+
+@dataclass(frozen=True)
+class Loaded:
+    """A level ready to search: its settings, the level with its markers, and the problem."""
+
+    settings: Settings
+    level: Level
+    problem: Problem
+    png: bool
+
+
+def prepare(
+    path: Path, settings: Settings, trajectory: str = DEFAULT_TRAJECTORY, margin: float = 0.0
+) -> Loaded:
+    """Load ``path``, build its one collision grid and problem, and place its markers."""
+    png = is_png(path)
+    return prepare_level(load(path, settings), settings, trajectory, margin, png)
+
+
+def prepare_level(
+    level: Level,
+    settings: Settings,
+    trajectory: str = DEFAULT_TRAJECTORY,
+    margin: float = 0.0,
+    png: bool = False,
+) -> Loaded:
+    """:func:`prepare` for a level already in memory (the Python API's way in)."""
+    problem = problem_for(level, settings, trajectory, margin)
+    return Loaded(settings, place_markers(level, settings, problem, png), problem, png)
+
+
+def load_configured(path: Path, settings: Settings) -> Level:
+    """The level of ``path`` under ``settings`` with its markers placed (no search)."""
+    png = is_png(path)
+    level = load(path, settings)
+    spawn, goal = settings.placements(png)
+    if spawn is None and goal is None:
+        return level
+    from .body import BodyGrid
+
+    try:
+        ground = BodyGrid.build(level, settings.agent, settings.bottom).ground
+    except ValueError as exc:
+        raise LevelError(f"{path}: {exc}") from None
+    return presets.place_markers(level, spawn, goal, ground)
+
+
+def marker_label(path: Path, settings: Settings, name: str) -> str:
+    """`` 'S'`` or `` #00ff00`` — the marker a level of this format would have — or ``""``."""
+    value = settings[f"legend.png.{name}" if is_png(path) else f"legend.{name}"]
+    if isinstance(value, tuple):
+        return " " + show(value).strip('"')
+    return f" {value!r}" if len(value) == 1 else ""
+
+
+# check ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CheckOptions:
+    """What every file of one ``check`` run shares; picklable, so ``--jobs`` can send it
+    to a worker."""
+
+    cli: CommandLine | None = None
+    config: Path | None = None
+    no_config: bool = False
+    spawn: Cell | None = None
+    goal: Cell | None = None
+    all_pairs: bool = False
+    engine: str = "fast"
+    max_states: int = DEFAULT_MAX_EXPANSIONS
+    trajectory: str = DEFAULT_TRAJECTORY
+    margin: float = 0.0
+    verify: bool = False
+    suggest: bool = False  # --suggest: repair the findings that fail the run
+    suggest_unreachable: bool = False  # --suggest-unreachable: and every unreachable platform
+
+
+@dataclass(frozen=True)
+class FileResult:
+    """One file's ``check``: its report (``None`` when it could not be checked, ``error``
+    then says why in one line), the level's load warnings and the ``--fail-on`` categories
+    its settings gave. ``report.verify`` holds the replays under ``--verify``."""
+
+    path: str
+    report: CheckReport | None = None
+    error: str | None = None
+    warnings: tuple[str, ...] = ()
+    fail_on: tuple[str, ...] = ()
+    # An unexpected exception (a bug, exit code 3): ``error`` is then the one
+    # ``internal error: ...`` line and ``traceback`` the text ``--debug`` shows.
+    internal: bool = False
+    traceback: str | None = None
+
+    @property
+    def failing(self) -> bool:
+        """A finding of a ``--fail-on`` category (an error is not "failing": see exit codes)."""
+        return self.report is not None and self.report.failing
+
+
+def check_file(
+    path: Path,
+    options: CheckOptions,
+    image: Path | None = None,
+    progress: Progress | None = None,
+) -> FileResult:
+    """Check one file. Never raises for bad input: the error is this file's result."""
+    try:
+        # A bad configuration is this file's error, like a bad level.
+        settings = resolver(options.config, options.no_config).resolve(path, options.cli)
+        loaded = prepare(path, settings, options.trajectory, options.margin)
+        report = check_loaded(loaded, options, image, progress)
+        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on)
+    except PaastarError as exc:
+        return FileResult(str(path), None, str(exc))
+    except MemoryError:  # past --max-memory's address-space cap: this file only, never a kill
+        return FileResult(str(path), None, out_of_memory(path))
+    except Exception as exc:  # noqa: BLE001 - a bug in one file never stops the others
+        import traceback
+
+        return FileResult(
+            str(path), None, internal_error_line(exc, f"checking {path}"), internal=True,
+            traceback="".join(traceback.format_exception(exc)),
+        )
+
+
+def check_loaded(
+    loaded: Loaded,
+    options: CheckOptions,
+    image: Path | None = None,
+    progress: Progress | None = None,
+) -> CheckReport:
+    """The check of a prepared level (:func:`prepare` / :func:`prepare_level`): engine,
+    findings under the settings' ``fail_on``, ``--verify`` replays, the picture. Raises
+    :class:`PaastarError` on bad input; :func:`check_file` and the Python API call it."""
+    level, problem, settings = loaded.level, loaded.problem, loaded.settings
+    spawn, goal = options.spawn or level.spawn, options.goal or level.goal
+    if options.engine == "fast":
+        check_graph_memory(Path(level.source), problem)
+    engine = make_engine(options.engine, problem, [goal] if goal is not None else [], options.max_states)
+    report = check_level(
+        problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
+        max_expansions=options.max_states, progress=progress,
+    )
+    report = with_fail_on(report, settings.fail_on)
+    if options.suggest or options.suggest_unreachable:
+        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options))
+    if options.verify:
+        from .sim.verify import verify_paths
+
+        # The paths behind the verdicts, replayed under the real profile (--margin only
+        # shrinks the search's).
+        real = with_physics(problem, settings.physics)
+        report = replace(report, verify=verify_paths(real, report, engine.path))
+    if image is not None:
+        from .reporting.image import render_check, write_png_atomic
+
+        write_png_atomic(render_check(level, report, physics=problem.physics, agent=problem.agent), image)
+    return report
+
+
+def repair_names(path: Path, loaded: Loaded):
+    """How edits are named: a text level's own characters, else tile class names."""
+    from .repair import ClassNames, TextNames
+
+    if loaded.png or "#" in str(path) or path.suffix.lower() in (".tmx", ".tmj", ".ldtk", ".ldtkl", ".tscn", ".json"):
+        return ClassNames()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return ClassNames()
+    return TextNames(text, loaded.settings.text_legend().tiles)
+
+
+def repair_categories(settings_fail_on: Sequence[str], unreachable: bool) -> tuple[str, ...]:
+    """The finding categories a repair is searched for: those that fail the run, plus
+    ``unreachable`` with ``--suggest-unreachable``."""
+    cats = tuple(c for c in settings_fail_on if c != "none")
+    return (*cats, "unreachable") if unreachable and "unreachable" not in cats else cats
+
+
+def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: CheckOptions) -> tuple:
+    """``--suggest``: one repair search per finding that fails the run (and per unreachable
+    platform with ``--suggest-unreachable``), None for the others, in finding order. The
+    re-checks use the fast engine and this file's settings; the replays the real profile."""
+    from .repair import Repairer, repairable
+
+    settings, problem = loaded.settings, loaded.problem
+    replay = None
+    if options.margin:
+        def replay(level: Level) -> Problem:
+            edited = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains, top=problem.top)
+            return with_physics(edited, settings.physics)
+
+    repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay)
+    wanted = repairable(report, repair_categories(settings.fail_on, options.suggest_unreachable))
+    return tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
+
+
+# path -------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RouteOptions:
+    """``paastar path``'s question and settings."""
+
+    cli: CommandLine | None = None
+    config: Path | None = None
+    no_config: bool = False
+    start: Cell | None = None
+    goal: Cell | None = None
+    max_states: int = DEFAULT_MAX_EXPANSIONS
+    trajectory: str = DEFAULT_TRAJECTORY
+    margin: float = 0.0
+    verify: bool = False
+
+
+@dataclass(frozen=True)
+class RouteResult:
+    """One ``path`` answer: the route report and the level's load warnings."""
+
+    path: str
+    report: RouteReport
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def failing(self) -> bool:
+        """No traversable path was found (proved unreachable, or unknown)."""
+        return not self.report.paastar.found
+
+
+def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> RouteResult:
+    """Answer ``path``'s question for one level; raises :class:`PaastarError` on bad input."""
+    settings = resolver(options.config, options.no_config).resolve(path, options.cli)
+    loaded = prepare(path, settings, options.trajectory, options.margin)
+    level = loaded.level
+    start = options.start or level.spawn
+    goal = options.goal or level.goal
+    if start is None:
+        raise UsageError(f"{path}: no spawn{marker_label(path, settings, 'spawn')} in the level; give --from X,Y")
+    if goal is None:
+        raise UsageError(f"{path}: no goal{marker_label(path, settings, 'goal')} in the level; give --to X,Y")
+    return RouteResult(str(path), route_loaded(loaded, start, goal, options, image), level.warnings)
+
+
+def route_loaded(
+    loaded: Loaded, start: Cell, goal: Cell, options: RouteOptions, image: Path | None = None
+) -> RouteReport:
+    """The route question on a prepared level, from ``start`` to ``goal``; :func:`route_file`
+    and the Python API call it."""
+    report = analyse_route(loaded.problem, start, goal, options.max_states)
+    if options.verify:
+        from .sim.verify import verify_route
+
+        # Replay and judge margins under the real profile: --margin only shrinks the search's.
+        real = with_physics(loaded.problem, loaded.settings.physics)
+        report = replace(report, verify=verify_route(real, report.paastar, trajectory=image is not None))
+    if image is not None:
+        from .reporting.image import render_route, write_png_atomic
+
+        write_png_atomic(render_route(loaded.level, report), image)
+    return report
+
+
+# diff -------------------------------------------------------------------------------------
+
+# A review wants to hear about every regression, so diff fails on all of them by default.
+DIFF_FAIL_ON = ("goal", "softlock", "unreachable")
+
+
+@dataclass(frozen=True)
+class DiffResult:
+    """One ``diff``: the change list between two checked versions, under ``fail_on``; the
+    warnings of both levels."""
+
+    diff: LevelDiff
+    fail_on: tuple[str, ...]
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def path(self) -> str:
+        """The new version's path."""
+        return self.diff.new.source
+
+    @property
+    def failing(self) -> bool:
+        """A regression of a ``fail_on`` category."""
+        return self.diff.failing(self.fail_on)
+
+
+def diff_files(
+    old_path: Path | None,
+    new_path: Path,
+    options: CheckOptions,
+    fail_on: tuple[str, ...] = DIFF_FAIL_ON,
+    old_label: str | None = None,
+) -> DiffResult:
+    """Check both versions with the settings of the new one and compare them. ``old_path``
+    None: the level is new. Raises :class:`PaastarError` on bad input."""
+    settings = resolver(options.config, options.no_config).resolve(new_path, options.cli)
+    reports: list[CheckReport | None] = []
+    warnings: list[str] = []
+    for p in (old_path, new_path):
+        if p is None:
+            reports.append(None)
+            continue
+        loaded = prepare(p, settings, options.trajectory, options.margin)
+        warnings.extend(loaded.level.warnings)
+        report = check_level(loaded.problem, loaded.level.spawn, loaded.level.goal, max_expansions=options.max_states)
+        reports.append(report)
+    old, new = reports
+    assert new is not None
+    if old is not None and old_label is not None:
+        old = replace(old, source=old_label)
+    return DiffResult(diff_reports(old, new), fail_on, tuple(warnings))
+
+
+# The run ----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Summary:
+    """What a reporter needs beside the results: the command, the order the user gave the
+    files in, the ``--fail-on`` categories the run was judged by, and the exit code,
+    decided once by :func:`exit_code` (reporters print it, never recompute it)."""
+
+    command: str  # check | path | diff
+    exit_code: int
+    fail_on: tuple[str, ...] = ()
+    order: dict[str, int] = field(default_factory=dict)
+    # False under --no-timings: reporters leave out every measured duration (the only part
+    # of an output that differs between runs and --jobs values), so the output is
+    # byte-identical for the same inputs.
+    timings: bool = True
+
+    def position(self, path: str) -> int:
+        """Where ``path`` came in the user's arguments (0 when unknown)."""
+        return self.order.get(path, 0)
+
+
+def exit_code(results: Sequence[Any]) -> int:
+    """3 when paastar failed on some file (a bug), else 2 when some file could not be
+    checked, else 1 when some result fails the run, else 0."""
+    if any(getattr(r, "internal", False) for r in results):
+        return EXIT_INTERNAL
+    if any(getattr(r, "error", None) is not None for r in results):
+        return EXIT_ERROR
+    return EXIT_FAIL if any(r.failing for r in results) else EXIT_OK
+
+
+def summary_fail_on(results: Sequence[FileResult], given: tuple[str, ...] | None) -> tuple[str, ...]:
+    """What the summary line names: the flag when given, else every category some file
+    fails on (files may have their own fail-on in their configuration)."""
+    if given is not None:
+        return given
+    per_file = [r.fail_on for r in results if r.report is not None]
+    if not per_file:
+        return DEFAULT_FAIL_ON
+    out: list[str] = []
+    for cats in per_file:
+        out.extend(c for c in cats if c != "none" and c not in out)
+    return tuple(out) if out else ("none",)
+
+
+# fix --------------------------------------------------------------------------------------
+
+FIX_ROUNDS = 8  # findings repaired one after another, at most
+
+
+@dataclass(frozen=True)
+class FixResult:
+    """``paastar fix``: the edits applied (in order, each with the finding it was for),
+    the check of the edited level, and the findings left without a repair."""
+
+    path: str
+    applied: tuple[tuple[str, Any], ...]  # (finding message, Suggestion)
+    report: CheckReport
+    unfixed: tuple[tuple[str, str], ...]  # (finding message, why: "no edit of <= 3 tiles found")
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def edits(self) -> tuple:
+        """Every tile edit, in the order applied."""
+        return tuple(e for _, s in self.applied for e in s.edits)
+
+    @property
+    def failing(self) -> bool:
+        """The edited level still fails the run."""
+        return self.report.failing
+
+
+def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None]:
+    """Repair ``path`` greedily: check, apply the first suggestion of the first finding
+    that fails the run (and, with ``options.suggest_unreachable``, of each unreachable
+    platform), check again, up to :data:`FIX_ROUNDS` times. Returns the result and the
+    edited file's bytes (None when nothing was edited). Text levels keep every other
+    character and line ending; PNG levels keep every other pixel and have each edited
+    tile repainted in its new class's first legend colour. Raises PaastarError."""
+    from .repair import Repairer, TextNames, apply_edits, repairable
+
+    if path.suffix.lower() in (".tmx", ".tmj"):
+        raise UsageError(f"{path}: paastar fix writes text and PNG levels; Tiled maps are not written yet")
+    settings = resolver(options.config, options.no_config).resolve(path, options.cli)
+    loaded = prepare(path, settings, options.trajectory, options.margin)
+    level, problem = loaded.level, loaded.problem
+    spawn, goal = options.spawn or level.spawn, options.goal or level.goal
+    cats = repair_categories(settings.fail_on, options.suggest_unreachable)
+    raw = path.read_bytes()
+    text = None if loaded.png else raw.decode("utf-8")
+    applied: list[tuple[str, Any]] = []
+    unfixed: list[tuple[str, str]] = []
+    skipped: set[tuple] = set()
+    report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+    for _ in range(FIX_ROUNDS):
+        todo = [f for f in repairable(report, cats) if (f.rule.id, f.cell) not in skipped]
+        if not todo:
+            break
+        names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles) if text is not None else None
+        repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names)
+        f = todo[0]
+        res = repairer.suggest(f)
+        if not res.suggestions:
+            unfixed.append((f.message, res.message))
+            skipped.add((f.rule.id, f.cell))
+            continue
+        best = res.suggestions[0]
+        applied.append((f.message, best))
+        level = apply_edits(level, best.edits)
+        problem = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains, top=problem.top)
+        report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+    for f in repairable(report, cats):
+        if (f.rule.id, f.cell) not in skipped:
+            unfixed.append((f.message, f"not repaired within {FIX_ROUNDS} rounds"))
+    edits = [e for _, s in applied for e in s.edits]
+    data = None
+    if edits:
+        data = _text_after(text, edits).encode("utf-8") if text is not None else _png_after(path, settings, edits)
+    return FixResult(str(path), tuple(applied), report, tuple(unfixed), loaded.level.warnings), data
+
+
+def _text_after(text: str, edits) -> str:
+    """``text`` with each edit's character replaced in place (line endings kept; a short
+    row is padded with "." up to the edited column)."""
+    lines = text.splitlines(keepends=True)
+    for e in edits:
+        line = lines[e.y]
+        body = line.rstrip("\r\n")
+        end = line[len(body):]
+        if len(body) <= e.x:
+            body = body + "." * (e.x + 1 - len(body))
+        lines[e.y] = body[: e.x] + e.to + body[e.x + 1 :] + end
+    return "".join(lines)
+
+
+def _png_after(path: Path, settings: Settings, edits) -> bytes:
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    from .levels.model import Tile
+
+    legend = settings.png_legend()
+    colours: dict[int, tuple[int, int, int]] = {int(Tile.SOLID): (0, 0, 0), int(Tile.EMPTY): (255, 255, 255)}
+    firsts: dict[int, tuple[int, int, int]] = {}
+    for rgb, tile in legend.tiles.items():
+        firsts.setdefault(int(tile), rgb)
+    colours.update(firsts)
+    with Image.open(path) as img:
+        alpha = "A" in img.getbands()
+        pixels = np.array(img.convert("RGBA"))
+    n = settings.tile_size
+    for e in edits:
+        if int(e.tile) not in colours:
+            raise UsageError(f"{path}: the PNG legend has no colour for {e.to} tiles; cannot write the fix")
+        pixels[e.y * n : (e.y + 1) * n, e.x * n : (e.x + 1) * n, :3] = colours[int(e.tile)]
+        pixels[e.y * n : (e.y + 1) * n, e.x * n : (e.x + 1) * n, 3] = 255
+    out = io.BytesIO()
+    Image.fromarray(pixels if alpha else np.ascontiguousarray(pixels[..., :3])).save(out, format="PNG")
+    return out.getvalue()
