@@ -123,6 +123,18 @@ class BodyGrid:
                 return (xx, y)
         return None
 
+    def below_row(self, rows: int) -> BodyGrid:
+        """The grid of the level that starts ``rows`` rows down (the map under the sky rows
+        ``top = open`` adds): the same positions, read with the sky above the map."""
+        if rows <= 0:
+            return self
+        return BodyGrid(
+            width=self.width, height=self.height, valid=self.valid[rows:], ground=self.ground[rows:],
+            bottom=self.bottom, build_ms=self.build_ms, hazard=self.hazard[rows:],
+            one_way_below=self.one_way_below[rows:], clear=self.clear[rows:],
+            hazard_cells=self.hazard_cells[rows:], one_way_cells=self.one_way_cells[rows:],
+        )
+
     @classmethod
     def build(cls, level: Level, agent: tuple[int, int] = (1, 1), bottom: str = BottomEdge.FLOOR) -> BodyGrid:
         if bottom not in BottomEdge.ALL:

@@ -39,8 +39,8 @@ Mechanics beyond the paper's (issue 10), each a setting with a unit, its default
   that steer (a path found with ``steer`` exists with ``full``).
 * ``max_fall_speed`` (cells/s, unset = none): terminal velocity. Falls are a parabola until
   the downward speed reaches it, then uniform.
-* ``coyote_time`` (s, default 0): a jump may still start after walking off a ledge. The
-  search uses the instant the body clears the ledge (any positive value allows it).
+* ``coyote_time`` (s, default 0): a jump may still start after walking off a ledge. Not
+  modelled yet: only 0 is accepted (an error otherwise, never silently ignored).
 
 Units: speeds in cells/s, accelerations in cells/s², times in seconds.
 """
@@ -110,6 +110,10 @@ class PhysicsProfile:
             )
         if not (math.isfinite(self.coyote_time) and self.coyote_time >= 0):
             raise ValueError(f"coyote_time must be a number of seconds >= 0, got {self.coyote_time!r}")
+        if self.coyote_time > 0:
+            # refused rather than ignored: the search, the simulator and the ground truth do
+            # not model it yet, and a setting that changes nothing would mislead
+            raise ValueError("coyote_time > 0 is not modelled yet (only 0 is accepted)")
 
     @classmethod
     def from_jump(

@@ -22,6 +22,11 @@ from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
     Agent,
     Bottom,
+    AirControl,
+    CoyoteTime,
+    JumpHeightMin,
+    MaxFallSpeed,
+    Top,
     ConfigFileOpt,
     Gravity,
     JumpDistance,
@@ -89,6 +94,11 @@ def bench(
     run_speed: RunSpeed = None,
     jump_speed: JumpSpeed = None,
     bottom: Bottom = None,
+    top: Top = None,
+    jump_height_min: JumpHeightMin = None,
+    air_control: AirControl = None,
+    max_fall_speed: MaxFallSpeed = None,
+    coyote_time: CoyoteTime = None,
     tile_size: TileSize = None,
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     config: ConfigFileOpt = None,
@@ -122,6 +132,8 @@ def bench(
             "profile": profile, "legend": legend, "agent": agent, "jump_height": jump_height,
             "jump_distance": jump_distance, "gravity": gravity, "run_speed": run_speed,
             "jump_speed": jump_speed, "bottom": bottom, "tile_size": tile_size,
+            "top": top, "jump_height_min": jump_height_min, "air_control": air_control,
+            "max_fall_speed": max_fall_speed, "coyote_time": coyote_time,
         }
         command_line(**flags)  # the shared options, checked once before any file is read
         settings_for = resolver(config, no_config)
@@ -131,6 +143,12 @@ def bench(
             file_flags = dict(flags)
             if paper_profiles and f.name in PAPER_MAPS:
                 file_flags["jump_height"], file_flags["jump_distance"] = PAPER_MAPS[f.name]
+                # the paper's mechanics: a fixed impulse, steering without reversal, no
+                # terminal velocity, the map's top edge a ceiling (issue 10 keeps it reproducible)
+                file_flags.update(
+                    jump_height_min=file_flags["jump_height"], air_control="steer",
+                    max_fall_speed="none", coyote_time=0.0, top="solid",
+                )
             settings = settings_for.resolve(f, command_line(**file_flags))
             level = load_configured(f, settings)
             warn(level)

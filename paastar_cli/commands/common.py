@@ -98,6 +98,43 @@ Bottom = Annotated[
         help="The grid's bottom edge: 'floor' (stand on it) or 'pit' (falling out is death) [default: floor].",
     ),
 ]
+# issue 10's mechanics (units, defaults and sources: paastar_cli/physics.py)
+Top = Annotated[
+    Optional[str],
+    typer.Option(
+        "--top",
+        show_default=False,
+        help="The rows above the map: 'open' (sky: arcs may rise above it) or 'solid' (a ceiling, the paper's reading) [default: open].",
+    ),
+]
+JumpHeightMin = Annotated[
+    Optional[float],
+    typer.Option(
+        "--jump-height-min",
+        show_default=False,
+        help="Variable jump: the lowest jump's apex, cells; the search chooses any apex up to --jump-height (equal to it: the paper's fixed impulse) [default: 1].",
+    ),
+]
+AirControl = Annotated[
+    Optional[str],
+    typer.Option(
+        "--air-control",
+        show_default=False,
+        help="In the air: 'none' (ballistic), 'steer' (any speed up to the run speed, no reversal: the paper's) or 'full' (reversal allowed) [default: steer].",
+    ),
+]
+MaxFallSpeed = Annotated[
+    Optional[float],
+    typer.Option("--max-fall-speed", show_default=False, help="Terminal velocity, cells/s [default: none]."),
+]
+CoyoteTime = Annotated[
+    Optional[float],
+    typer.Option(
+        "--coyote-time",
+        show_default=False,
+        help="Seconds a jump may still start after walking off a ledge. Not modelled yet: only 0 is accepted [default: 0].",
+    ),
+]
 TileSize = Annotated[
     Optional[int],
     typer.Option(
@@ -197,13 +234,14 @@ def build_problem(
 SHARED_OPTIONS = (
     "profile", "legend", "agent", "jump_height", "jump_distance", "gravity", "run_speed",
     "jump_speed", "factor", "bottom", "tile_size",
+    "top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time",
 )
 
 
 def shared_options(params: dict[str, Any], **extra: Any) -> CommandLine:
     """:func:`command_line` from a command's parameters (pass ``locals()``), so each command
     does not spell out the shared options a second time."""
-    return command_line(**{k: params[k] for k in SHARED_OPTIONS}, **extra)
+    return command_line(**{k: params.get(k) for k in SHARED_OPTIONS}, **extra)
 
 
 def command_line(
@@ -230,6 +268,15 @@ def command_line(
         }
         if any(v is not None for v in given.values()):
             resolve_profile(**given)
+        from ..config.schema import check_physics_value
+        from ..config.schema import FLAGS as _FLAGS
+
+        for key in ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time"):
+            if physics.get(key) is not None:
+                try:
+                    check_physics_value(key, physics[key])
+                except ValueError as exc:
+                    raise ValueError(f"{_FLAGS[key]}: {exc}") from None
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if bottom is not None and bottom not in BottomEdge.ALL:

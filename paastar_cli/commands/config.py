@@ -23,6 +23,11 @@ from .check import fail_on_categories
 from .common import (
     Agent,
     Bottom,
+    AirControl,
+    CoyoteTime,
+    JumpHeightMin,
+    MaxFallSpeed,
+    Top,
     ConfigFileOpt,
     Factor,
     Gravity,
@@ -149,6 +154,11 @@ def config(
     jump_speed: JumpSpeed = None,
     factor: Factor = None,
     bottom: Bottom = None,
+    top: Top = None,
+    jump_height_min: JumpHeightMin = None,
+    air_control: AirControl = None,
+    max_fall_speed: MaxFallSpeed = None,
+    coyote_time: CoyoteTime = None,
     tile_size: TileSize = None,
     fmt: Annotated[
         str, typer.Option("--format", "-f", help=f"Output format: {', '.join(FORMATS)}.")

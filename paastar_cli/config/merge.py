@@ -35,6 +35,7 @@ from .schema import (
     PAIRS,
     PHYSICS_DEFAULTS,
     PHYSICS_KEYS,
+    check_physics_value,
     TILE_CLASSES,
     Sourced,
 )
@@ -62,6 +63,9 @@ class CommandLine:
         if unknown:
             raise TypeError(f"not physics keys: {', '.join(sorted(unknown))}")
         return cls({k: v for k, v in physics.items() if v is not None}, profile, legend, fail_on)
+
+
+_MECHANIC_KEYS = ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time")
 
 
 class _Physics:
@@ -223,7 +227,13 @@ def resolve(
             physics.preset(name, chosen)
     for o in overrides:
         physics.apply(o.physics)
-    physics.apply({k: Sourced(v, f"command line ({FLAGS[k]})") for k, v in cli.physics.items()})
+    physics.apply(
+        {
+            # the mechanics' flags in the configuration's spelling ("none" = unset)
+            k: Sourced(check_physics_value(k, v) if k in _MECHANIC_KEYS else v, f"command line ({FLAGS[k]})")
+            for k, v in cli.physics.items()
+        }
+    )
 
     legend = _Legend()
     if config is not None and config.legend is not None:

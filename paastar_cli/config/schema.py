@@ -247,6 +247,8 @@ def check_physics_value(key: str, value: Any) -> Any:
             or value < 0
         ):
             raise ValueError(f"must be a number of seconds >= 0, got {value!r}")
+        if value > 0:
+            raise ValueError("is not modelled yet: only 0 is accepted")
         return float(value)
     raise KeyError(key)
 

@@ -241,11 +241,12 @@ class Repairer:
         if src is None:
             return None
         n = problem.factor
+        k = getattr(problem, "top_rows", 0)  # sky rows above the map (top = open)
         x0, x1, y0, targets = self._window(q, src)
-        fx0, fx1, fy0 = x0 * n, x1 * n + n - 1, y0 * n
+        fx0, fx1, fy0 = x0 * n, x1 * n + n - 1, (y0 + k) * n
         goals: set[tuple[int, int]] = set()
         for x, y in targets:
-            goals.update((x * n + i, y * n + n - 1) for i in range(n))
+            goals.update((x * n + i, (y + k) * n + n - 1) for i in range(n))
         sample = sorted(goals)
         if len(sample) > 24:  # many targets: the nearest of a sample keeps each step cheap
             sample = sample[:: max(1, len(sample) // 24)] + [sample[-1]]

@@ -136,14 +136,16 @@ class Problem:
         self.bottom = bottom
         self.chains = chains
         self.top = top
-        self.coarse_body = BodyGrid.build(level, agent, bottom)
         # ``top = open``: the rows above the map are sky. The search runs on the level with
         # enough empty rows on top that no arc reaches the (solid) edge above them; cells
-        # above the map have negative y in file cells.
+        # above the map have negative y in file cells. ``coarse_body`` is the map's own part
+        # (file cells; a tall body may reach into the sky there).
         self.top_rows = open_rows(physics, agent) if top == TopEdge.OPEN else 0
         self.grid_level = level.padded_top(self.top_rows) if self.top_rows else level
-        if factor == 1 and not self.top_rows:
-            self.body = self.coarse_body
+        coarse = BodyGrid.build(self.grid_level, agent, bottom)
+        self.coarse_body = coarse.below_row(self.top_rows)
+        if factor == 1:
+            self.body = coarse
         else:
             self.body = BodyGrid.build(
                 self.grid_level.subdivided(factor), (agent[0] * factor, agent[1] * factor), bottom

@@ -98,7 +98,7 @@ def test_factor_two_gives_the_same_verdicts(cli, step_level: Path) -> None:
         (["--jump-height", "3", "--jump-speed", "5"], "not both"),
         (["--bottom", "lava"], "--bottom must be one of floor, pit"),
         (["--format", "xml"], "unknown format 'xml'"),
-        (["--agent", "1x9"], "leaves the grid"),
+        (["--agent", "1x9", "--top", "solid"], "leaves the grid"),  # open sky fits a tall body
     ],
 )
 def test_bad_usage_is_one_line_and_exit_2(cli, step_level: Path, args: list[str], needle: str) -> None:

@@ -486,7 +486,11 @@ def test_diff_compares_a_world_level_with_its_committed_version(tmp_path: Path) 
     walled = ".#....\n.#=...\n.#..^.\n######"
     data = project({"L": (walled, [("Spawn", 8, 48), ("Goal", 88, 16)])})
     write(tmp_path, data)
-    r = runner.invoke(app, ["diff", "--rev", "HEAD", f"{p}#L", "--no-config", "--format", "json"], env=ENV)
+    # (--top solid: with the default open sky the agent jumps over a wall that ends at the
+    # top edge, issue 10)
+    r = runner.invoke(
+        app, ["diff", "--rev", "HEAD", f"{p}#L", "--no-config", "--format", "json", "--top", "solid"], env=ENV
+    )
     assert r.exit_code == EXIT_FAIL, r.output
     doc = json.loads(r.stdout)
     assert doc["old"] == f"{p}#L@HEAD" and "PAA001" in {c["rule"] for c in doc["regressions"]}

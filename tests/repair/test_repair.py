@@ -73,8 +73,8 @@ def assert_fixes(problem: Problem, report: CheckReport, finding: Finding, sugges
     assert suggestion.fixes[0] == finding.rule.id and suggestion.cost == len(suggestion.edits)
 
 
-def _setup(path: Path):
-    settings_ = resolver(None, False).resolve(path, CommandLine.from_flags())
+def _setup(path: Path, **flags):
+    settings_ = resolver(None, False).resolve(path, CommandLine.from_flags(**flags))
     level = load_configured(path, settings_)
     problem = problem_for(level, settings_, "exact")
     report = check_level(problem, level.spawn, level.goal)
@@ -109,7 +109,9 @@ def test_the_examples_with_findings_are_covered() -> None:
 def test_paper_smb_example_tall_climb_gets_a_two_block_staircase() -> None:
     """11 cells of climb with a 4.5-cell jump: no single tile helps, two floating blocks do."""
     path = EXAMPLES / "paper" / "smb_1_3_like.txt"
-    _level, problem, report, repairer = _setup(path)
+    # the paper's mechanics (fixed impulse, solid top): with the default variable jump or
+    # open sky the platform is reachable without an edit (issue 10)
+    _level, problem, report, repairer = _setup(path, jump_height_min=4.5, top="solid")
     f = next(f for f in repairable(report, ALL) if f.platform is not None and f.platform.label == "142..145,6")
     result = repairer.suggest(f)
     assert result.suggestions, result.message

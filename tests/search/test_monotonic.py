@@ -4,7 +4,7 @@ a stronger jump or a faster run never takes a reachable target away.
 "Stronger jump" holds the run speed and gravity: the same character with a higher jump.
 (Holding ``jump_distance`` instead makes a higher jump a *slower* character — the run speed
 is ``D / air time`` — and a slower character really does reach less off a ledge; that is
-physics, not the model, and docs/mechanics.md says so.) Raising ``jump_distance`` holds the
+physics, not the model, and the README says so.) Raising ``jump_distance`` holds the
 jump height, so it raises the run speed alone.
 """
 
