@@ -75,6 +75,40 @@ def _take_max_memory(argv: list[str], cut: int) -> tuple[list[str], str | None]:
     return out, value
 
 
+def _readable_help() -> None:
+    """Help shows metavars a person reads (``LEVEL...``, ``X,Y``, ``TEXT``), not Python
+    types (``<list[Path]>``, ``<str>``): an argument with a metavar shows only it, and a
+    parameter without one shows click's type names."""
+    import re
+
+    from typer import core
+
+    names = {"str": "TEXT", "int": "INTEGER", "float": "NUMBER", "Path": "PATH", "bool": "BOOLEAN"}
+    plain = core._TyperParameter.display_type
+
+    def display_type(self, ctx):
+        label = plain(self, ctx).strip("<>")
+        inner = re.fullmatch(r"list\[(.*)\]", label)
+        label = inner.group(1) if inner else label
+        return names.get(label, label.upper())
+
+    def argument_type(self, ctx):
+        return None if self.metavar is not None else display_type(self, ctx)
+
+    def usage_name(self):  # click's convention: LEVEL... required, [LEVEL]... optional
+        name = self.display_name_raw
+        if self.nargs != 1 and not name.endswith("..."):
+            name += "..."
+        return name if self.required else f"[{name}]"
+
+    core._TyperParameter.display_type = display_type  # type: ignore[method-assign]
+    core.TyperArgument.display_type_rich = argument_type  # type: ignore[method-assign]
+    core.TyperArgument._usage_display_name = usage_name  # type: ignore[method-assign]
+
+
+_readable_help()
+
+
 # The commands, by name: (module, function). A command's module is imported only when that
 # command runs or shows its help, so ``paastar --version`` and ``paastar check --help`` do
 # not load the search, the pictures or the bench harness (start-up time, issue 13; the
@@ -106,14 +140,17 @@ class LazyGroup(TyperGroup):
     def list_commands(self, ctx) -> list[str]:
         return [*COMMANDS, *(n for n in super().list_commands(ctx) if n not in COMMANDS)]
 
-    def get_help_option(self, ctx):
-        # Not given, click's --help is None, which Typer 0.29 coerces through pydantic (an
-        # import that alone costs more than the rest of `paastar check --help`); False is a
-        # bool and passes straight through.
-        option = super().get_help_option(ctx)
-        if option is not None and option.default is None:
-            option.default = False
-        return option
+    def get_params(self, ctx):
+        # Not given, a bool flag of Typer's own (--help, --install-completion,
+        # --show-completion) is None, which Typer 0.29 coerces through pydantic, an import
+        # that alone costs more than the rest of `paastar check --help`; False is a bool and
+        # passes straight through (the flags' callbacks treat both as "not given").
+        params = super().get_params(ctx)
+        for p in params:
+            desc = getattr(p, "type_descriptor", None)
+            if getattr(p, "is_flag", False) and p.default is None and desc is not None and desc.annotation is bool:
+                p.default = False
+        return params
 
     def get_command(self, ctx, cmd_name: str):
         if cmd_name in COMMANDS and cmd_name not in self.commands:
@@ -137,6 +174,7 @@ class PaastarGroup(LazyGroup):
         cut = argv.index("--") if "--" in argv else len(argv)
         debug = DEBUG_FLAG in argv[:cut] or debug_enabled()
         argv = [a for i, a in enumerate(argv) if not (i < cut and a == DEBUG_FLAG)]
+        cut = argv.index("--") if "--" in argv else len(argv)
         try:
             argv, max_memory = _take_max_memory(argv, cut)
             budget = memory.parse_size(max_memory) if max_memory is not None else memory.budget()
@@ -189,10 +227,13 @@ class PaastarGroup(LazyGroup):
 app = typer.Typer(
     cls=PaastarGroup,
     name="paastar",
-    help="Physics-aware level validator for 2D platformers (Physics-Aware A*).",
+    help="Physics-aware level validator for 2D platformers (Physics-Aware A*).\n\n"
+    "--max-memory SIZE (anywhere on the command line): memory budget per process beyond "
+    "start-up, e.g. 2G or 1500M [default: half the machine's memory]. A level estimated over "
+    "it is refused with the estimate; the address space is capped at it.",
     context_settings={"help_option_names": ["-h", "--help"]},
     no_args_is_help=True,
-    **_SETTINGS,
+    **{**_SETTINGS, "add_completion": True},  # --install-completion / --show-completion
 )
 
 
@@ -204,22 +245,14 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
-    # Plain bool and str, not Optional[...]: Typer coerces an Optional default through
-    # pydantic, whose import alone costs more than the rest of `paastar check --help` (issue 13).
+    # Plain bools, not Optional[...] or str: Typer coerces those defaults through pydantic,
+    # whose import alone costs more than the rest of `paastar check --help` (issue 13). That is
+    # also why --max-memory is no Typer option: PaastarGroup takes it off the command line
+    # before Click parses it, and the group's help text documents it.
     version: Annotated[
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Show the version and exit."),
     ] = False,
-    max_memory: Annotated[
-        str,
-        typer.Option(
-            MAX_MEMORY_FLAG,
-            metavar="SIZE",
-            help="Memory budget per process beyond start-up, e.g. 2G or 1500M [default: half "
-            "the machine's memory]. A level estimated over it is refused with the estimate; "
-            "the address space is capped at it. Accepted anywhere on the command line.",
-        ),
-    ] = "",
     debug: Annotated[
         bool,
         typer.Option(

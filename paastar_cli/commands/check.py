@@ -12,6 +12,7 @@ import typer
 from ..defaults import DEFAULT_MAX_EXPANSIONS, DEFAULT_TRAJECTORY
 from ..errors import PaastarError, UsageError, debug_enabled
 from .common import (
+    LEVEL_FORMATS,
     Agent,
     Bottom,
     AirControl,
@@ -35,7 +36,7 @@ from .common import (
     TileSize,
     Trajectory,
     Verify,
-    check_output,
+    check_image_output,
     echo_warnings,
     fail,
     get_reporter,
@@ -77,45 +78,41 @@ def _check_one(job: _Job, progress=None) -> FileResult:
 
 
 def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) -> dict[Path, Path]:
+    """Each level's picture: ``--image`` for one level, or under ``--image-dir`` (created)
+    at the level's relative path (:func:`paastar_cli.pipeline.image_names`)."""
+    from ..pipeline import image_names
+
     if image is not None and image_dir is not None:
         raise UsageError("give --image or --image-dir, not both")
     if image is not None:
         if len(files) != 1:
             raise UsageError("--image takes one level; use --image-dir DIR for several")
-        check_output(image, files)
+        check_image_output(image, files)
         return {files[0]: image}
     if image_dir is None:
         return {}
-    if not image_dir.is_dir():
-        raise UsageError(f"{image_dir}: --image-dir must be an existing directory")
-    from ..levels import split_level_name
-
-    out: dict[Path, Path] = {}
-    used: set[str] = set()
-    for f in files:
-        world, level = split_level_name(f)  # world.ldtk#Level_0 -> world-Level_0.png
-        stem = f"{world.stem}-{level}" if level else f.stem
-        name = f"{stem}.png"
-        i = 2
-        while name in used:  # the same stem in two folders: keep both pictures
-            name = f"{stem}-{i}.png"
-            i += 1
-        used.add(name)
-        out[f] = image_dir / name
-        check_output(out[f], files)
+    if image_dir.exists() and not image_dir.is_dir():
+        raise UsageError(f"--image-dir {image_dir}: not a directory")
+    out = image_names(files, image_dir)
+    for target in out.values():
+        check_image_output(target, files, "--image-dir")
+    try:
+        image_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--image-dir {image_dir}: cannot create it: {exc.strerror or exc}") from None
     return out
 
 
 def check(
     level_files: Annotated[
         list[Path],
-        typer.Argument(metavar="LEVEL...", help="Text or PNG levels.", show_default=False),
+        typer.Argument(metavar="LEVEL...", help=f"Files, folders or quoted globs of {LEVEL_FORMATS}.", show_default=False),
     ],
     spawn: Annotated[
-        Optional[str], typer.Option("--spawn", help="Spawn cell X,Y [default: the level's S].")
+        Optional[str], typer.Option("--spawn", metavar="X,Y", help="Spawn cell X,Y [default: the level's S].")
     ] = None,
     goal: Annotated[
-        Optional[str], typer.Option("--goal", help="Goal cell X,Y [default: the level's G].")
+        Optional[str], typer.Option("--goal", metavar="X,Y", help="Goal cell X,Y [default: the level's G].")
     ] = None,
     all_pairs: Annotated[
         bool,
@@ -126,14 +123,15 @@ def check(
     engine: Annotated[
         str,
         typer.Option(
-            "--engine", help="fast: jump graph built once; pairwise: one PAA* search per question."
+            "--engine", metavar="fast|pairwise", help="fast: jump graph built once; pairwise: one PAA* search per question."
         ),
     ] = "fast",
     fail_on: Annotated[
         Optional[list[str]],
         typer.Option(
             "--fail-on",
-            help="Findings that fail the run: goal, softlock, unreachable, none [default: goal,softlock].",
+            metavar="CATEGORY",
+            help="Findings that fail the run: goal, softlock, unreachable, replay (--verify), none [default: goal,softlock,replay].",
         ),
     ] = None,
     profile: Profile = None,
@@ -155,11 +153,16 @@ def check(
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[
-        Optional[Path], typer.Option("--image", help="Draw the findings of one level to this PNG.")
+        Optional[Path],
+        typer.Option("--image", metavar="FILE.png", help="Draw the findings of one level to this PNG (never over an input)."),
     ] = None,
     image_dir: Annotated[
         Optional[Path],
-        typer.Option("--image-dir", help="Draw each level's findings to DIR/<name>.png."),
+        typer.Option(
+            "--image-dir", metavar="DIR",
+            help="Draw each level's findings to DIR (created), at the level's path relative to "
+            "the folder the levels share: DIR/<sub/folders>/<name>.png.",
+        ),
     ] = None,
     config: ConfigFileOpt = None,
     no_config: NoConfig = False,
@@ -180,7 +183,7 @@ def check(
     ] = False,
     jobs: Annotated[
         int,
-        typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
+        typer.Option("--jobs", "-j", min=1, metavar="N", help="Check files in N worker processes (output order stays the input order)."),
     ] = 1,
     no_timings: Annotated[
         bool,
@@ -190,6 +193,20 @@ def check(
             "byte-identical output on every run and for every --jobs.",
         ),
     ] = False,
+    html: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--html",
+            help="Also write a static HTML report to DIR: an index and a page per level with its picture and findings.",
+        ),
+    ] = None,
+    scheduler: Annotated[
+        Optional[str],
+        typer.Option(
+            "--scheduler",
+            help="Check each file as a task on a Dask cluster: a scheduler address (tcp://host:8786), or 'local' for a cluster of this machine's cores [needs paastar[dask]; configuration: scheduler].",
+        ),
+    ] = None,
 ) -> None:
     """Validate whole levels: goal reachability, unreachable platforms, soft-locks, and the
     exact jump that physics forbids.
@@ -216,20 +233,35 @@ def check(
         if not level_files:
             raise UsageError("no level files to check")
         images = _image_paths(level_files, image, image_dir)
+        if html is not None:
+            from ..reporting.html.site import check_site_dir
+
+            check_site_dir(html, level_files)
         # The shared options are checked once, before any file is read.
         cli = shared_options(locals(), fail_on=categories)
+        if scheduler is not None and jobs > 1:
+            raise UsageError("give --jobs or --scheduler, not both")
+        # --jobs N on the command line beats a scheduler from the configuration.
+        scheduler = run_scheduler(scheduler, config, no_config, level_files) if jobs == 1 else None
     except PaastarError as exc:
         raise fail(exc) from None
 
     options = CheckOptions(
         cli=cli, config=config, no_config=no_config, spawn=spawn_cell, goal=goal_cell, all_pairs=all_pairs,
         engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
-        suggest=suggest, suggest_unreachable=suggest_unreachable,
+        suggest=suggest, suggest_unreachable=suggest_unreachable, picture=html is not None,
     )
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []
     with _progress_bar(enabled=all_pairs or spawn_cell is None or len(work) > 1) as progress:
-        if jobs > 1 and len(work) > 1:
+        if scheduler is not None:
+            from ..cluster import run_on_cluster
+
+            try:
+                outcomes = list(run_on_cluster(_check_one, work, scheduler, progress=progress("levels (dask)")))
+            except PaastarError as exc:
+                raise fail(exc) from None
+        elif jobs > 1 and len(work) > 1:
             overall = progress("levels")
             outcomes = []
             for i, outcome in enumerate(run_all(_check_one, work, jobs)):
@@ -254,8 +286,46 @@ def check(
         order={str(f): i for i, f in enumerate(level_files)},
         timings=not no_timings,
     )
+    if html is not None:
+        write_html(html, results, summary, level_files)
     reporter.write(results, summary, sys.stdout)
     raise typer.Exit(summary.exit_code)
+
+
+def run_scheduler(
+    given: str | None, config: Path | None, no_config: bool, level_files: list[Path]
+) -> str | None:
+    """``--scheduler``, else the configuration's ``scheduler`` key: a run-level setting, read
+    from ``--config FILE`` or else from the configuration of the first level (the nearest
+    paastar.toml / pyproject.toml above it); never with ``--no-config``."""
+    if given is not None:
+        if not given.strip():
+            raise UsageError("--scheduler needs an address (tcp://host:8786) or 'local'")
+        return given
+    if no_config:
+        return None
+    from ..pipeline import resolver
+
+    from ..errors import ConfigError
+
+    try:
+        found = resolver(config, no_config).config_for(level_files[0])
+    except ConfigError:
+        return None  # that file's check reports its configuration error
+    value = None if found is None else found.scheduler
+    return None if value is None else value.value
+
+
+def write_html(out: Path, results: list[FileResult], summary, level_files: list[Path]) -> None:
+    """``--html DIR``: the site of the run (raises :func:`fail` on an unwritable DIR)."""
+    from ..reporting import html
+
+    try:
+        html.write(results, summary, out, inputs=level_files)
+    except PaastarError as exc:
+        raise fail(exc) from None
+    except OSError as exc:
+        raise fail(UsageError(f"{out}: cannot write the HTML report: {exc.strerror or exc}")) from None
 
 
 class _progress_bar:

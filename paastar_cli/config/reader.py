@@ -84,6 +84,7 @@ class ConfigFile:
     prefix: str  # "" for paastar.toml, "tool.paastar" for pyproject.toml
     fail_on: Sourced | None = None
     profile: Sourced | None = None
+    scheduler: Sourced | None = None  # check --scheduler (run-level: not in overrides)
     physics: PhysicsTable = field(default_factory=PhysicsTable)
     profiles: Mapping[str, PhysicsTable] = field(default_factory=dict)
     legend: LegendTable | None = None
@@ -145,6 +146,12 @@ class _Reader:
                 kw["fail_on"] = self.sourced(self.fail_on(v, self.key(k)), "", k)
             elif c == "profile":
                 kw["profile"] = self.sourced(self.profile_name(v, self.key(k), top), "", k)
+            elif c == "scheduler":
+                if not isinstance(v, str) or not v.strip():
+                    raise self.error(
+                        self.key(k), f"must be a Dask scheduler address or \"local\", got {v!r}"
+                    )
+                kw["scheduler"] = self.sourced(v.strip(), "", k)
             elif c == "physics":
                 kw["physics"] = self.physics_table(v, k)
             elif c == "profiles":

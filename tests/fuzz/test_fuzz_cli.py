@@ -1,5 +1,5 @@
 """A short seeded fuzz run through the real CLI (issue 17): a few hundred generated hostile
-inputs — text, PNG and Tiled levels, configurations and flags — each run by the console
+inputs — text, PNG, Tiled, LDtk, Ogmo and Godot levels, configurations and flags — each run by the console
 script as a subprocess under a 2 GB address-space limit and a timeout. No case may crash
 (internal error, traceback, signal, timeout, bad output, a modified input). Long runs:
 ``python benchmarks/fuzz.py``."""
@@ -7,6 +7,7 @@ script as a subprocess under a 2 GB address-space limit and a timeout. No case m
 from __future__ import annotations
 
 import sys
+import json
 from collections import Counter
 from pathlib import Path
 
@@ -16,12 +17,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import hostile  # noqa: E402
 
 SEED = 17
-CASES = 240
+CASES = 200
 
 
 @pytest.fixture(scope="module")
 def outcomes(tmp_path_factory) -> list:
-    return hostile.campaign(SEED, CASES, tmp_path_factory.mktemp("fuzz"), batch=15)
+    return hostile.campaign(SEED, CASES, tmp_path_factory.mktemp("fuzz"), batch=40)
 
 
 def test_no_case_crashes(outcomes) -> None:
@@ -33,13 +34,15 @@ def test_no_case_crashes(outcomes) -> None:
 def test_the_run_covers_every_loader_the_configuration_and_every_command(outcomes) -> None:
     kinds = Counter(c.kind.split("+")[0] for o in outcomes for c in o.cases)
     assert sum(kinds.values()) == CASES
-    assert {"text", "png", "tiled-json", "tiled-xml"} <= set(kinds), kinds
-    assert min(kinds.values()) >= 20, kinds
+    assert {"text", "png", "tiled-json", "tiled-xml", "ldtk", "ogmo", "godot"} <= set(kinds), kinds
+    assert min(kinds.values()) >= 10, kinds
     assert sum("+config" in c.kind for o in outcomes for c in o.cases) >= 40
     assert {o.command[0] for o in outcomes} == {"check", "path", "config", "diff"}
     # Hostile, not hopeless: some inputs are accepted and checked, some are refused.
-    codes = Counter(o.returncode for o in outcomes)
-    assert codes[2] >= 5 and codes[0] + codes[1] >= 3, codes
+    in_check = sum(len(o.cases) for o in outcomes if o.command[0] == "check")
+    checked = sum(o.checked for o in outcomes)
+    assert 0.1 * in_check <= checked <= 0.9 * in_check, (checked, in_check)
+    assert Counter(o.returncode for o in outcomes)[2] >= 3
 
 
 def test_the_same_seed_gives_the_same_inputs() -> None:

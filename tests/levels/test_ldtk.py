@@ -436,7 +436,8 @@ def test_github_annotations_name_the_world_file_and_the_level() -> None:
     for ln in lines:  # the file property is the world file itself
         assert re.search(r"file=([^,]*)", ln).group(1).endswith("examples/ldtk/world.ldtk"), ln
     assert all(",line=" not in ln for ln in lines)  # cells are no lines of a JSON file
-    assert any(ln.endswith("::Level_1: goal 13,1 cannot be reached from the spawn 2,7") for ln in lines)
+    # The goal finding carries its explanation after the verdict (issue 12).
+    assert any("::Level_1: goal 13,1 cannot be reached from the spawn 2,7; " in ln for ln in lines)
 
 
 def test_sarif_for_a_world_is_valid_and_names_the_level() -> None:
