@@ -285,7 +285,8 @@ class Replayer:
                 move = 0.0
             jump = first and air.kind == "jump"
             ev = sim.step(st, move, press if jump else False)
-            inputs.append((move, jump))
+            # a variable jump's press carries its take-off speed (search cells/s)
+            inputs.append((move, press if jump else False))
             first = False
             events.extend(ev)
             traj.append((st.t, st.x / n, st.y / n - self.top_rows))

@@ -147,6 +147,9 @@ class Tick:
     x: float
     y: float
     move: float | None = None
+    # the take-off tick of a variable jump lower than the full one: its take-off speed
+    # (file cells/s; paastar's simulator gives the jump as one impulse)
+    jump_speed: float | None = None
 
 
 @dataclass(frozen=True)
@@ -179,6 +182,8 @@ class InputScript:
             item: dict = {"tick": t.tick, "buttons": list(t.buttons), "x": t.x, "y": t.y}
             if t.move is not None:
                 item["move"] = t.move
+            if t.jump_speed is not None:
+                item["jump_speed"] = t.jump_speed
             ticks.append(item)
         return {
             "format": FORMAT,
@@ -242,7 +247,9 @@ class InputScript:
             if t.get("tick") != i:
                 raise ValueError(f"ticks[{i}]: tick {t.get('tick')!r}, expected {i}")
             controls.read(t["buttons"], t.get("move"))
-            ticks.append(Tick(i, tuple(t["buttons"]), t["x"], t["y"], t.get("move")))
+            ticks.append(
+                Tick(i, tuple(t["buttons"]), t["x"], t["y"], t.get("move"), t.get("jump_speed"))
+            )
         return cls(
             tick_rate=float(doc["tick_rate"]),
             controls=controls,
@@ -279,14 +286,16 @@ def script_of(
     if len(traj) != len(inputs) + 1:
         raise ValueError(f"{len(inputs)} inputs for {len(traj)} trajectory samples")
     ticks: list[Tick] = []
+    n = problem.factor
     for k, (move, jump) in enumerate(inputs):
         _t, x, y = traj[k + 1]
         y0 = traj[k][2]
         # Hold jump from the take-off tick while the box rises (y decreasing).
-        held = jump or (bool(ticks) and controls.jump in ticks[-1].buttons and y < y0 - 1e-12)
+        held = bool(jump) or (bool(ticks) and controls.jump in ticks[-1].buttons and y < y0 - 1e-12)
         partial = controls.analog and move not in (0.0, 1.0, -1.0)
+        speed = None if jump is True or jump is False else _r(float(jump) / n)
         ticks.append(
-            Tick(k, controls.press(move, held), _r(x), _r(y), float(move) if partial else None)
+            Tick(k, controls.press(move, held), _r(x), _r(y), float(move) if partial else None, speed)
         )
     start = traj[0]
     return InputScript(
@@ -339,18 +348,20 @@ def replay_script(problem, script: InputScript, sim: Simulator | None = None) ->
         sim = simulator_for(problem, script.dt)
     elif abs(sim.dt * script.tick_rate - 1.0) > 1e-9:
         raise ValueError(f"simulator steps {1 / sim.dt:g} ticks/s, the script {script.tick_rate:g}")
-    fine = (round(script.start[0] * n), round(script.start[1] * n) - 1)
+    k = getattr(problem, "top_rows", 0)  # sky rows above the map (top = open)
+    fine = (round(script.start[0] * n), round((script.start[1] + k) * n) - 1)
     s = sim.spawn(fine)
     worst, first = 0.0, None
     for tick, (move, jump) in zip(script.ticks, script.inputs()):
-        sim.step(s, move, jump)
-        d = max(abs(s.x / n - tick.x), abs(s.y / n - tick.y))
+        press = tick.jump_speed * n if (jump and tick.jump_speed is not None) else jump
+        sim.step(s, move, press)
+        d = max(abs(s.x / n - tick.x), abs(s.y / n - k - tick.y))
         worst = max(worst, d)
         if first is None and d > POSITION_TOLERANCE:
             first = tick.tick
         if not s.alive:
             break
-    ex, ey = s.x / n, s.y / n
+    ex, ey = s.x / n, s.y / n - k
     # At rest on the ground with the box's bottom-left corner in the goal cell.
     tol = POSITION_TOLERANCE
     cell = (math.floor(ex + tol), math.ceil(ey - tol) - 1)
