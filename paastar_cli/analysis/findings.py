@@ -117,7 +117,7 @@ def as_falls(problem: Problem, jumps: Sequence[ImpossibleJump], kinds: Sequence[
     for j, kind in zip(jumps, kinds):
         if kind == "fall":
             v = fall_verdict(problem, j.take_off, j.landing)
-            j = replace(j, miss=None if v is None else v.render(problem.factor),
+            j = replace(j, miss=None if v is None else v.render(problem.factor, getattr(problem, "top_rows", 0)),
                         miss_filter=None if v is None else v.filter)
         out.append(j)
     return out

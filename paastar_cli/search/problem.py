@@ -358,9 +358,9 @@ class Problem:
                     take_off=self.to_coarse((state.gx, state.gy)),
                     landing=self.to_coarse(tuple(fine_cells[land])),
                     filter=rej.filter,
-                    reason=rej.render(self.factor),
+                    reason=rej.render(self.factor, self.top_rows),
                     at=self.to_coarse((x1, y1)),
-                    miss=None if miss is None else miss.render(self.factor),
+                    miss=None if miss is None else miss.render(self.factor, self.top_rows),
                     miss_filter=None if miss is None else miss.filter,
                 )
             )

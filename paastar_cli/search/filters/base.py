@@ -26,8 +26,10 @@ class Reject:
         self.values = values
         self.filter = ""
 
-    def render(self, factor: int = 1) -> str:
-        return self.template.format(**scale_values(self.values, factor))
+    def render(self, factor: int = 1, top_rows: int = 0) -> str:
+        """The message in the file's cells: ``factor`` fine cells per file cell and
+        ``top_rows`` sky rows above the map (``top = open``) taken back out."""
+        return self.template.format(**scale_values(self.values, factor, top_rows))
 
     @property
     def message(self) -> str:
@@ -37,16 +39,17 @@ class Reject:
         return f"Reject({self.filter or '?'}: {self.message})"
 
 
-def scale_values(values: dict[str, Any], factor: int) -> dict[str, Any]:
-    """Search-cell numbers -> file-cell numbers (``--factor``)."""
-    if factor == 1:
+def scale_values(values: dict[str, Any], factor: int, top_rows: int = 0) -> dict[str, Any]:
+    """Search-cell numbers -> file-cell numbers (``--factor``; cells also lose the sky rows
+    that ``top = open`` adds above the map)."""
+    if factor == 1 and not top_rows:
         return dict(values)
     out: dict[str, Any] = {}
     for key, value in values.items():
         if isinstance(value, float):
             out[key] = value / factor
         elif isinstance(value, tuple) and len(value) == 2:
-            out[key] = (value[0] // factor, value[1] // factor)
+            out[key] = (value[0] // factor, value[1] // factor - top_rows)
         else:
             out[key] = value
     return out
