@@ -119,7 +119,7 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
     check_physics_fits(level, settings)
     check_memory(level, settings.factor)
     try:
-        return Problem(level, physics, settings.agent, settings.factor, settings.bottom, chains=chains)
+        return Problem(level, physics, settings.agent, settings.factor, settings.bottom, chains=chains, top=settings.top)
     except ValueError as exc:
         raise LevelError(f"{level.source}: {exc}") from None
 
@@ -488,7 +488,7 @@ def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: Ch
     replay = None
     if options.margin:
         def replay(level: Level) -> Problem:
-            edited = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains)
+            edited = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains, top=problem.top)
             return with_physics(edited, settings.physics)
 
     repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay)
@@ -753,7 +753,7 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
         best = res.suggestions[0]
         applied.append((f.message, best))
         level = apply_edits(level, best.edits)
-        problem = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains)
+        problem = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains, top=problem.top)
         report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
     for f in repairable(report, cats):
         if (f.rule.id, f.cell) not in skipped:

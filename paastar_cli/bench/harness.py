@@ -20,7 +20,7 @@ How each number is measured:
   overlaps a timed run). It is what the call allocates: open and closed sets, parents, the
   path, and the memo entries it adds. The paper *estimated* memory analytically (C#); this
   is measured Python allocation.
-* **cold** — PAA*'s ``problem.ctx.trajectory_cache`` and ``reach_cache`` are pure memo dicts
+* **cold** — PAA*'s memo caches (``problem.caches``, cleared by ``problem.clear_caches()``) are pure
   shared between searches; they are cleared before every PAA* run, timed or traced.
 * **validated** — an A* query counts as validated when A* found a path and
   ``problem.validate(path) == []`` (no impossible jump). PAA*'s paths are traversable by
@@ -136,8 +136,7 @@ def ratio(num: float, den: float) -> float:
 
 def cold(problem: Problem) -> None:
     """Forget PAA*'s memo dicts, so the next query is measured cold."""
-    problem.ctx.trajectory_cache.clear()
-    problem.ctx.reach_cache.clear()
+    problem.clear_caches()
 
 
 def timed(fn: Callable, *args) -> tuple[float, object]:
@@ -563,7 +562,7 @@ def precompute_ms(problem: Problem, repeats: int = 3) -> float:
     runs = [problem.precompute_ms]
     for _ in range(repeats - 1):
         runs.append(
-            Problem(problem.level, problem.physics, problem.agent, problem.factor, problem.bottom, problem.chains).precompute_ms
+            Problem(problem.level, problem.physics, problem.agent, problem.factor, problem.bottom, problem.chains, top=problem.top).precompute_ms
         )
     return statistics.median(runs)
 

@@ -38,7 +38,7 @@ there). Each take-off cell's reachable sets are computed once and cached; ``batc
 for many take-off cells from the same sets (see :mod:`paastar_cli.search.jumpgraph`), so
 scalar and batch decisions are identical by construction (tests hold them to it).
 
-The exact chains (:func:`exact_chain_ids`) also run it in the grounded chain: there the
+The exact chains (:func:`paastar_cli.search.chains.exact_chain_ids`) also run it in the grounded chain: there the
 paper never checks the first cell of an air time, so a one-move hop onto a ledge under a low
 ceiling passes.
 
@@ -69,14 +69,13 @@ from __future__ import annotations
 
 import bisect
 import math
-import weakref
 
 import numpy as np
 
-from ...physics import EPS
+from ...physics import BALLISTIC_SPEEDS, EPS
 from ..context import FilterContext
 from ..state import GROUNDED, State
-from .base import Reject
+from .base import Filter, Reject
 
 DELTA = 1e-7  # open ends of x intervals are stored this far inside
 
@@ -156,12 +155,22 @@ class _Exact:
         h = self.h
         self.pair: dict[int, _Runs] = {}
         self.down: dict[int, _Runs] = {}
+        # Rising, only solid stops the box (a bonk: it falls from rest); where the body fits
+        # but touches a hazard it dies. ``solid_pair`` is ``pair`` without the hazards.
+        solid_free = np.asarray(ctx.body.valid, dtype=bool)
+        self.solid_pair: dict[int, _Runs] = {}
         empty = np.zeros(self.w, dtype=bool)
         for r in range(-1, h):
             a = valid[r] if 0 <= r < h else empty
             b = valid[r + 1] if 0 <= r + 1 < h else empty
             both = a & b
             self.pair[r] = _Runs(both)
+            if clear is not None and ctx.has_hazard:
+                sa = solid_free[r] if 0 <= r < h else empty
+                sb = solid_free[r + 1] if 0 <= r + 1 < h else empty
+                self.solid_pair[r] = _Runs(sa & sb)
+            else:
+                self.solid_pair[r] = self.pair[r]
             gr = ground[r] if 0 <= r < h else empty
             self.down[r] = _Runs(both & ~gr)
         self._none = _Runs(empty)
@@ -173,6 +182,9 @@ class _Exact:
 
     def pair_runs(self, r: int) -> _Runs:
         return self.pair.get(r, self._none)
+
+    def solid_pair_runs(self, r: int) -> _Runs:
+        return self.solid_pair.get(r, self._none)
 
     def down_runs(self, r: int) -> _Runs:
         return self.down.get(r, self._none)
@@ -232,21 +244,38 @@ class _Exact:
     def _reach(self, gx: int, gy: int, v0y: float, run_speed: float | None = None):
         cells: set[tuple[int, int]] = set()
         near: set[tuple[int, int]] = set()
-        self._v0x = self.physics.run_speed if run_speed is None else run_speed
-        for d in (1, -1):
+        p = self.physics
+        top = p.run_speed if run_speed is None else run_speed
+        # The horizontal motion: ``steer`` (any speed up to v0x, one way: the x set grows
+        # toward the air direction ``d``), ``full`` (either way: it grows both ways, d = 0),
+        # ``none`` (a constant take-off speed: the x set shifts, once per speed tried).
+        if p.air_control == "none":
+            self._shift = True
+            n = BALLISTIC_SPEEDS
+            plans = [(d, top * k / n) for d in (1, -1) for k in range(n, -1, -1)]
+        else:
+            self._shift = False
+            plans = [(d, top) for d in ((0,) if p.air_control == "full" else (1, -1))]
+        for d, speed in plans:
+            self._v0x = speed
+            starts: list[tuple[int, list[Interval]]] = []
             if v0y < 0:
-                pieces = [(gy, 0.0, v0y, [(float(gx), float(gx))])]
+                starts.append((d, [(float(gx), float(gx))]))
             elif self.is_ground(gx, gy):
-                x = gx + d
-                if not self.is_valid(x, gy) or self.is_ground(x, gy):
-                    continue
-                pieces = [(gy, 0.0, 0.0, [(float(x), float(x))])]
+                for side in ((1, -1) if d == 0 else (d,)):
+                    x = gx + side
+                    if self.is_valid(x, gy) and not self.is_ground(x, gy):
+                        starts.append((d, [(float(x), float(x))]))
             else:  # placed in mid-air: drops from rest where it is
-                pieces = [(gy, 0.0, 0.0, [(float(gx), float(gx))])]
-            while pieces:
-                level, t0, v, ivs = pieces.pop()
-                self._piece(level, t0, v, ivs, d, gx, gy, cells, near, pieces)
+                starts.append((d, [(float(gx), float(gx))]))
+            for dd, ivs in starts:
+                pieces = [(gy, 0.0, 0.0 if v0y >= 0 else v0y, ivs)]
+                while pieces:
+                    level, t0, v, piece = pieces.pop()
+                    self._piece(level, t0, v, piece, dd, gx, gy, cells, near, pieces)
         return cells, near
+
+    _shift = False
 
     def _instants(self, level: int, t0: float, v: float):
         """(time, row, phase) of every grid-line instant from ``level`` on: phase "up" when
@@ -264,8 +293,9 @@ class _Exact:
         apex = level - rise
         t_apex = t0 + (-v / g if v < 0 else 0.0)
         m = math.floor(apex + EPS) + 1
+        fall_time = self.physics.fall_time
         while m <= self.h:
-            yield (t_apex + math.sqrt(2.0 * max(m - apex, 0.0) / g), m, "down")
+            yield (t_apex + fall_time(0.0, max(m - apex, 0.0)), m, "down")
             m += 1
 
     def _piece(self, level, t0, v, ivs, d, gx, gy, cells, near, pieces) -> None:
@@ -275,7 +305,7 @@ class _Exact:
             if prev is not None:
                 # the stretch just flown: x sets only grow, so ``ivs`` now holds every x
                 # the box had in it, between levels prev[2] and prev[2] + 1
-                ivs = _expand(ivs, prev[1], v0x * (t - prev[0]), d)
+                ivs = _expand(ivs, prev[1], v0x * (t - prev[0]), d, self._shift)
                 for lo, hi in ivs:
                     for c in range(math.floor(lo - 1 + EPS) + 1, math.ceil(hi + 1 - EPS)):
                         near.add((c - gx, prev[2] - gy))
@@ -308,7 +338,9 @@ class _Exact:
                 ivs = _merge(self.down_runs(row).intersect(ivs))
             else:
                 band, top = self.pair_runs(row - 1), row - 1
-                bonked = _merge(band.subtract(ivs))
+                # the part whose top hits solid bonks and falls from rest; the part that
+                # fits but touches a hazard dies (a hazard is no ceiling to bounce off)
+                bonked = _merge(self.solid_pair_runs(row - 1).subtract(ivs))
                 if bonked:
                     pieces.append((row, t, 0.0, bonked))
                 ivs = _merge(band.intersect(ivs))
@@ -330,7 +362,10 @@ def _merge(ivs: list[Interval]) -> list[Interval]:
     return out
 
 
-def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int) -> list[Interval]:
+def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int, shift: bool = False) -> list[Interval]:
+    """The x set after ``reach`` cells of horizontal motion inside its run: grown toward
+    ``d`` (both ways when ``d`` is 0), or, ``shift``, moved by ``reach`` toward ``d`` and
+    stopped at the run's end (a ballistic box stops at a wall)."""
     out = []
     for lo, hi in ivs:
         run = runs.containing(lo, hi)
@@ -338,10 +373,17 @@ def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int) -> list[Inte
             out.append((lo, hi))
             continue
         a, b = run
-        if d > 0:
+        if shift:
+            if d > 0:
+                out.append((min(float(b), lo + reach), min(float(b), hi + reach)))
+            else:
+                out.append((max(float(a), lo - reach), max(float(a), hi - reach)))
+        elif d > 0:
             out.append((lo, min(float(b), hi + reach)))
-        else:
+        elif d < 0:
             out.append((max(float(a), lo - reach), hi))
+        else:
+            out.append((max(float(a), lo - reach), min(float(b), hi + reach)))
     return _merge(out)
 
 
@@ -349,13 +391,12 @@ def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int) -> list[Inte
 # frozensets of tuples: ~200 MB), oldest take-offs evicted first.
 REACH_CACHE_CELLS = 2_000_000
 
-_TABLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
 
 def tables(ctx: FilterContext) -> _Exact:
-    t = _TABLES.get(ctx)
+    """The sweep tables of ``ctx``, built on first use and kept in the problem's caches."""
+    t = ctx.caches.exact
     if t is None:
-        t = _TABLES[ctx] = _Exact(ctx)
+        t = ctx.caches.exact = _Exact(ctx)
     return t
 
 
@@ -453,7 +494,7 @@ def exact_verdict(
     )
 
 
-class JumpTrajectoryExact:
+class JumpTrajectoryExact(Filter):
     id = "jump-trajectory-exact"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
@@ -478,7 +519,10 @@ class JumpTrajectoryExact:
         for which, mask in ((0, on_ground), (1, ~on_ground)):
             members = index[which].get((cand.x, cand.y))
             if members is not None:
-                keep |= mask & np.isin(origins, members)
+                # membership in a sorted array (np.isin sorts both sides every call)
+                at = np.searchsorted(members, origins)
+                at[at == len(members)] = 0
+                keep |= mask & (members[at] == origins)
         return [(cand, origins[keep])]
 
 
@@ -496,37 +540,15 @@ def _build_index(t: _Exact, grid, v0y: float):
     return tuple({k: np.array(sorted(v), dtype=np.int64) for k, v in a.items()} for a in acc)
 
 
-def exact_chain_ids() -> dict[int, tuple[str, ...]]:
-    """The chains of ``--trajectory exact``, as ids: the paper's, with ``jump-trajectory``
-    replaced by ``jump-trajectory-exact``, which also closes the grounded chain. In the
-    paper's grounded chain the first cell of an air time is never swept, so a diagonal
-    step up onto a ledge under a low ceiling (the box fits there only at one instant of the
-    rise) is accepted; here the move that starts the air time is checked too (walks pass)."""
-    from ..state import FALLING, GROUNDED, JUMPING
-    from . import PAPER_CHAINS
+def __getattr__(name: str):
+    """``exact_chain_ids`` and ``exact_chain_set()`` moved to :mod:`paastar_cli.search.chains`
+    (chain construction lives there, not in filter modules); old imports still work."""
+    if name == "exact_chain_ids":
+        from ..chains import exact_chain_ids
 
-    out = {
-        m: tuple("jump-trajectory-exact" if i == "jump-trajectory" else i for i in PAPER_CHAINS[m])
-        for m in (GROUNDED, JUMPING, FALLING)
-    }
-    if "jump-trajectory-exact" not in out[GROUNDED]:
-        out[GROUNDED] = (*out[GROUNDED], "jump-trajectory-exact")
-    return out
+        return exact_chain_ids
+    if name == "exact_chain_set":
+        from ..chains import EXACT
 
-
-def exact_chain_set():
-    """:func:`exact_chain_ids` resolved to filter objects (built without the registry, so
-    it works before ``jump-trajectory-exact`` is registered)."""
-    from ..state import FALLING, GROUNDED, JUMPING
-    from . import PAPER_POST, ChainSet, get
-
-    exact = JumpTrajectoryExact()
-
-    def resolve(fid: str):
-        if fid in ("jump-trajectory", JumpTrajectoryExact.id):
-            return exact
-        return get(fid)
-
-    ids = exact_chain_ids()
-    chains = tuple(tuple(resolve(i) for i in ids[m]) for m in (GROUNDED, JUMPING, FALLING))
-    return ChainSet(chains=chains, post=tuple(get(i) for i in PAPER_POST))  # type: ignore[arg-type]
+        return lambda: EXACT
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
