@@ -125,6 +125,7 @@ class Repairer:
         # Candidates accepted for earlier findings: tried first at their size for the next
         # finding (one edit often fixes several findings: a goal and its platform).
         self._accepted: list[Candidate] = []
+        self._route_ends: dict[frozenset, Cell] = {}  # where an accepted edit's route ended
         self.spawn, self.goal = report.spawn, report.goal
         self.protected = {c for c in (self.spawn, self.goal) if c is not None}
         # The agent's body at the spawn and goal must stay clear of new blocks.
@@ -233,8 +234,9 @@ class Repairer:
         y0 = min(p[1] for p in pts + inside) - my
         return x0, x1, y0, inside
 
-    def _screen(self, problem: Problem, q: _Question) -> list | None:
-        """The local PAA* route from the first usable source to any target, or None."""
+    def _screen(self, problem: Problem, q: _Question, states: int | None = None) -> list | None:
+        """The local PAA* route from the first usable source to any target, or None
+        (``states``: the cap on expanded states, ``Budget.screen_states`` by default)."""
         valid = problem.coarse_body.valid
         hazard = problem.coarse_body.hazard
         src = next((s for s in q.sources if valid[s[1], s[0]] and not hazard[s[1], s[0]]), None)
@@ -263,7 +265,7 @@ class Repairer:
             lambda s: (s[0], s[1]) in goals,
             local,
             heuristic,
-            self.budget.screen_states,
+            states or self.budget.screen_states,
         )
         self.screen_log.append((outcome.found, outcome.expanded))
         return outcome.path if outcome.found else None
@@ -340,8 +342,14 @@ class Repairer:
         if any(f.rule.id == "PAA004" and any(f.platform is p for p in fixed_platforms) for f in self.report.findings):
             fixes.add("PAA004")
         ordered = [finding.rule.id] + sorted(fixes - {finding.rule.id})
-        if path is None:  # re-checked for another finding: this finding's route
-            path = self._screen(problem, q)
+        if path is None:
+            # Accepted by a re-check made for another finding: this finding's own route,
+            # with a larger cap (the edit may open it farther from the failing jump).
+            path = self._screen(problem, q) or self._screen(problem, q, self.budget.screen_states * 4)
+            if path is None and key in self._route_ends:
+                # Or on from where the other finding's route ended (a platform it opened).
+                onward = _Question([self._route_ends[key]], q.targets, q.focus, q.platform)
+                path = self._screen(problem, onward, self.budget.screen_states * 4)
         verified = path is not None and self._verify(edited, problem, path)
         sug = Suggestion(
             edits=edits,
@@ -353,6 +361,8 @@ class Repairer:
             kind=cand.kind,
             rows=self.names.rows(edits) if isinstance(self.names, TextNames) else (),
         )
+        if sug.route and key not in self._route_ends:
+            self._route_ends[key] = sug.route[-1]
         return _Outcome(sug, [], report)
 
     def _reach_change(self, report: CheckReport, fixed: list[Platform]) -> int:
