@@ -189,6 +189,9 @@ def generated(console: Console, seeds: int, width: int) -> list[dict]:
         if not repairable(report, FAILING):
             continue
         out.append(repair_level(f"generate({width}, 14, {seed})", problem, report, check_s, FAILING))
+        r = out[-1]
+        console.print(f"  seed {seed}: {len(r['findings'])} failing finding(s), repair {r['repair_s']:.2f} s "
+                      f"(cpu {r['repair_cpu_s']:.2f} s), fixed: {r['fixed']}", highlight=False)
     console.print(f"  {len(out)} of {seeds} generated levels fail the run", highlight=False)
     return out
 
