@@ -17,6 +17,7 @@ from ..search.filters import DEFAULT_TRAJECTORY
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .check import fail_on_categories
 from .common import (
+    LEVEL_FORMATS,
     Agent,
     Bottom,
     ConfigFileOpt,
@@ -51,7 +52,14 @@ def _git(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
 
 def old_version(level: Path, rev: str, into: Path) -> Path | None:
     """Write ``level`` as it was at ``rev`` into the folder ``into``; None if it did not
-    exist there (a new level)."""
+    exist there (a new level). A world's level (``world.ldtk#Level_0``) is the world file at
+    ``rev``, named the same way."""
+    from ..levels import split_level_name  # here, not at import: start-up (issue 13)
+
+    level, ident = split_level_name(level)
+    if ident is not None:
+        old = old_version(level, rev, into)
+        return None if old is None else Path(f"{old}#{ident}")
     folder = level.resolve().parent
     top = _git(["rev-parse", "--show-toplevel"], folder)
     if top.returncode != 0:
@@ -71,14 +79,14 @@ def old_version(level: Path, rev: str, into: Path) -> Path | None:
 def diff(
     levels: Annotated[
         list[Path],
-        typer.Argument(metavar="OLD NEW | LEVEL", help="Two versions of a level, or one level with --rev.", show_default=False),
+        typer.Argument(metavar="OLD NEW | LEVEL", help=f"Two versions of a level, or one level with --rev; {LEVEL_FORMATS}.", show_default=False),
     ],
     rev: Annotated[
-        Optional[str], typer.Option("--rev", help="Compare LEVEL with its version at this git revision (e.g. HEAD).")
+        Optional[str], typer.Option("--rev", metavar="REV", help="Compare LEVEL with its version at this git revision (e.g. HEAD).")
     ] = None,
     fail_on: Annotated[
         Optional[list[str]],
-        typer.Option("--fail-on", help="Regressions that fail the run [default: goal,softlock,unreachable]."),
+        typer.Option("--fail-on", metavar="CATEGORY", help="Regressions that fail the run [default: goal,softlock,unreachable]."),
     ] = None,
     profile: Profile = None,
     legend: LegendName = None,
@@ -112,7 +120,9 @@ def diff(
                 if len(levels) != 1:
                     raise UsageError("--rev takes one LEVEL")
                 new_path = levels[0]
-                if not new_path.exists():
+                from ..levels import split_level_name
+
+                if not split_level_name(new_path)[0].exists():
                     raise UsageError(f"{new_path}: no such file")
                 old_path = old_version(new_path, rev, Path(tmp))
                 old_label = f"{new_path}@{rev}"

@@ -20,7 +20,6 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import TypeVar
 
-from ..levels import is_level_file, world_members
 
 LEVEL_SUFFIXES = (".txt", ".png", ".tmx", ".tmj", ".ldtk", ".tscn", ".json")
 
@@ -51,6 +50,8 @@ def expand(args: Iterable[Path | str]) -> list[Path]:
     >>> expand(["no/such/level.txt"])
     [PosixPath('no/such/level.txt')]
     """
+    from ..levels import is_level_file, world_members  # here, not at import: start-up (issue 13)
+
     out: list[Path] = []
     seen: set[str] = set()
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
@@ -83,6 +84,7 @@ class ConfigFile:
     prefix: str  # "" for paastar.toml, "tool.paastar" for pyproject.toml
     fail_on: Sourced | None = None
     profile: Sourced | None = None
+    scheduler: Sourced | None = None  # check --scheduler (run-level: not in overrides)
     physics: PhysicsTable = field(default_factory=PhysicsTable)
     profiles: Mapping[str, PhysicsTable] = field(default_factory=dict)
     legend: LegendTable | None = None
@@ -144,6 +146,12 @@ class _Reader:
                 kw["fail_on"] = self.sourced(self.fail_on(v, self.key(k)), "", k)
             elif c == "profile":
                 kw["profile"] = self.sourced(self.profile_name(v, self.key(k), top), "", k)
+            elif c == "scheduler":
+                if not isinstance(v, str) or not v.strip():
+                    raise self.error(
+                        self.key(k), f"must be a Dask scheduler address or \"local\", got {v!r}"
+                    )
+                kw["scheduler"] = self.sourced(v.strip(), "", k)
             elif c == "physics":
                 kw["physics"] = self.physics_table(v, k)
             elif c == "profiles":
@@ -387,8 +395,17 @@ def _display(path: Path, cwd: Path | None = None) -> str:
     return str(path)
 
 
+MAX_CONFIG_BYTES = 4 * 1024 * 1024  # a configuration (or pyproject.toml) larger than this is refused
+
+
 def _parse_toml(path: Path, display: str) -> dict[str, Any]:
     try:
+        st = os.stat(path)
+        if stat.S_ISREG(st.st_mode) and st.st_size > MAX_CONFIG_BYTES:
+            raise ConfigError(f"{display}: {st.st_size:,} bytes; paastar reads at most {MAX_CONFIG_BYTES:,}")
+        if not stat.S_ISREG(st.st_mode) and not stat.S_ISDIR(st.st_mode):
+            # a FIFO would block the read forever; a device could be endless
+            raise ConfigError(f"{display}: not a regular file")
         raw = path.read_bytes()
     except FileNotFoundError:
         raise ConfigError(f"{display}: no such file") from None
@@ -402,6 +419,10 @@ def _parse_toml(path: Path, display: str) -> dict[str, Any]:
         raise ConfigError(f"{display}: not UTF-8 text") from None
     try:
         return tomllib.loads(text)
+    except RecursionError:
+        # tomllib parses nested arrays and inline tables recursively: `a = [[[...]]]` 500 deep
+        # overflows the stack (issue 17). No real configuration nests beyond a few levels.
+        raise ConfigError(f"{display}: invalid TOML: values nested too deeply") from None
     except tomllib.TOMLDecodeError as exc:
         msg = " ".join(str(exc).split())
         m = re.match(r"^(.*) \(at line (\d+), column (\d+)\)$", msg)

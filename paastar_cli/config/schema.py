@@ -13,6 +13,8 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     fail-on = ["goal", "softlock"]    # or "goal,softlock"
     profile = "swim"                  # the profile for every level (default: [physics])
     legend = "vglc-smb"               # a built-in legend, or a [legend] table
+    scheduler = "tcp://host:8786"     # check --scheduler: a Dask scheduler, or "local"; a
+                                      # run-level key, read from --config or the first level's
 
     [physics]                         # the default profile
     preset = "smb-small-mario"        # optional: start from a built-in profile
@@ -122,10 +124,9 @@ EDITOR_FORMATS = ("ldtk", "godot", "ogmo")
 EDITOR_KEYS = ("layer", "values", "spawn", "goal")
 AUTO_LAYER = "auto"  # the format's own rule: the layer named collision, else its fallback
 EDITOR_DEFAULTS: dict[str, Any] = {"layer": AUTO_LAYER, "values": {}, "spawn": "spawn", "goal": "goal"}
-TOP_KEYS = ("fail_on", "profile", "physics", "profiles", "legend", *EDITOR_FORMATS, "overrides")
+TOP_KEYS = ("fail_on", "profile", "scheduler", "physics", "profiles", "legend", *EDITOR_FORMATS, "overrides")
 OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on", *EDITOR_FORMATS)
-DEFAULT_PROFILE = "default"  # the name of the [physics] table as a profile
-DEFAULT_LEGEND_NAME = "default"  # the built-in default legend, as a legend name
+from .names import DEFAULT_LEGEND_NAME, DEFAULT_PROFILE  # noqa: E402,F401 (re-exported)
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,12 @@
 The replay runs under the problem it is given; with ``--margin`` the pipeline passes the
 real profile there, so paths found under the shrunk one are flown at the game's own speeds.
 
+Every path is judged the same way: the controller synthesizes its inputs (closed loop),
+they become an input script (:mod:`paastar_cli.sim.inputs_script`, what ``path --inputs``
+writes), and a path counts as executed only when that script, replayed alone tick by tick
+(open loop), reaches the goal on the positions it promises — the very inputs a game would
+get.
+
 :func:`verify_path_json` and :func:`verify_check` are the JSON-ready forms (``to_json()``
 of the records above), kept for callers that want plain dicts.
 """
@@ -22,7 +28,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from .controller import Divergence, VerifyResult, verify_path
+from .controller import Divergence, VerifyResult
+from .inputs_script import Controls, InputScript, ScriptReplay, synthesize
 from .margins import JumpMargin, jump_margins
 from .simulator import DEFAULT_DT
 
@@ -40,11 +47,19 @@ class PathVerification:
     margins: tuple[JumpMargin, ...] = ()
     reason: str | None = None
     with_trajectory: bool = False
+    script: InputScript | None = None  # the controller's inputs (what --inputs writes)
+    script_replay: ScriptReplay | None = None  # that script replayed alone, open loop
+
+    @property
+    def script_ok(self) -> bool:
+        """The script alone reaches the goal on the positions it promises."""
+        r = self.script_replay
+        return r is not None and r.reached and r.first_deviation is None
 
     @property
     def executed(self) -> bool:
-        """The simulator flew the whole path."""
-        return self.replay is not None and self.replay.executed
+        """The simulator flew the whole path, and so did the input script on its own."""
+        return self.replay is not None and self.replay.executed and self.script_ok
 
     @property
     def divergence(self) -> Divergence | None:
@@ -64,6 +79,18 @@ class PathVerification:
         for j, m in zip(out["jumps"], self.margins):
             mj = m.to_json()
             j["margin"] = {"height": mj["height"], "distance": mj["distance"], "message": m.describe()}
+        out["executed"] = self.executed
+        out["aligned"] = bool(out["aligned"] and self.script_ok)
+        r = self.script_replay
+        if r is not None and self.script is not None:
+            out["inputs"] = {"tick_rate": self.script.tick_rate, **r.to_json()}
+            if self.replay.executed and not self.script_ok:
+                why = "died" if r.died else "did not reach the goal" if not r.reached else "drifted"
+                out["divergence"] = {
+                    "cell": [int(r.end[0]), int(r.end[1])],
+                    "time": round(r.ticks / self.script.tick_rate, 4),
+                    "reason": f"the input script's replay {why} (ended at {r.end[0]:.3f},{r.end[1]:.3f})",
+                }
         return out
 
     def get(self, key: str, default: Any = None) -> Any:
@@ -132,13 +159,24 @@ class CheckVerification:
         }
 
 
-def verify_route(problem, result, dt: float = DEFAULT_DT, trajectory: bool = False, margins: bool = True) -> PathVerification:
-    """Replay one PAA* ``result`` under ``problem``; with the jump margins of its air times."""
+def verify_route(
+    problem,
+    result,
+    dt: float = DEFAULT_DT,
+    trajectory: bool = False,
+    margins: bool = True,
+    controls: Controls | None = None,
+) -> PathVerification:
+    """Replay one PAA* ``result`` under ``problem``: the controller, then its input script
+    alone (in ``controls``' buttons, default the keyboard's); with the jump margins of its
+    air times."""
     if not result.found:
         return PathVerification(None, reason=f"no path to replay ({result.status})")
-    replay = verify_path(problem, result, dt)
+    synth = synthesize(problem, result, dt, **({"controls": controls} if controls else {}))
     ms = tuple(jump_margins(problem, result)) if margins else ()
-    return PathVerification(replay, ms, with_trajectory=trajectory)
+    return PathVerification(
+        synth.controller, ms, with_trajectory=trajectory, script=synth.script, script_replay=synth.replay
+    )
 
 
 def questions(report) -> list[tuple[Cell, Cell]]:
@@ -175,7 +213,11 @@ def verify_paths(
         if not res.found:
             replays.append(Replay(a, b, False, False, None, f"search {res.status}"))
             continue
-        v = verify_path(replay_problem, res, dt)
+        synth = synthesize(replay_problem, res, dt)
+        v = synth.controller
+        if v.executed and not synth.executed:
+            replays.append(Replay(a, b, False, False, None, "the input script's replay did not reach the goal"))
+            continue
         replays.append(Replay(a, b, v.executed, v.aligned, v.divergence))
     return CheckVerification(tuple(replays), skipped)
 

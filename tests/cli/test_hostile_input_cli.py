@@ -5,11 +5,13 @@ derives is validated in one place, naming the flag or key that caused it."""
 from __future__ import annotations
 
 import json
+import os
+import re
 from pathlib import Path
 
 import pytest
 
-from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
 from paastar_cli.physics import PhysicsProfile, derived_error, level_bound_error
 
 LVL = ".S...G\n######\n"
@@ -111,3 +113,147 @@ def test_derived_bounds_are_the_documented_ones() -> None:
     assert "jump distance" in level_bound_error(PhysicsProfile.from_jump(4.0, 16 * 20 + 257), 10, 20)
     with pytest.raises(ValueError, match="at most 1e\\+12"):
         PhysicsProfile(gravity=50.0, run_speed=1.0, jump_speed=1e13)
+
+
+# Usage errors and internal errors: one line, and the exit code says which ---------------
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["check", "{lvl}", "--factor", "0"], "invalid value for '--factor': it should be greater than or equal to 1 (valid: 1 to 8)"),
+        (["check", "{lvl}", "--factor", "9"], "(valid: 1 to 8)"),
+        (["path", "{lvl}", "--tile-size", "0"], "invalid value for '--tile-size'"),
+        (["check", "{lvl}", "--jobs", "0"], "(valid: at least 1)"),
+        (["check", "{lvl}", "--margin", "-1"], "(valid: at least 0"),
+        (["check", "{lvl}", "--bogus"], "no such option: --bogus"),
+        (["check", "{lvl}", "--format"], "option '--format' requires an argument"),
+        (["check"], "missing argument 'LEVEL...'"),
+        (["nosuch"], "no such command 'nosuch'"),
+    ],
+)
+def test_click_usage_errors_are_one_error_line(cli, lvl: Path, args: list[str], needle: str) -> None:
+    r = cli.expect(EXIT_ERROR, *(a.format(lvl=lvl) for a in args))
+    line = one_error_line(r)
+    assert needle in line, line
+    assert "Usage:" not in r.output and "Try '" not in r.output, r.output
+
+
+def test_bare_command_still_shows_the_help(cli) -> None:
+    r = cli()
+    assert r.exit_code == EXIT_ERROR and "Usage:" in r.output and "check" in r.output, r.output
+
+
+def _boom(*args, **kwargs):
+    raise ZeroDivisionError("boom")
+
+
+def test_an_unexpected_exception_is_one_internal_error_line_and_exit_3(cli, lvl: Path, monkeypatch) -> None:
+    from paastar_cli.search.problem import Problem
+
+    monkeypatch.setattr(Problem, "paastar", _boom)
+    r = cli("path", lvl, "--format", "json")
+    assert r.exit_code == EXIT_INTERNAL, r.output
+    lines = [line for line in r.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, r.output
+    assert re.fullmatch(
+        r"internal error: ZeroDivisionError at paastar_cli/[\w/]+\.py:\d+: boom; this is a bug in "
+        r"paastar, please report it with the command and the input \(--debug shows the traceback\)",
+        lines[0],
+    ), lines[0]
+    assert "Traceback" not in r.output
+    # --debug, anywhere on the line, adds the traceback and keeps the exit code
+    for args in (["--debug", "path", lvl], ["path", lvl, "--debug"]):
+        r = cli(*args)
+        assert r.exit_code == EXIT_INTERNAL and "Traceback (most recent call last)" in r.stderr, r.output
+        assert r.stderr.rstrip().splitlines()[-1].startswith("internal error: ZeroDivisionError")
+
+
+def test_internal_errors_have_their_own_exit_code() -> None:
+    assert len({EXIT_OK, EXIT_FAIL, EXIT_ERROR, EXIT_INTERNAL}) == 4 and EXIT_INTERNAL == 3
+
+
+# Configuration files -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("name", "body"),
+    [
+        ("paastar.toml", "a = " + "[" * 500 + "]" * 500 + "\n"),
+        ("pyproject.toml", "[tool.paastar]\na = " + "{b = " * 900 + "1" + "}" * 900 + "\n"),
+    ],
+)
+@pytest.mark.parametrize("command", ["check", "path", "config"])
+def test_deeply_nested_toml_is_one_error_line(cli, lvl: Path, name: str, body: str, command: str) -> None:
+    # 5. RecursionError from tomllib, for check, path and config
+    (lvl.parent / name).write_text(body)
+    r = cli.expect(EXIT_ERROR, command, lvl)
+    assert one_error_line(r) == f"error: {name}: invalid TOML: values nested too deeply" or one_error_line(
+        r
+    ).endswith(f"{name}: invalid TOML: values nested too deeply"), r.output
+
+
+def test_a_configuration_that_is_a_fifo_is_never_read(cli, lvl: Path) -> None:
+    fifo = lvl.parent / "paastar.toml"
+    os.mkfifo(fifo)  # reading it would block forever
+    cli.expect(EXIT_OK, "check", lvl)  # discovery takes regular files only
+    r = cli.expect(EXIT_ERROR, "check", lvl, "--config", fifo)
+    assert one_error_line(r).endswith("paastar.toml: not a regular file"), r.output
+
+
+def test_a_bug_on_one_file_is_that_files_internal_error_and_the_others_are_checked(cli, tmp_path: Path, monkeypatch) -> None:
+    import paastar_cli.pipeline as pipeline
+
+    real = pipeline.check_level
+
+    def flaky(problem, *args, **kwargs):
+        if problem.level.width == 7:
+            raise KeyError("boom")
+        return real(problem, *args, **kwargs)
+
+    monkeypatch.setattr(pipeline, "check_level", flaky)
+    good, bad = tmp_path / "good.txt", tmp_path / "bad.txt"
+    good.write_text(LVL)
+    bad.write_text(".S....G\n#######\n")
+    r = cli("check", bad, good, "--format", "json")
+    assert r.exit_code == EXIT_INTERNAL, r.output
+    lines = [line for line in r.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith("internal error: KeyError at paastar_cli/"), r.output
+    assert f"(checking {bad})" in lines[0], lines[0]
+    doc = json.loads(r.stdout)
+    assert [(f["path"], f["ok"]) for f in doc["files"]] == [(str(bad), False), (str(good), True)], doc
+    assert doc["files"][0]["error"] == lines[0]
+    r = cli("check", bad, good, "--debug")
+    assert r.exit_code == EXIT_INTERNAL and "Traceback (most recent call last)" in r.stderr, r.output
+    assert "PAASTAR_DEBUG" not in os.environ  # --debug does not leak out of the run
+
+
+def _png_header_only(width: int, height: int) -> bytes:
+    import struct
+    import zlib
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(b"")) + chunk(b"IEND", b"")
+
+
+@pytest.mark.parametrize("pictures", [False, True])
+def test_a_png_header_bomb_is_one_error_line_beside_good_files(cli, tmp_path: Path, pictures: bool) -> None:
+    """Found by the fuzz suite: a PNG whose header claims 6.5 G pixels made the tile-size
+    hint (and the image-output guard) open it with Pillow's bomb check raising, an internal
+    error. It is the file's one error line; the good level beside it is still checked."""
+    bomb = tmp_path / "bomb.png"
+    bomb.write_bytes(_png_header_only(65535, 100000))
+    good = tmp_path / "good.txt"
+    good.write_text("S..G\n####\n")
+    flags = ["--image-dir", tmp_path / "pics"] if pictures else []
+    r = cli("check", bomb, good, "--format", "json", *flags)
+    assert r.exit_code == EXIT_ERROR, r.output
+    assert "internal error" not in r.stderr
+    assert [line for line in r.stderr.splitlines() if line.startswith("error:")] == [
+        line for line in r.stderr.splitlines() if line.strip()
+    ] and "bomb.png" in r.stderr
+    files = json.loads(r.stdout)["files"]
+    assert [f.get("error") is None for f in files] == [False, True]

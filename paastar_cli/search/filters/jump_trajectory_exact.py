@@ -168,6 +168,7 @@ class _Exact:
         self.ground = ground.tolist()
         self.valid = valid.tolist()
         self.cache: dict[tuple[int, int, float], frozenset] = {}
+        self.cache_cells = 0  # relative cells held by ``cache``; bounded by REACH_CACHE_CELLS
         self.index: dict[float, dict[tuple[int, int], np.ndarray]] = {}
 
     def pair_runs(self, r: int) -> _Runs:
@@ -191,8 +192,21 @@ class _Exact:
         got = self.cache.get(key)
         if got is None:
             aligned, near = self._reach(gx, gy, v0y)
-            got = self.cache[key] = (frozenset(aligned), frozenset(near))
+            got = (frozenset(aligned), frozenset(near))
+            self._remember(key, got)
         return got
+
+    def _remember(self, key: tuple[int, int, float], got: tuple[frozenset, frozenset]) -> None:
+        """Cache one take-off's sets, evicting the oldest take-offs first once the cache holds
+        more than :data:`REACH_CACHE_CELLS` cells (issue 17: unbounded, it reached 3.9 GB on a
+        2000 x 2000 level); a take-off whose sets alone are larger is kept alone. An evicted
+        take-off is recomputed when asked again: same answer."""
+        size = len(got[0]) + len(got[1]) + 1
+        while self.cache and self.cache_cells + size > REACH_CACHE_CELLS:
+            old = self.cache.pop(next(iter(self.cache)))
+            self.cache_cells -= len(old[0]) + len(old[1]) + 1
+        self.cache[key] = got
+        self.cache_cells += size
 
     def accepts(self, gx: int, gy: int, x: int, y: int, v0y: float) -> bool:
         aligned, near = self.reach(gx, gy, v0y)
@@ -331,6 +345,10 @@ def _expand(ivs: list[Interval], runs: _Runs, reach: float, d: int) -> list[Inte
     return _merge(out)
 
 
+# At most this many relative cells in one level's reach cache (about 100 bytes each as
+# frozensets of tuples: ~200 MB), oldest take-offs evicted first.
+REACH_CACHE_CELLS = 2_000_000
+
 _TABLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
@@ -358,6 +376,23 @@ def exact_trajectory(
     )
 
 
+_MORE_STEPS = 20  # explanations try up to 2 cells more jump height, in 0.1-cell steps
+
+
+def _height_that_lands(ctx: FilterContext, t, gx: int, gy: int, x: int, y: int, rise: float) -> float | None:
+    """The smallest jump height above ``rise`` (0.1 file-cell steps; search cells) at which
+    a jump from ``(gx, gy)`` lands on ``(x, y)`` with the profile's jump distance and
+    gravity, as ``--jump-height`` would set it; None within :data:`_MORE_STEPS` steps."""
+    g, distance = ctx.physics.gravity, ctx.physics.jump_distance
+    step = 0.1 * ctx.factor
+    for i in range(1, _MORE_STEPS + 1):
+        h = rise + i * step
+        vy = math.sqrt(2.0 * g * h)
+        if t.lands(gx, gy, x, y, -vy, distance * g / (2.0 * vy)):
+            return h
+    return None
+
+
 def exact_verdict(
     ctx: FilterContext, gx: int, gy: int, x: int, y: int, v0y: float
 ) -> Reject | None:
@@ -370,19 +405,30 @@ def exact_verdict(
     origin, end = (gx, gy), (x, y)
     kind = "jump" if v0y < 0 else "fall"
     rise = float(gy - y)
+    more = None
     if v0y < 0 and abs(rise - ctx.physics.rise_limit(v0y)) < 1e-9:
+        more = _height_that_lands(ctx, t, gx, gy, x, y, rise)
+    if more is not None:  # else something else (a ceiling, the ledge's side) is in the way
+        # Physical, but a designer reads "jump height 4 cannot climb 4" as a bug: say why,
+        # and the smallest --jump-height (0.1-cell steps, same --jump-distance) that lands it.
         return Reject(
-            "{end} is exactly as high as the jump from {origin} goes ({rise:.1f} cells): the box "
-            "is level with it only at the apex and cannot move onto it",
+            "a jump of {limit:.1f} reaches exactly the {rise:.1f} cells from {origin} up to {end}, "
+            "level with it only at the apex instant, and landing needs more than the apex: "
+            "try a jump height of {more:.1f}",
             origin=origin,
             end=end,
             rise=rise,
+            limit=float(ctx.physics.rise_limit(v0y)),
+            more=more,
         )
     ext = t.extent(gx, gy, v0y).get(y - gy)
     if ext is None:
+        # Below the take-off, the arc always gets that low unless something stops it first
+        # (a one-way tile or floor it lands on, a wall); above it, a ceiling or the apex.
         return Reject(
             "the swept box of the {kind} from {origin} never gets to the height of {end} "
-            "(a ceiling or the arc's top is in the way)",
+            + ("(a ceiling or the arc's top is in the way)" if y < gy else
+               "(it lands on a floor or one-way tile, or hits a wall, before it gets that low)"),
             origin=origin,
             end=end,
             kind=kind,
