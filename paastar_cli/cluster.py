@@ -19,7 +19,8 @@ error and never fails the task).
   same level paths resolve (a shared filesystem, the same checkout). A task the cluster
   cannot run is a :class:`ClusterError` (one ``error:`` line, exit 2), not a traceback.
 
-``dask[distributed]`` is an optional dependency (``pip install 'paastar[dask]'``); without it
+``dask[distributed]`` is an optional dependency (the ``dask`` extra: ``pip install '.[dask]'``
+in a checkout); without it
 :func:`run_on_cluster` raises a :class:`~paastar_cli.errors.UsageError` saying so.
 """
 
@@ -55,7 +56,8 @@ def _import_distributed():
         import distributed
     except ImportError:
         raise UsageError(
-            "--scheduler needs Dask: pip install 'paastar[dask]' (dask[distributed])"
+            "--scheduler needs Dask: install paastar's 'dask' extra (pip install '.[dask]' in a "
+            "checkout) or dask[distributed]"
         ) from None
     return distributed
 

@@ -194,7 +194,7 @@ def check(
         Optional[str],
         typer.Option(
             "--scheduler",
-            help="Check each file as a task on a Dask cluster: a scheduler address (tcp://host:8786), or 'local' for a cluster of this machine's cores [needs paastar[dask]; configuration: scheduler].",
+            help="Check each file as a task on a Dask cluster: a scheduler address (tcp://host:8786), or 'local' for a cluster of this machine's cores [needs the 'dask' extra; configuration: scheduler].",
         ),
     ] = None,
 ) -> None:
