@@ -95,7 +95,7 @@ def differences(a: dict, b: dict) -> list[str]:
             f"reachable pairs: {len(pa)} vs {len(pb)}; only pairwise: {sorted(pa - pb)[:10]}; "
             f"only fast: {sorted(pb - pa)[:10]}"
         )
-    for x, y in zip(a["platforms"], b["platforms"]):
+    for x, y in zip(a["platforms"], b["platforms"], strict=False):
         if x != y:
             out.append(f"platform {x[0]}: pairwise (reachable, softlock, assessed)={x[1:]} fast={y[1:]}")
     if len(a["platforms"]) != len(b["platforms"]):
@@ -159,7 +159,7 @@ class PairwiseSampler:
         """Search ``pairs[start:]`` until ``budget_s`` is spent (at least ``min_pairs``);
         returns the index to continue from."""
         caches = self.problem.caches
-        for live, saved in zip((caches.trajectory, caches.reach), self._caches):
+        for live, saved in zip((caches.trajectory, caches.reach), self._caches, strict=False):
             live.clear()
             live.update(saved)
         gc.collect()

@@ -103,10 +103,11 @@ def plot(rows: list[dict], out: Path) -> None:
         if y1 == y0:
             y1 += 1
 
+        # Called only within this iteration, so the loop variables it reads are current.
         def px(lx: float, ly: float) -> tuple[float, float]:
             return (
-                left + (lx - x0) / max(x1 - x0, 1) * (right - left),
-                bottom - (ly - y0) / (y1 - y0) * (bottom - top),
+                left + (lx - x0) / max(x1 - x0, 1) * (right - left),  # noqa: B023
+                bottom - (ly - y0) / (y1 - y0) * (bottom - top),  # noqa: B023
             )
 
         d.rectangle([left, top, right, bottom], outline=(0, 0, 0))

@@ -153,7 +153,7 @@ def bench_level(name: str, level, factor: int, args, physics, console: Console) 
         "median_kib_paastar": median(p_kib),
         "memory_ratio": ratio(median(p_kib), median(a_kib)),
         "median_of_per_query_memory_ratios": median(
-            pk / ak for ak, pk in zip(a_kib, p_kib) if ak > 0
+            pk / ak for ak, pk in zip(a_kib, p_kib, strict=False) if ak > 0
         ),
         "max_ms_paastar": max(p_ms, default=float("nan")),
         "anomalies": anomalies,

@@ -104,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     for col in ("map", "factor", "pairs", "build (s)", "graph query median (ms)", "PAA* median (ms)",
                 "N* (medians)", "N* (means)", "measured crossing", "graph = PAA*"):
         table.add_column(col, justify="left" if col == "map" else "right")
-    for path, H, D, r in rows:
+    for path, _H, _D, r in rows:
         c = r.crossover
         table.add_row(
             path.stem, str(r.factor), f"{r.pairs}/{r.pairs_total}", fmt(c.build_s), fmt(c.graph_query_s.median * 1e3),
@@ -122,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     shown = sorted({n for _, _, _, r in rows for n, _, _ in cumulative(r, args.seed)})
     for n in shown:
         cum.add_column(f"N={n}", justify="right")
-    for path, H, D, r in rows:
+    for path, _H, _D, r in rows:
         points = {n: (on, pre) for n, on, pre in cumulative(r, args.seed)}
         cells = [f"{fmt(points[n][0])} / {fmt(points[n][1])}" if n in points else "" for n in shown]
         cum.add_row(path.stem, str(r.factor), *cells)

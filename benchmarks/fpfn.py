@@ -57,9 +57,9 @@ from paastar_cli.levels.generate import generate
 from paastar_cli.levels.model import Level, Tile
 from paastar_cli.physics import PhysicsProfile
 from paastar_cli.search import jumpgraph
-from paastar_cli.search.filters import PAPER
 from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
 from paastar_cli.search.chains import exact_chain_ids
+from paastar_cli.search.filters import PAPER
 from paastar_cli.search.filters.jump_trajectory_exact import tables
 from paastar_cli.search.problem import Problem
 from paastar_cli.search.state import FALLING, GROUNDED, JUMPING
@@ -144,7 +144,7 @@ def chain_warning() -> str | None:
     want = exact_chain_ids()
     got = {
         m: tuple(f.id for f in chain)
-        for m, chain in zip((GROUNDED, JUMPING, FALLING), exact_chains().chains)
+        for m, chain in zip((GROUNDED, JUMPING, FALLING), exact_chains().chains, strict=False)
     }
     if got != {m: tuple(want[m]) for m in (GROUNDED, JUMPING, FALLING)}:
         return f"WARNING: the registered --trajectory exact chains {got} are not exact_chain_ids() {want}"

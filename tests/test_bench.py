@@ -126,8 +126,8 @@ def test_csv_has_the_header_and_one_row_per_configuration(cli, tiny: Path, tmp_p
     assert rows[0] == csv_header()
     assert len(rows) == 3
     doc = json.loads(r.stdout)
-    for row, conf in zip(rows[1:], doc):
-        rec = dict(zip(rows[0], row))
+    for row, conf in zip(rows[1:], doc, strict=False):
+        rec = dict(zip(rows[0], row, strict=False))
         assert rec["factor"] == str(conf["factor"])
         assert int(rec["astar_validated"]) == conf["astar"]["validated"]
         assert int(rec["paastar_found"]) == conf["paastar"]["found"]

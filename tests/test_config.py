@@ -582,7 +582,7 @@ def test_png_colour_legend_from_the_config(tmp_path: Path) -> None:
         goal = "rightmost"
     """,
     )
-    K, W, B, O, Y, M, D = (
+    K, W, B, OR, Y, M, D = (
         (0, 0, 0),
         (255, 255, 255),
         (0, 0, 255),
@@ -595,7 +595,7 @@ def test_png_colour_legend_from_the_config(tmp_path: Path) -> None:
         tmp_path / "l.png",
         [
             [W, W, W, W, W],
-            [Y, D, B, O, W],
+            [Y, D, B, OR, W],
             [M, K, M, M, M],
         ],
     )

@@ -114,7 +114,7 @@ def fall_verdict(problem: Problem, take_off: Cell, landing: Cell):
 def as_falls(problem: Problem, jumps: Sequence[ImpossibleJump], kinds: Sequence[str]) -> list[ImpossibleJump]:
     """``jumps`` with the miss of each fall (mid-air take-off) judged as a fall."""
     out = []
-    for j, kind in zip(jumps, kinds):
+    for j, kind in zip(jumps, kinds, strict=False):
         if kind == "fall":
             v = fall_verdict(problem, j.take_off, j.landing)
             j = replace(j, miss=None if v is None else v.render(problem.factor, getattr(problem, "top_rows", 0)),

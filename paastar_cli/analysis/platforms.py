@@ -56,7 +56,7 @@ def find_platforms(body: BodyGrid) -> list[Platform]:
     ends_y, ends_x = np.nonzero(diff == -1)
     air = valid & ~ground
     out = []
-    for y, x0, x1 in zip(starts_y.tolist(), starts_x.tolist(), (ends_x - 1).tolist()):
+    for y, x0, x1 in zip(starts_y.tolist(), starts_x.tolist(), (ends_x - 1).tolist(), strict=False):
         ledges = []
         if x0 - 1 >= 0 and air[y, x0 - 1]:
             ledges.append((x0, y))

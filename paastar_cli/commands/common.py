@@ -12,7 +12,7 @@ text states the built-in default.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Optional
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -44,7 +44,7 @@ def __getattr__(name: str) -> Any:
 # Options shared by the commands that load a level and set up the physics ----------------
 
 Agent = Annotated[
-    Optional[str],
+    str | None,
     typer.Option(
         "--agent", metavar="WxH",
         show_default=False,
@@ -52,36 +52,36 @@ Agent = Annotated[
     ),
 ]
 JumpHeight = Annotated[
-    Optional[float],
+    float | None,
     typer.Option(
         "--jump-height", metavar="CELLS",
         help=f"Apex of a full jump above take-off, cells [default: {DEFAULT_JUMP_HEIGHT}].",
     ),
 ]
 JumpDistance = Annotated[
-    Optional[float],
+    float | None,
     typer.Option(
         "--jump-distance", metavar="CELLS",
         help=f"Horizontal cells a full-speed jump covers before landing at take-off height [default: {DEFAULT_JUMP_DISTANCE}].",
     ),
 ]
 Gravity = Annotated[
-    Optional[float],
+    float | None,
     typer.Option(
         "--gravity", metavar="CELLS/S²",
         help=f"Advanced: gravity, cells/s² (sets the time scale) [default: {DEFAULT_GRAVITY}].",
     ),
 ]
 RunSpeed = Annotated[
-    Optional[float],
+    float | None,
     typer.Option("--run-speed", metavar="CELLS/S", help="Advanced: v0x, cells/s (replaces --jump-distance)."),
 ]
 JumpSpeed = Annotated[
-    Optional[float],
+    float | None,
     typer.Option("--jump-speed", metavar="CELLS/S", help="Advanced: |v0y|, cells/s (replaces --jump-height)."),
 ]
 Factor = Annotated[
-    Optional[int],
+    int | None,
     typer.Option(
         "--factor", metavar="N",
         min=1,
@@ -91,7 +91,7 @@ Factor = Annotated[
     ),
 ]
 Bottom = Annotated[
-    Optional[str],
+    str | None,
     typer.Option(
         "--bottom", metavar="floor|pit",
         show_default=False,
@@ -100,7 +100,7 @@ Bottom = Annotated[
 ]
 # issue 10's mechanics (units, defaults and sources: paastar_cli/physics.py)
 Top = Annotated[
-    Optional[str],
+    str | None,
     typer.Option(
         "--top",
         show_default=False,
@@ -108,7 +108,7 @@ Top = Annotated[
     ),
 ]
 JumpHeightMin = Annotated[
-    Optional[float],
+    float | None,
     typer.Option(
         "--jump-height-min",
         show_default=False,
@@ -116,7 +116,7 @@ JumpHeightMin = Annotated[
     ),
 ]
 AirControl = Annotated[
-    Optional[str],
+    str | None,
     typer.Option(
         "--air-control",
         show_default=False,
@@ -124,11 +124,11 @@ AirControl = Annotated[
     ),
 ]
 MaxFallSpeed = Annotated[
-    Optional[float],
+    float | None,
     typer.Option("--max-fall-speed", show_default=False, help="Terminal velocity, cells/s [default: none]."),
 ]
 CoyoteTime = Annotated[
-    Optional[float],
+    float | None,
     typer.Option(
         "--coyote-time",
         show_default=False,
@@ -136,7 +136,7 @@ CoyoteTime = Annotated[
     ),
 ]
 TileSize = Annotated[
-    Optional[int],
+    int | None,
     typer.Option(
         "--tile-size", metavar="PIXELS",
         min=1,
@@ -156,7 +156,7 @@ Format = Annotated[
     str, typer.Option("--format", "-f", metavar="NAME", help=f"Output format: {', '.join(reporting.names())}.")
 ]
 Profile = Annotated[
-    Optional[str],
+    str | None,
     typer.Option(
         "--profile", metavar="NAME",
         help="Physics profile: a [profiles.NAME] of the configuration, or built in: "
@@ -164,14 +164,14 @@ Profile = Annotated[
     ),
 ]
 LegendName = Annotated[
-    Optional[str],
+    str | None,
     typer.Option(
         "--legend", metavar="NAME",
         help=f"Text legend: {', '.join(legend_names())} [default: the configuration's [legend], else 'default'].",
     ),
 ]
 ConfigFileOpt = Annotated[
-    Optional[Path],
+    Path | None,
     typer.Option(
         "--config", metavar="FILE",
         help="Use this configuration file for every level [default: the nearest paastar.toml or pyproject.toml [tool.paastar]].",
@@ -268,8 +268,8 @@ def command_line(
         }
         if any(v is not None for v in given.values()):
             resolve_profile(**given)
-        from ..config.schema import check_physics_value
         from ..config.schema import FLAGS as _FLAGS
+        from ..config.schema import check_physics_value
 
         for key in ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time"):
             if physics.get(key) is not None:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Annotated, Optional, TextIO
+from typing import Annotated, TextIO
 
 import typer
 
@@ -22,23 +22,23 @@ from ..exitcodes import EXIT_OK
 from .check import fail_on_categories
 from .common import (
     Agent,
-    Bottom,
     AirControl,
-    CoyoteTime,
-    JumpHeightMin,
-    MaxFallSpeed,
-    Top,
+    Bottom,
     ConfigFileOpt,
+    CoyoteTime,
     Factor,
     Gravity,
     JumpDistance,
     JumpHeight,
+    JumpHeightMin,
     JumpSpeed,
     LegendName,
+    MaxFallSpeed,
     NoConfig,
     Profile,
     RunSpeed,
     TileSize,
+    Top,
     fail,
     resolver,
     shared_options,
@@ -140,7 +140,7 @@ def config(
     profile: Profile = None,
     legend: LegendName = None,
     fail_on: Annotated[
-        Optional[list[str]],
+        list[str] | None,
         typer.Option(
             "--fail-on",
             help="As for check: goal, softlock, unreachable, replay, none [default: goal,softlock,replay].",

@@ -7,7 +7,7 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 
@@ -19,26 +19,26 @@ from .check import fail_on_categories
 from .common import (
     LEVEL_FORMATS,
     Agent,
-    Bottom,
     AirControl,
-    CoyoteTime,
-    JumpHeightMin,
-    MaxFallSpeed,
-    Top,
+    Bottom,
     ConfigFileOpt,
+    CoyoteTime,
     Factor,
     Format,
     Gravity,
     JumpDistance,
     JumpHeight,
+    JumpHeightMin,
     JumpSpeed,
     LegendName,
     Margin,
+    MaxFallSpeed,
     MaxStates,
     NoConfig,
     Profile,
     RunSpeed,
     TileSize,
+    Top,
     Trajectory,
     echo_warnings,
     fail,
@@ -87,10 +87,10 @@ def diff(
         typer.Argument(metavar="OLD NEW | LEVEL", help=f"Two versions of a level, or one level with --rev; {LEVEL_FORMATS}.", show_default=False),
     ],
     rev: Annotated[
-        Optional[str], typer.Option("--rev", metavar="REV", help="Compare LEVEL with its version at this git revision (e.g. HEAD).")
+        str | None, typer.Option("--rev", metavar="REV", help="Compare LEVEL with its version at this git revision (e.g. HEAD).")
     ] = None,
     fail_on: Annotated[
-        Optional[list[str]],
+        list[str] | None,
         typer.Option("--fail-on", metavar="CATEGORY", help="Regressions that fail the run [default: goal,softlock,unreachable]."),
     ] = None,
     profile: Profile = None,

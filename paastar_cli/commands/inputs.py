@@ -20,7 +20,6 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import TypeVar
 
-
 LEVEL_SUFFIXES = (".txt", ".png", ".tmx", ".tmj", ".ldtk", ".tscn", ".json")
 
 T = TypeVar("T")

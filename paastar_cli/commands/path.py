@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 
@@ -15,26 +15,26 @@ from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
     LEVEL_FORMATS,
     Agent,
-    Bottom,
     AirControl,
-    CoyoteTime,
-    JumpHeightMin,
-    MaxFallSpeed,
-    Top,
+    Bottom,
     ConfigFileOpt,
+    CoyoteTime,
     Factor,
     Format,
     Gravity,
     JumpDistance,
     JumpHeight,
+    JumpHeightMin,
     JumpSpeed,
     LegendName,
     Margin,
+    MaxFallSpeed,
     MaxStates,
     NoConfig,
     Profile,
     RunSpeed,
     TileSize,
+    Top,
     Trajectory,
     Verify,
     check_image_output,
@@ -51,10 +51,10 @@ def path(
         Path, typer.Argument(metavar="LEVEL", help=f"One level: {LEVEL_FORMATS[:-1]}.", show_default=False)
     ],
     from_: Annotated[
-        Optional[str], typer.Option("--from", metavar="X,Y", help="Start cell X,Y [default: the level's spawn S].")
+        str | None, typer.Option("--from", metavar="X,Y", help="Start cell X,Y [default: the level's spawn S].")
     ] = None,
     to: Annotated[
-        Optional[str], typer.Option("--to", metavar="X,Y", help="Goal cell X,Y [default: the level's goal G].")
+        str | None, typer.Option("--to", metavar="X,Y", help="Goal cell X,Y [default: the level's goal G].")
     ] = None,
     profile: Profile = None,
     legend: LegendName = None,
@@ -75,7 +75,7 @@ def path(
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[
-        Optional[Path],
+        Path | None,
         typer.Option("--image", metavar="FILE.png", help="Also draw the level with both paths to this PNG."),
     ] = None,
     config: ConfigFileOpt = None,
@@ -84,7 +84,7 @@ def path(
     margin: Margin = 0.0,
     verify: Verify = False,
     inputs: Annotated[
-        Optional[Path],
+        Path | None,
         typer.Option(
             "--inputs",
             help="Write the controller's per-tick input script for the PAA* path to this "

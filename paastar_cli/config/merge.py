@@ -35,9 +35,9 @@ from .schema import (
     PAIRS,
     PHYSICS_DEFAULTS,
     PHYSICS_KEYS,
-    check_physics_value,
     TILE_CLASSES,
     Sourced,
+    check_physics_value,
 )
 
 

@@ -252,8 +252,8 @@ def staircase(level: Level, focus: Focus, jump_height: float, agent: tuple[int, 
         "zig-zag": [tx + (-side if i % 2 else side) for i in range(1, size + 1)],
         "zig-zag wide": [tx + 2 * (-side if i % 2 else side) for i in range(1, size + 1)],
     }
-    for n, (name, xs) in enumerate(layouts.items()):
-        cells = [(x, s + 1) for x, s in zip(xs, stands)]
+    for n, (_name, xs) in enumerate(layouts.items()):
+        cells = [(x, s + 1) for x, s in zip(xs, stands, strict=False)]
         if any(not (0 <= x < w and 0 <= y < h) or tiles[y, x] != Tile.EMPTY or (x, y) in protected for x, y in cells):
             continue
         c = make([(x, y, Tile.SOLID) for x, y in cells], "staircase", 0.5 + n)

@@ -133,7 +133,7 @@ def check(results, summary, out: TextIO) -> None:
             _goal_text(r),
             f"{r.stats.get('engine_ms', 0.0):.0f} ms" if getattr(summary, "timings", True) else "",
         )
-    for path, message in errors:
+    for path, _message in errors:
         table.add_row(path, "", "", "", "", "", "[red]error[/]", "")
     con.print(table)  # load errors went to stderr as they happened, one line each
     for r in reports:

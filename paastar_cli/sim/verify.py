@@ -76,7 +76,7 @@ class PathVerification:
         if self.replay is None:
             return {"executed": False, "divergence": None, "reason": self.reason}
         out = self.replay.to_json(trajectory=self.with_trajectory)
-        for j, m in zip(out["jumps"], self.margins):
+        for j, m in zip(out["jumps"], self.margins, strict=False):
             mj = m.to_json()
             j["margin"] = {"height": mj["height"], "distance": mj["distance"], "message": m.describe()}
         out["executed"] = self.executed

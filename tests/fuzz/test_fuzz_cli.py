@@ -7,7 +7,6 @@ script as a subprocess under a 2 GB address-space limit and a timeout. No case m
 from __future__ import annotations
 
 import sys
-import json
 from collections import Counter
 from pathlib import Path
 
@@ -62,6 +61,6 @@ def test_the_classifier_sees_each_kind_of_crash(tmp_path: Path) -> None:
     line = "internal error: KeyError at paastar_cli/x.py:3: 'k'; this is a bug"
     assert hostile.classify("path", p, 3, "", line) == [("internal error: KeyError", "paastar_cli/x.py:3")]
     assert hostile.classify("path", p, 2, "", "Error: two lines\nUsage: x")[0][0] == "bad output"
-    ok = '{"files": [{"path": "%s"}]}' % p[0]
+    ok = f'{{"files": [{{"path": "{p[0]}"}}]}}'
     assert hostile.classify("check", p, 1, ok, "warning: w\nerror: e") == []
     assert hostile.classify("check", p * 2, 1, ok, "")[0][0] == "bad output"

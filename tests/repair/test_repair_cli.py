@@ -81,7 +81,7 @@ def test_github_annotation_carries_a_suggestion_block(cli) -> None:
     # The suggested line is the file's row with one character changed.
     block = line.split("```suggestion%0A", 1)[1].split("%0A```", 1)[0]
     rows = (EXAMPLES / "softlock_pit.txt").read_text().splitlines()
-    assert any(len(block) == len(row) and sum(a != b for a, b in zip(block, row)) == 1 for row in rows)
+    assert any(len(block) == len(row) and sum(a != b for a, b in zip(block, row, strict=False)) == 1 for row in rows)
 
 
 def test_fix_writes_a_text_level_that_passes_and_keeps_everything_else(cli, tmp_path) -> None:
@@ -91,7 +91,7 @@ def test_fix_writes_a_text_level_that_passes_and_keeps_everything_else(cli, tmp_
     r = cli.expect(0, "fix", src, "--write", out)
     assert "the repaired level passes" in r.stdout
     before, after = src.read_text().splitlines(), out.read_text().splitlines()
-    changed = [(y, x) for y, (a, b) in enumerate(zip(before, after)) for x, (p, q) in enumerate(zip(a, b)) if p != q]
+    changed = [(y, x) for y, (a, b) in enumerate(zip(before, after, strict=False)) for x, (p, q) in enumerate(zip(a, b, strict=False)) if p != q]
     assert 1 <= len(changed) <= 3 and len(before) == len(after)
     assert "S" in out.read_text() and "G" in out.read_text()
     cli.expect(0, "check", out)

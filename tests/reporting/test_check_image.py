@@ -6,7 +6,7 @@ when unreachable, and the legend strip, on the shipped example levels."""
 from __future__ import annotations
 
 import dataclasses
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -59,7 +59,7 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 SCALE = 20
 
 
-@lru_cache(maxsize=None)
+@cache
 def checked(name: str, all_pairs: bool = False):
     level = load_level(EXAMPLES / f"{name}.txt")
     problem = Problem(level, PROFILE, (1, 1), 1)
@@ -111,7 +111,7 @@ def test_tints_are_distinct_from_each_other_and_the_tiles():
     # And clearly apart, not off by a shade: at least 60 apart in some channel.
     for i, a in enumerate(colours):
         for b in colours[i + 1 :]:
-            assert max(abs(p - q) for p, q in zip(a, b)) >= 60, (a, b)
+            assert max(abs(p - q) for p, q in zip(a, b, strict=False)) >= 60, (a, b)
 
 
 # Platform tints ---------------------------------------------------------------------------

@@ -64,7 +64,7 @@ def test_one_line_per_finding_in_file_order_and_levels_map(cli, in_examples) -> 
     lines = r.stdout.splitlines()
     assert len(lines) == len(expected) and lines
     level_cmd = {"error": "error", "warning": "warning", "note": "notice"}
-    for line, (path, f) in zip(lines, expected):
+    for line, (path, f) in zip(lines, expected, strict=False):
         cmd, props, message = parse(line)
         assert cmd == level_cmd[f["level"]]
         assert props == {

@@ -172,7 +172,7 @@ def test_grid_is_faint_and_only_at_visible_scales():
     x0, y0, _, _ = big.box((7, 1))
     line = big.image.getpixel((x0, y0 + 10))  # the cell's left column: a grid line
     assert line != EMPTY_RGB
-    assert all(abs(a - b) <= 40 for a, b in zip(line, EMPTY_RGB))  # faint
+    assert all(abs(a - b) <= 40 for a, b in zip(line, EMPTY_RGB, strict=False))  # faint
     small = level_canvas(level, scale=3)
     x0, y0, x1, y1 = small.box((7, 1))
     assert count_colour(small.image, EMPTY_RGB, (x0, y0, x1, y1)) == 9  # no grid at 3 px

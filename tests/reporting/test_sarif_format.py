@@ -122,7 +122,7 @@ def test_results_match_findings_with_1_based_regions(cli, in_examples) -> None:
                 for x in f["findings"]]
     results = run["results"]
     assert len(results) == len(expected) and results
-    for res, (path, f) in zip(results, expected):
+    for res, (path, f) in zip(results, expected, strict=False):
         assert rules[res["ruleIndex"]]["id"] == res["ruleId"] == f["rule"]
         assert res["level"] == f["level"] == RULES[f["rule"]].level
         assert res["message"]["text"] == f["message"]

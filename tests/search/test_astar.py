@@ -92,7 +92,7 @@ def test_grid_with_euclidean_heuristic_matches_dijkstra():
     assert a.expanded <= d.expanded
     # The path is connected, uses only successor edges and its cost is their sum.
     total = 0.0
-    for u, v in zip(a.path, a.path[1:]):
+    for u, v in zip(a.path, a.path[1:], strict=False):
         step = dict(succ(u))
         assert v in step
         total += step[v]

@@ -5,6 +5,7 @@ the paths PAA* finds are flown by the frame-stepped replay (``--verify``)."""
 
 from __future__ import annotations
 
+import functools
 import math
 import random
 
@@ -54,8 +55,7 @@ def test_batch_and_scalar_graphs_are_identical(mechanic, chains):
     for i in range(3):
         level, physics, agent, bottom, top = case(i, mechanic)
 
-        def fresh():
-            return Problem(level, physics, agent=agent, bottom=bottom, chains=chains, top=top)
+        fresh = functools.partial(Problem, level, physics, agent=agent, bottom=bottom, chains=chains, top=top)
 
         a, b = jumpgraph.build_scalar(fresh()), jumpgraph.build_batch(fresh())
         assert a.edge_set() == b.edge_set(), (mechanic, i)

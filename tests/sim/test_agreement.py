@@ -9,8 +9,8 @@ import random
 from paastar_cli.analysis.levelcheck import check_level
 from paastar_cli.levels.generate import generate
 from paastar_cli.physics import PhysicsProfile
-from paastar_cli.search.filters import PAPER
 from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
+from paastar_cli.search.filters import PAPER
 from paastar_cli.search.problem import Problem
 from paastar_cli.sim.groundtruth import GroundTruth, ledge_cells
 

@@ -13,8 +13,8 @@ from helpers import problem_for
 from paastar_cli.analysis.levelcheck import check_level
 from paastar_cli.levels import load_level
 from paastar_cli.physics import resolve_profile
-from paastar_cli.search.filters import PAPER
 from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
+from paastar_cli.search.filters import PAPER
 from paastar_cli.search.problem import Problem
 from paastar_cli.sim.controller import Air, Walk, plan, verify_path
 from paastar_cli.sim.verify import verify_check, verify_path_json

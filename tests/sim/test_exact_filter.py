@@ -16,9 +16,9 @@ from paastar_cli.levels import load_level
 from paastar_cli.levels.generate import generate
 from paastar_cli.physics import PhysicsProfile, resolve_profile
 from paastar_cli.search import jumpgraph
-from paastar_cli.search.filters import PAPER_CHAINS, ChainSet, Reject, get
 from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
 from paastar_cli.search.chains import exact_chain_ids
+from paastar_cli.search.filters import PAPER_CHAINS, ChainSet, Reject, get
 from paastar_cli.search.filters.jump_trajectory_exact import JumpTrajectoryExact
 from paastar_cli.search.problem import Problem
 from paastar_cli.search.state import FALLING, GROUNDED, JUMPING, State
@@ -143,7 +143,7 @@ def test_check_and_batch_decide_alike(path):
                 kept = set(
                     f.batch(State(0, 0, GROUNDED, 0, 0, 0.0), rel, grid, padded)[0][1].tolist()
                 )
-                for flat, pad in zip(ground.tolist(), padded.tolist()):
+                for flat, pad in zip(ground.tolist(), padded.tolist(), strict=False):
                     gy, gx = divmod(flat, w)
                     cand = State(gx + dx, gy + dy, mode, gx, gy, v0y)
                     ok = (
@@ -178,7 +178,7 @@ def test_the_registered_exact_chains_are_exact_chain_ids():
     want = exact_chain_ids()
     got = {
         m: tuple(f.id for f in chain)
-        for m, chain in zip((GROUNDED, JUMPING, FALLING), modes["exact"].chains)
+        for m, chain in zip((GROUNDED, JUMPING, FALLING), modes["exact"].chains, strict=False)
     }
     assert got == {m: tuple(want[m]) for m in (GROUNDED, JUMPING, FALLING)}
 

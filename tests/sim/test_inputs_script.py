@@ -69,7 +69,7 @@ def test_the_script_alone_replays_to_the_goal(path, factor):
     # The route's jumps are in the buttons: one take-off per jump of the controller's plan.
     take_offs = sum(
         1
-        for prev, t in zip((None, *script.ticks), script.ticks)
+        for prev, t in zip((None, *script.ticks), script.ticks, strict=False)
         if "jump" in t.buttons and (prev is None or "jump" not in prev.buttons)
     )
     assert take_offs == sum(1 for j in rv.controller.jumps if j.kind == "jump")

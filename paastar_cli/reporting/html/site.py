@@ -29,7 +29,6 @@ import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-
 from typing import TYPE_CHECKING
 
 from PIL import Image
@@ -131,7 +130,7 @@ def _index(pages: Sequence[LevelPage], slugs: list[str], thumbs: dict[int, tuple
     n_find = sum(len(p.report.findings) for p in pages if p.report is not None)
     head = "".join(f"<th scope=\"col\" title=\"{_e(r.name)}\">{_e(rid)}</th>" for rid, r in RULES.items())
     rows = []
-    for i, (page, slug) in enumerate(zip(pages, slugs)):
+    for i, (page, slug) in enumerate(zip(pages, slugs, strict=False)):
         cls, text = verdict(page)
         link = f"levels/{slug}.html"
         if i in thumbs:
@@ -335,7 +334,7 @@ def build_site(pages: Sequence[LevelPage], folder: Path, fail_on: Sequence[str] 
     (folder / "img").mkdir()
     thumbs: dict[int, tuple[int, int]] = {}
     sizes: dict[int, tuple[int, int]] = {}
-    for i, (page, slug) in enumerate(zip(pages, slugs)):
+    for i, (page, slug) in enumerate(zip(pages, slugs, strict=False)):
         if page.picture is None:
             continue
         (folder / "img" / f"{slug}.png").write_bytes(page.picture)
@@ -343,7 +342,7 @@ def build_site(pages: Sequence[LevelPage], folder: Path, fail_on: Sequence[str] 
         thumb = _thumbnail(page.picture)
         (folder / "img" / f"{slug}.thumb.png").write_bytes(thumb)
         thumbs[i] = _size(thumb)
-    for i, (page, slug) in enumerate(zip(pages, slugs)):
+    for i, (page, slug) in enumerate(zip(pages, slugs, strict=False)):
         text = _level(page, slug, i, len(pages), slugs, sizes.get(i))
         (folder / "levels" / f"{slug}.html").write_text(text, encoding="utf-8")
     (folder / "index.html").write_text(_index(pages, slugs, thumbs, fail_on), encoding="utf-8")

@@ -4,8 +4,8 @@ the take-off cell and ``v0`` of the air time it belongs to."""
 from __future__ import annotations
 
 from ..context import FilterContext
-from .base import Filter
 from ..state import FALLING, State
+from .base import Filter
 
 
 class FallingMovement(Filter):

@@ -16,8 +16,8 @@ Example: from A, moving right onto the ledge's edge starts a fall::
 from __future__ import annotations
 
 from ..context import FilterContext
-from .base import Filter
 from ..state import FALLING, GROUNDED, JUMPING, State
+from .base import Filter
 
 
 class GroundedMovement(Filter):

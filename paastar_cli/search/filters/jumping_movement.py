@@ -11,8 +11,8 @@ Example: J rises to J, then the move right turns the state to F::
 from __future__ import annotations
 
 from ..context import FilterContext
-from .base import Filter
 from ..state import FALLING, JUMPING, State
+from .base import Filter
 
 
 class JumpingMovement(Filter):

@@ -4,8 +4,8 @@ becomes Grounded there, with the jump origin reset to it and ``v0 = (0, 0)``."""
 from __future__ import annotations
 
 from ..context import FilterContext
-from .base import Filter
 from ..state import GROUNDED, State
+from .base import Filter
 
 
 class TransitionToGround(Filter):

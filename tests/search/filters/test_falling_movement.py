@@ -4,7 +4,7 @@ and v0 of its air time."""
 from __future__ import annotations
 
 import pytest
-from helpers import FALLING, JUMPING, GROUNDED, State, candidate, check, ctx_for, falling
+from helpers import FALLING, GROUNDED, JUMPING, State, candidate, check, ctx_for, falling
 
 LEVEL = """
 ....
