@@ -72,4 +72,8 @@ def write_atomic(
 
 def write_bytes_atomic(path: str | os.PathLike, data: bytes, *, what: str = "the file") -> None:
     """:func:`write_atomic` for content already in memory."""
-    write_atomic(path, lambda fh: fh.write(data), what=what)
+
+    def write(fh: BinaryIO) -> None:
+        fh.write(data)
+
+    write_atomic(path, write, what=what)

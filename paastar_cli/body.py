@@ -171,7 +171,7 @@ class BodyGrid:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.valid.shape  # type: ignore[return-value]
+        return self.valid.shape
 
 
 def explain_invalid(level: Level, body: BodyGrid, x: int, y: int) -> str:

@@ -18,6 +18,7 @@ import importlib
 import os
 import sys
 import traceback
+from collections.abc import Sequence
 from typing import Annotated, Any
 
 import typer
@@ -166,10 +167,11 @@ class PaastarGroup(LazyGroup):
     """The root command: runs Click in non-standalone mode so that every way out — a usage
     error, a bug, Ctrl-C — goes through one place and becomes one line and an exit code."""
 
-    def main(self, args: Any = None, prog_name: Any = None, complete_var: Any = None,
-             standalone_mode: bool = True, **extra: Any) -> Any:
+    def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
+             complete_var: str | None = None, standalone_mode: bool = True,
+             windows_expand_args: bool = True, **extra: Any) -> Any:
         if not standalone_mode:
-            return super().main(args, prog_name, complete_var, standalone_mode, **extra)
+            return super().main(args, prog_name, complete_var, standalone_mode, windows_expand_args, **extra)
         argv = list(sys.argv[1:] if args is None else args)
         cut = argv.index("--") if "--" in argv else len(argv)
         debug = DEBUG_FLAG in argv[:cut] or debug_enabled()
@@ -202,7 +204,10 @@ class PaastarGroup(LazyGroup):
             rv = super().main(argv, prog_name, complete_var, standalone_mode=False, **extra)
         except typer.TyperException as exc:  # Click's usage errors (Typer's copy of Click)
             if type(exc).__name__ == "NoArgsIsHelpError":  # bare `paastar`: the help
-                exc.show()
+                # Typer types its Click copy's exceptions as TyperException, which declares
+                # no show(); the UsageError it stands for has one (matched by name: Typer's
+                # module for it is private and has moved between versions).
+                exc.show()  # type: ignore[attr-defined]
                 return EXIT_ERROR
             typer.echo(_usage_line(exc), err=True)
             return EXIT_ERROR

@@ -64,7 +64,8 @@ def internal_error_line(exc: BaseException, context: str | None = None) -> str:
     frames = traceback.extract_tb(exc.__traceback__) if exc.__traceback__ else []
     package = Path(__file__).resolve().parent
     ours = [f for f in frames if _inside(f.filename, package)]
-    frame = (ours or frames or [None])[-1]
+    chosen = ours or list(frames)
+    frame = chosen[-1] if chosen else None
     if frame is None:
         where = "unknown place"
     else:

@@ -37,6 +37,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 
@@ -113,7 +114,8 @@ class TickWorld:
         flags = np.zeros(t.shape, dtype=np.int8)
         flags[t == Tile.SOLID] = BLOCK_ALL
         flags[t == Tile.ONE_WAY] = BLOCK_UPPER
-        self.flags = flags.tolist()
+        # numpy's stubs cannot know the array is 2-D: tolist() of it is a list of rows
+        self.flags = cast("list[list[int]]", flags.tolist())
         self.hazard = (t == Tile.HAZARD).tolist()
         self.has_hazard = bool((t == Tile.HAZARD).any())
 
@@ -417,7 +419,7 @@ class SteppedGraph:
                     for moves in _air_inputs(d):
                         self._fly(s0.copy(), moves, hold, landed)
                 s = s0.copy()
-                for t in range(4):
+                for _ in range(4):
                     sim.step(s, d, False)
                     self.ticks += 1
                     if not s.on_ground or not s.alive:

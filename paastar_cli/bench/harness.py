@@ -45,13 +45,16 @@ import tracemalloc
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, TypeVar
 
 import numpy as np
 
 from ..analysis.platforms import find_platforms
 from ..levels.model import Cell
 from ..search import jumpgraph
-from ..search.problem import DEFAULT_MAX_EXPANSIONS, Problem, path_cells
+from ..search.problem import DEFAULT_MAX_EXPANSIONS, PathResult, Problem, path_cells
+
+T = TypeVar("T")  # what a measured call returns
 
 # The four paper-shaped maps of examples/paper/ and the profile each was drawn for: file name
 # -> (jump height H, jump distance D), cells. examples/paper/make_maps.py draws every jump at
@@ -118,7 +121,8 @@ class Quartiles:
             nan = float("nan")
             return cls(nan, nan, nan, nan, nan, 0)
         q = np.percentile(np.asarray(values, dtype=float), [0, 25, 50, 75, 100])
-        return cls(*(float(v) for v in q), n=len(values))
+        lo, q1, median, q3, hi = (float(v) for v in q)
+        return cls(lo, q1, median, q3, hi, n=len(values))
 
     def as_dict(self) -> dict[str, float]:
         return {"min": self.min, "q1": self.q1, "median": self.median, "q3": self.q3, "max": self.max}
@@ -139,7 +143,7 @@ def cold(problem: Problem) -> None:
     problem.clear_caches()
 
 
-def timed(fn: Callable, *args) -> tuple[float, object]:
+def timed(fn: Callable[..., T], *args: Any) -> tuple[float, T]:
     """Seconds one call takes (tracemalloc must be off), and its result."""
     gc.collect()
     t0 = time.perf_counter()
@@ -147,7 +151,7 @@ def timed(fn: Callable, *args) -> tuple[float, object]:
     return time.perf_counter() - t0, out
 
 
-def traced_peak(fn: Callable, *args) -> tuple[float, object]:
+def traced_peak(fn: Callable[..., T], *args: Any) -> tuple[float, T]:
     """The tracemalloc peak of one call above the baseline before it, in MB, and its result.
     Works whether or not tracemalloc was already tracing (it is left as it was)."""
     gc.collect()
@@ -441,10 +445,10 @@ def bench(
     t_start = time.perf_counter()
     precompute = precompute_ms(problem, precompute_repeats)
 
-    def run_astar(s: Cell, g: Cell):
+    def run_astar(s: Cell, g: Cell) -> PathResult:
         return problem.plain_astar(s, g, max_expansions)
 
-    def run_paastar(s: Cell, g: Cell):
+    def run_paastar(s: Cell, g: Cell) -> PathResult:
         cold(problem)
         return problem.paastar(s, g, max_expansions)
 
@@ -456,7 +460,8 @@ def bench(
     for i, (s, g) in enumerate(pairs):
         ta: list[float] = []
         tp: list[float] = []
-        res_a = res_p = None
+        res_a: PathResult | None = None
+        res_p: PathResult | None = None
         for r in range(repeats):
             # Interleave per query, and alternate which algorithm goes first.
             first_astar = (i + r) % 2 == 0
@@ -478,7 +483,7 @@ def bench(
         assert res_a is not None and res_p is not None
         validated = res_a.found and problem.validate(res_a.fine_path) == []
         # Consistency: a failure here is a bug in the engine, not noise.
-        if res_p.found and problem.validate(path_cells(res_p)) != []:
+        if res_p.found and problem.validate(list(path_cells(res_p))) != []:
             anomalies.append(f"PAA* path {s} -> {g} fails indirect validation")
         if res_p.found and res_a.status == "unreachable":
             anomalies.append(f"PAA* found {s} -> {g} but plain A* proved it unreachable")

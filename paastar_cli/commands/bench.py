@@ -8,7 +8,7 @@ is :mod:`paastar_cli.bench.harness` and the tables, JSON, CSV and box-plot PNG a
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated, Any
 
 import typer
 
@@ -21,23 +21,23 @@ from ..exitcodes import EXIT_FAIL, EXIT_OK
 from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
     Agent,
-    Bottom,
     AirControl,
-    CoyoteTime,
-    JumpHeightMin,
-    MaxFallSpeed,
-    Top,
+    Bottom,
     ConfigFileOpt,
+    CoyoteTime,
     Gravity,
     JumpDistance,
     JumpHeight,
+    JumpHeightMin,
     JumpSpeed,
     LegendName,
+    MaxFallSpeed,
     MaxStates,
     NoConfig,
     Profile,
     RunSpeed,
     TileSize,
+    Top,
     check_output,
     command_line,
     fail,
@@ -49,7 +49,7 @@ from .common import (
 from .inputs import expand
 
 Factors = Annotated[
-    Optional[list[int]],
+    list[int] | None,
     typer.Option(
         "--factor", min=1, max=8, show_default=False,
         help="Granularity factor; repeat for several (--factor 1 --factor 2) [default: the configuration's, else 1].",
@@ -104,9 +104,9 @@ def bench(
     config: ConfigFileOpt = None,
     no_config: NoConfig = False,
     fmt: Annotated[str, typer.Option("--format", "-f", help=f"Output format: {', '.join(FORMATS)}.")] = "table",
-    csv_out: Annotated[Optional[Path], typer.Option("--csv", help="Also write one CSV row per configuration here.")] = None,
+    csv_out: Annotated[Path | None, typer.Option("--csv", help="Also write one CSV row per configuration here.")] = None,
     plot: Annotated[
-        Optional[Path], typer.Option("--plot", help="Also draw box plots of time and memory per query to this PNG.")
+        Path | None, typer.Option("--plot", help="Also draw box plots of time and memory per query to this PNG.")
     ] = None,
 ) -> None:
     """Reproduce the paper's experiment: plain A* and PAA* on every ordered ledge pair.
@@ -128,7 +128,7 @@ def bench(
                 check_output(out, files)
         if paper_profiles and (jump_speed is not None or run_speed is not None):
             raise UsageError("--paper-profiles sets jump height and distance; drop --jump-speed/--run-speed")
-        flags = {
+        flags: dict[str, Any] = {
             "profile": profile, "legend": legend, "agent": agent, "jump_height": jump_height,
             "jump_distance": jump_distance, "gravity": gravity, "run_speed": run_speed,
             "jump_speed": jump_speed, "bottom": bottom, "tile_size": tile_size,

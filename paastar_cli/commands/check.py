@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Optional
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -14,26 +15,26 @@ from ..errors import PaastarError, UsageError, debug_enabled
 from .common import (
     LEVEL_FORMATS,
     Agent,
-    Bottom,
     AirControl,
-    CoyoteTime,
-    JumpHeightMin,
-    MaxFallSpeed,
-    Top,
+    Bottom,
     ConfigFileOpt,
+    CoyoteTime,
     Factor,
     Format,
     Gravity,
     JumpDistance,
     JumpHeight,
+    JumpHeightMin,
     JumpSpeed,
     LegendName,
     Margin,
+    MaxFallSpeed,
     MaxStates,
     NoConfig,
     Profile,
     RunSpeed,
     TileSize,
+    Top,
     Trajectory,
     Verify,
     check_image_output,
@@ -109,10 +110,10 @@ def check(
         typer.Argument(metavar="LEVEL...", help=f"Files, folders or quoted globs of {LEVEL_FORMATS}.", show_default=False),
     ],
     spawn: Annotated[
-        Optional[str], typer.Option("--spawn", metavar="X,Y", help="Spawn cell X,Y [default: the level's S].")
+        str | None, typer.Option("--spawn", metavar="X,Y", help="Spawn cell X,Y [default: the level's S].")
     ] = None,
     goal: Annotated[
-        Optional[str], typer.Option("--goal", metavar="X,Y", help="Goal cell X,Y [default: the level's G].")
+        str | None, typer.Option("--goal", metavar="X,Y", help="Goal cell X,Y [default: the level's G].")
     ] = None,
     all_pairs: Annotated[
         bool,
@@ -127,7 +128,7 @@ def check(
         ),
     ] = "fast",
     fail_on: Annotated[
-        Optional[list[str]],
+        list[str] | None,
         typer.Option(
             "--fail-on",
             metavar="CATEGORY",
@@ -153,11 +154,11 @@ def check(
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[
-        Optional[Path],
+        Path | None,
         typer.Option("--image", metavar="FILE.png", help="Draw the findings of one level to this PNG (never over an input)."),
     ] = None,
     image_dir: Annotated[
-        Optional[Path],
+        Path | None,
         typer.Option(
             "--image-dir", metavar="DIR",
             help="Draw each level's findings to DIR (created), at the level's path relative to "
@@ -194,14 +195,14 @@ def check(
         ),
     ] = False,
     html: Annotated[
-        Optional[Path],
+        Path | None,
         typer.Option(
             "--html",
             help="Also write a static HTML report to DIR: an index and a page per level with its picture and findings.",
         ),
     ] = None,
     scheduler: Annotated[
-        Optional[str],
+        str | None,
         typer.Option(
             "--scheduler",
             help="Check each file as a task on a Dask cluster: a scheduler address (tcp://host:8786), or 'local' for a cluster of this machine's cores [needs the 'dask' extra; configuration: scheduler].",
@@ -254,6 +255,7 @@ def check(
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []
     with _progress_bar(enabled=all_pairs or spawn_cell is None or len(work) > 1) as progress:
+        outcomes: Iterable[FileResult]
         if scheduler is not None:
             from ..cluster import run_on_cluster
 
@@ -263,11 +265,12 @@ def check(
                 raise fail(exc) from None
         elif jobs > 1 and len(work) > 1:
             overall = progress("levels")
-            outcomes = []
+            done: list[FileResult] = []
             for i, outcome in enumerate(run_all(_check_one, work, jobs)):
-                outcomes.append(outcome)
+                done.append(outcome)
                 if overall:
                     overall(i + 1, len(work))
+            outcomes = done
         else:
             outcomes = (_check_one(job, progress(str(job.path))) for job in work)
         for outcome in outcomes:
@@ -304,9 +307,8 @@ def run_scheduler(
         return given
     if no_config:
         return None
-    from ..pipeline import resolver
-
     from ..errors import ConfigError
+    from ..pipeline import resolver
 
     try:
         found = resolver(config, no_config).config_for(level_files[0])
@@ -350,7 +352,7 @@ class _progress_bar:
         task = self._progress.add_task(name, total=None)
 
         def update(done: int, total: int) -> None:
-            self._progress.update(task, completed=done, total=total)  # type: ignore[union-attr]
+            self._progress.update(task, completed=done, total=total)
 
         return update
 

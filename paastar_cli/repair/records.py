@@ -9,7 +9,7 @@ tile class itself, so applying an edit never depends on how it is named.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -125,7 +125,7 @@ class TextNames:
     file, ``to`` the legend's first character for the new class (what ``to_text`` writes).
     A cell past the end of a short (padded) row has no character: ``from_`` is ``""``."""
 
-    def __init__(self, text: str, tiles: dict[str, Tile]) -> None:
+    def __init__(self, text: str, tiles: Mapping[str, Tile]) -> None:
         self.lines = text.splitlines()
         self.chars: dict[int, str] = {}
         for ch, tile in tiles.items():

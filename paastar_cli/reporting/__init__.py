@@ -48,4 +48,4 @@ def get(name: str) -> Reporter:
         module = _FORMATS[name]
     except KeyError:
         raise KeyError(f"unknown format {name!r} (known: {', '.join(_FORMATS)})") from None
-    return importlib.import_module(f".{module}", __name__)  # type: ignore[return-value]
+    return importlib.import_module(f".{module}", __name__)

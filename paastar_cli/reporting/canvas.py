@@ -356,18 +356,18 @@ def polyline(draw: ImageDraw.ImageDraw, points: list[tuple[int, int]], fill, wid
         return
     draw.line(points, fill=fill, width=width, joint="curve")
     # Round ends, so the first and last cells read as part of the path.
-    r = width / 2
+    cap = width / 2
     for x, y in (points[0], points[-1]):
-        draw.ellipse((x - r, y - r, x + r, y + r), fill=fill)
+        draw.ellipse((x - cap, y - cap, x + cap, y + cap), fill=fill)
 
 
 def dashed_polyline(
-    draw: ImageDraw.ImageDraw, points: list[tuple[float, float]], fill, width: int, dash: float, gap: float
+    draw: ImageDraw.ImageDraw, points: Sequence[tuple[float, float]], fill, width: int, dash: float, gap: float
 ) -> None:
     """A polyline drawn as dashes of ``dash`` pixels with ``gap`` between them, the pattern
     carried over from one segment to the next."""
     on, left = True, dash
-    for (x0, y0), (x1, y1) in zip(points, points[1:]):
+    for (x0, y0), (x1, y1) in zip(points, points[1:], strict=False):
         length = float(np.hypot(x1 - x0, y1 - y0))
         pos = 0.0
         while pos < length:
@@ -407,7 +407,7 @@ def arc_points(
     u = 1.0 - t
     xs = u * u * x0 + 2 * u * t * xc + t * t * x2
     ys = u * u * y0 + 2 * u * t * yc + t * t * y2
-    return [(float(x), float(y)) for x, y in zip(xs, ys)]
+    return [(float(x), float(y)) for x, y in zip(xs, ys, strict=False)]
 
 
 def draw_arrow_head(

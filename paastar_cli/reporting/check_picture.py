@@ -259,7 +259,7 @@ def check_canvas(
     shown = explanations[:complete]  # routes only for the explanations drawn in full
     route_w = max(1, round(s * 0.12))
     for e in shown:
-        points = [canvas.center(tuple(c)) for c in e.route]
+        points = [canvas.center((c[0], c[1])) for c in e.route]
         if len(points) >= 2:
             dashed_polyline(draw, points, ROUTE_FAINT_RGB, route_w, max(3.0, s * 0.45), max(2.0, s * 0.3))
     stats = OverlayStats(jumps_total=total)
@@ -275,7 +275,7 @@ def check_canvas(
     if report.goal is not None and report.goal_status == "unreachable":
         # Thinner than the jump X and reaching past the star's points, so the star shows.
         draw_cross(
-            draw, canvas.center(tuple(report.goal)), s, GOAL_CROSS_RGB, max(6.0, s * 0.62), max(2, round(s / 14))
+            draw, canvas.center((report.goal[0], report.goal[1])), s, GOAL_CROSS_RGB, max(6.0, s * 0.62), max(2, round(s / 14))
         )
     return finish_picture(
         canvas,

@@ -57,7 +57,7 @@ def air_transitions(steps: Sequence) -> tuple[list[Cell], list[Cell]]:
     after an air step."""
     take_offs: list[Cell] = []
     landings: list[Cell] = []
-    for prev, step in zip(steps, steps[1:]):
+    for prev, step in zip(steps, steps[1:], strict=False):
         if prev.state == "grounded" and step.state in AIR_STATES:
             take_offs.append(tuple(step.origin))
         elif prev.state in AIR_STATES and step.state == "grounded":
@@ -92,14 +92,15 @@ def _line_widths(s: int) -> tuple[int, int, int]:
 def _jump_segments(cells: list[Cell], report: RouteReport) -> list[list[Cell]]:
     """For each impossible jump, the stretch of the plain path from its take-off to its
     landing (just those two cells if the path does not visit them in that order)."""
-    segments = []
+    segments: list[list[Cell]] = []
     pos = 0
     for jump in report.impossible_jumps:
+        take_off, landing = (jump.take_off[0], jump.take_off[1]), (jump.landing[0], jump.landing[1])
         try:
-            i = cells.index(tuple(jump.take_off), pos)
-            j = cells.index(tuple(jump.landing), i)
+            i = cells.index(take_off, pos)
+            j = cells.index(landing, i)
         except ValueError:
-            segments.append([tuple(jump.take_off), tuple(jump.landing)])
+            segments.append([take_off, landing])
             continue
         segments.append(cells[i : j + 1])
         pos = j

@@ -123,9 +123,9 @@ class ChainSet:
         for check, filter_id in bound[state.mode]:
             out = check(state, cand, ctx)
             if out.__class__ is Reject:
-                out.filter = filter_id  # type: ignore[union-attr]
+                out.filter = filter_id
                 return out
-            cand = out  # type: ignore[assignment]
+            cand = out
         return cand
 
 

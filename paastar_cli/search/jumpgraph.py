@@ -53,18 +53,18 @@ class GroundGraph:
 
     def adjacency(self) -> dict[int, list[int]]:
         adj: dict[int, list[int]] = {int(n): [] for n in self.nodes.tolist()}
-        for s, d in zip(self.src.tolist(), self.dst.tolist()):
+        for s, d in zip(self.src.tolist(), self.dst.tolist(), strict=False):
             adj[s].append(d)
         return adj
 
     def reverse_adjacency(self) -> dict[int, list[int]]:
         radj: dict[int, list[int]] = {int(n): [] for n in self.nodes.tolist()}
-        for s, d in zip(self.src.tolist(), self.dst.tolist()):
+        for s, d in zip(self.src.tolist(), self.dst.tolist(), strict=False):
             radj[d].append(s)
         return radj
 
     def edge_set(self) -> set[tuple[int, int]]:
-        return set(zip(self.src.tolist(), self.dst.tolist()))
+        return set(zip(self.src.tolist(), self.dst.tolist(), strict=False))
 
 
 def reach_from(adj: dict[int, list[int]], sources: Iterable[int]) -> set[int]:
@@ -214,13 +214,13 @@ class BatchGrid:
 def _run_batch(problem: Problem, grid: BatchGrid, state: State, cand: State, origins: np.ndarray):
     branches = [(cand, origins)]
     for f in problem.live_filters[state.mode]:
-        out = []
+        out: list[tuple[State, np.ndarray]] = []
         for c, org in branches:
             if not len(org):
                 continue
             if f.grid_free:
                 r = f.check(state, c, grid.ctx)
-                if r.__class__ is not Reject:
+                if not isinstance(r, Reject):
                     out.append((r, org))
             else:
                 out.extend(f.batch(state, c, grid, org))
@@ -257,7 +257,7 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
             hits = np.isin(origins + (rel.y * pw + rel.x), watch_padded)
             if hits.any():
                 cells = grid.to_flat(origins[hits] + (rel.y * pw + rel.x)).tolist()
-                for c, o in zip(cells, grid.to_flat(origins[hits]).tolist()):
+                for c, o in zip(cells, grid.to_flat(origins[hits]).tolist(), strict=False):
                     watched[c].add(o)
         x, y, mode, gx, gy, v0y = rel
         for dx, dy, _, v in problem.moves[mode][(x > gx) - (x < gx) + 1]:

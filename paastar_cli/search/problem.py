@@ -15,6 +15,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 from ..body import BodyGrid, explain_invalid
+from ..defaults import DEFAULT_MAX_EXPANSIONS  # noqa: E402,F401 (2,000,000 states; re-exported)
 from ..errors import UsageError
 from ..levels.model import BottomEdge, Cell, Level, TopEdge
 from ..physics import PhysicsProfile
@@ -26,9 +27,6 @@ from .filters.jump_reachability import reach
 from .filters.jump_trajectory import bonk, plan, trajectory
 from .filters.jump_trajectory_exact import exact_verdict
 from .state import FALLING, GROUNDED, MODE_NAMES, State
-
-
-from ..defaults import DEFAULT_MAX_EXPANSIONS  # noqa: E402,F401 (2,000,000 states; re-exported)
 
 
 @dataclass(frozen=True)
@@ -96,7 +94,7 @@ def expanded_moves(chains: ChainSet, ctx: FilterContext) -> tuple:
         live = [f for f in chain if f.applies(ctx)]
         sides = []
         for side in (-1, 0, 1):
-            entries = []
+            entries: list[tuple[int, int, float, float | None]] = []
             moves = [m for m in MOVES if all(f.allows_move(m[0], m[1], side) for f in live)]
             for dx, dy, cost in moves:
                 if mode == GROUNDED and dy < 0:
@@ -230,7 +228,7 @@ class Problem:
         side = (x > gx) - (x < gx)
         for dx, dy, cost, v in self.moves[mode][side + 1]:
             nxt = step(state, new(State, (x + dx, y + dy, mode, gx, gy, v0y if v is None else v)), ctx)
-            if nxt.__class__ is not Reject:
+            if not isinstance(nxt, Reject):  # Reject has no subclasses: an exact type check
                 out.append((nxt, cost))
         return out
 
@@ -294,7 +292,7 @@ class Problem:
             self.to_fine(start), is_goal, self.geometric_successors, heuristic, max_expansions
         )
         cells = outcome.path
-        steps = []
+        steps: list[PathStep] = []
         for c in cells:
             cc = self.to_coarse(c)
             if not steps or (steps[-1].x, steps[-1].y) != cc:
@@ -328,7 +326,7 @@ class Problem:
         if not fine_cells:
             return [], []
         fine_cells = [(c[0], c[1]) for c in fine_cells]  # cells, or the states of a PAA* path
-        states: list[State | None] = [self.start_state(tuple(fine_cells[0]))]
+        states: list[State | None] = [self.start_state(fine_cells[0])]
         jumps: list[ImpossibleJump] = []
         i = 0
         state = states[0]
@@ -342,21 +340,21 @@ class Problem:
                 out = self._take_off(state, fine_cells, i)
             else:
                 out = self.step(state, dx, dy)
-            if out.__class__ is not Reject:
-                state = out  # type: ignore[assignment]
+            if not isinstance(out, Reject):
+                state = out
                 states.append(state)
                 i += 1
                 continue
-            rej: Reject = out  # type: ignore[assignment]
+            rej: Reject = out
             land = next(
                 (j for j in range(i + 1, len(fine_cells)) if self.ctx.is_ground(*fine_cells[j])),
                 len(fine_cells) - 1,
             )
-            miss = self.jump_verdict((state.gx, state.gy), tuple(fine_cells[land]))
+            miss = self.jump_verdict((state.gx, state.gy), fine_cells[land])
             jumps.append(
                 ImpossibleJump(
                     take_off=self.to_coarse((state.gx, state.gy)),
-                    landing=self.to_coarse(tuple(fine_cells[land])),
+                    landing=self.to_coarse(fine_cells[land]),
                     filter=rej.filter,
                     reason=rej.render(self.factor, self.top_rows),
                     at=self.to_coarse((x1, y1)),
@@ -366,7 +364,7 @@ class Problem:
             )
             states.extend([None] * (land - i))
             i = land
-            state = self.start_state(tuple(fine_cells[land]))
+            state = self.start_state(fine_cells[land])
             states[-1] = state
         return states, jumps
 

@@ -119,7 +119,7 @@ class VerifyResult:
     # The input of every simulated step, ``(move, jump)`` as given to ``Simulator.step``:
     # ``inputs[k]`` took the box from ``trajectory[k]`` to ``trajectory[k + 1]``
     # (:mod:`paastar_cli.sim.inputs_script` turns them into a replayable script).
-    inputs: list[tuple[float, bool]] = field(default_factory=list)
+    inputs: list[tuple[float, bool | float]] = field(default_factory=list)
 
     @property
     def aligned(self) -> bool:
@@ -196,7 +196,7 @@ class Replayer:
         self.top_rows = top_rows  # sky rows above the map (``top = open``): reports subtract them
         self.platforms = find_gt_platforms(sim.world, sim.agent)
         self.trajectory: list[tuple[float, float, float]] = []
-        self.inputs: list[tuple[float, bool]] = []  # one per step, aligned with trajectory[1:]
+        self.inputs: list[tuple[float, bool | float]] = []  # one per step, aligned with trajectory[1:]
 
     # helpers
     def coarse(self, c: tuple[int, int]) -> tuple[int, int]:
@@ -262,7 +262,7 @@ class Replayer:
     # air times
     def fly(
         self, s: SimState, air: Air, policy
-    ) -> tuple[SimState, list[Event], list[tuple[float, float, float]], list[tuple[float, bool]]]:
+    ) -> tuple[SimState, list[Event], list[tuple[float, float, float]], list[tuple[float, bool | float]]]:
         """Simulate one air time from ``s`` (aligned at the take-off, or just walked off)
         under ``policy(state, ctx) -> move``; returns the end state, events, trajectory and
         the inputs of its steps."""
@@ -270,7 +270,7 @@ class Replayer:
         st = s.copy()
         events: list[Event] = []
         traj: list[tuple[float, float, float]] = []
-        inputs: list[tuple[float, bool]] = []
+        inputs: list[tuple[float, bool | float]] = []
         n = self.factor
         ctx = {"k": 0, "dir": 0, "t0": st.t}
         first = True
@@ -440,6 +440,7 @@ class Replayer:
     def _contact(self, e: Event) -> str:
         """'hit a wall at 12,5' / 'bonked on 7,3', naming the level's edges as such."""
         world = self.sim.world
+        assert e.cell is not None, "wall and bonk events name their tile"
         c, r = e.cell
         cell = self.coarse(e.cell)
         if e.kind == "bonk":
@@ -517,6 +518,7 @@ class Replayer:
                 self.inputs.extend(ins)
                 s = st
             else:
+                assert tracked is not None, "strategies() yields at least one policy"
                 st, events, traj, ins = tracked
                 self.trajectory.extend(traj)
                 self.inputs.extend(ins)

@@ -49,6 +49,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..levels.model import Level
 from ..physics import PhysicsProfile
@@ -418,7 +419,7 @@ def _pieces(lo: float, hi: float, w: int, outcome):
             pts.append(
                 (m, n, i == 0 and not _is_int(m), i + 1 == last and not _is_int(n), 0.5 * (m + n))
             )
-    merged = []
+    merged: list[tuple[float, float, bool, bool, Any]] = []
     for plo, phi, lc, hc, rep in pts:
         o = outcome(rep)
         if merged and merged[-1][4] == o:

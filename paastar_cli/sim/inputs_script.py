@@ -254,9 +254,9 @@ class InputScript:
             tick_rate=float(doc["tick_rate"]),
             controls=controls,
             start=(doc["start"]["x"], doc["start"]["y"]),
-            from_cell=tuple(doc["from"]),  # type: ignore[arg-type]
-            to_cell=tuple(doc["to"]),  # type: ignore[arg-type]
-            agent=tuple(doc["agent"]),  # type: ignore[arg-type]
+            from_cell=tuple(doc["from"]),
+            to_cell=tuple(doc["to"]),
+            agent=tuple(doc["agent"]),
             ticks=tuple(ticks),
             executed=bool(doc["executed"]),
             level=doc.get("level", ""),
@@ -352,7 +352,7 @@ def replay_script(problem, script: InputScript, sim: Simulator | None = None) ->
     fine = (round(script.start[0] * n), round((script.start[1] + k) * n) - 1)
     s = sim.spawn(fine)
     worst, first = 0.0, None
-    for tick, (move, jump) in zip(script.ticks, script.inputs()):
+    for tick, (move, jump) in zip(script.ticks, script.inputs(), strict=False):
         press = tick.jump_speed * n if (jump and tick.jump_speed is not None) else jump
         sim.step(s, move, press)
         d = max(abs(s.x / n - tick.x), abs(s.y / n - k - tick.y))

@@ -90,4 +90,4 @@ class JumpReachability(Filter):
         verdict = ctx.caches.reach.get(key, _MISSING)
         if verdict is _MISSING:
             verdict = ctx.caches.reach[key] = reach(ctx.physics, *key)
-        return cand if verdict is None else verdict  # type: ignore[return-value]
+        return cand if verdict is None else verdict

@@ -79,7 +79,7 @@ class Plan:
 
 def _polyline(points: list[Offset]) -> tuple[Offset, ...]:
     cells: list[Offset] = []
-    for (x0, y0), (x1, y1) in zip(points, points[1:]):
+    for (x0, y0), (x1, y1) in zip(points, points[1:], strict=False):
         for i, (ox, oy) in enumerate(line_offsets(x1 - x0, y1 - y0)):
             if i or not cells:
                 cells.append((x0 + ox, y0 + oy))
@@ -242,7 +242,7 @@ class JumpTrajectory(Filter):
             verdict = ctx.caches.trajectory[key] = trajectory(
                 ctx, cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising
             )
-        return cand if verdict is None else verdict  # type: ignore[return-value]
+        return cand if verdict is None else verdict
 
     def batch(self, state: State, cand: State, grid, origins: np.ndarray) -> list:
         """The same decision for every take-off cell in ``origins`` at once (``cand`` is

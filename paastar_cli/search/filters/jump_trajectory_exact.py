@@ -176,9 +176,10 @@ class _Exact:
         self._none = _Runs(empty)
         self.ground = ground.tolist()
         self.valid = valid.tolist()
-        self.cache: dict[tuple[int, int, float], frozenset] = {}
+        self.cache: dict[tuple[int, int, float], tuple[frozenset, frozenset]] = {}
         self.cache_cells = 0  # relative cells held by ``cache``; bounded by REACH_CACHE_CELLS
-        self.index: dict[float, dict[tuple[int, int], np.ndarray]] = {}
+        # v0y -> (aligned, overlap): relative cell -> the padded take-off cells reaching it
+        self.index: dict[float, tuple[dict[tuple[int, int], np.ndarray], ...]] = {}
 
     def pair_runs(self, r: int) -> _Runs:
         return self.pair.get(r, self._none)
@@ -526,13 +527,13 @@ class JumpTrajectoryExact(Filter):
         return [(cand, origins[keep])]
 
 
-def _build_index(t: _Exact, grid, v0y: float):
+def _build_index(t: _Exact, grid, v0y: float) -> tuple[dict[tuple[int, int], np.ndarray], ...]:
     """For every ground cell as take-off: relative cell -> padded take-off cells reaching
     it, once for the aligned sets (landings) and once for the overlap sets (air cells)."""
     ground = np.flatnonzero(np.asarray(t.ctx.body.ground, dtype=bool).ravel())
     padded = grid.to_padded(ground).tolist()
     acc: tuple[dict, dict] = ({}, {})
-    for flat, pad in zip(ground.tolist(), padded):
+    for flat, pad in zip(ground.tolist(), padded, strict=False):
         gy, gx = divmod(flat, t.w)
         for which, cells in enumerate(t.reach(gx, gy, v0y)):
             for rel in cells:
