@@ -137,6 +137,8 @@ class BodyGrid:
 
     @classmethod
     def build(cls, level: Level, agent: tuple[int, int] = (1, 1), bottom: str = BottomEdge.FLOOR) -> BodyGrid:
+        """The grid of ``level`` for an agent of ``agent`` = (width, height) cells, with the map's
+        bottom edge read as ``bottom`` (a :class:`BottomEdge`); a ValueError names a bad edge."""
         if bottom not in BottomEdge.ALL:
             raise ValueError(f"bottom edge must be one of {', '.join(BottomEdge.ALL)}, got {bottom!r}")
         start = time.perf_counter()
@@ -171,6 +173,7 @@ class BodyGrid:
 
     @property
     def shape(self) -> tuple[int, int]:
+        """``(height, width)`` of the grid, in cells."""
         return self.valid.shape
 
 

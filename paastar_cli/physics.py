@@ -153,6 +153,7 @@ class PhysicsProfile:
 
     @property
     def apex_time(self) -> float:
+        """Seconds from take-off to the apex of a full jump (``jump_speed / gravity``)."""
         return self.jump_speed / self.gravity
 
     @property
@@ -168,6 +169,8 @@ class PhysicsProfile:
 
     @property
     def variable_jump(self) -> bool:
+        """Whether the jump height depends on how long the button is held (a lowest jump below the
+        full one)."""
         return self.jump_speed_min is not None and self.jump_speed_min < self.jump_speed - EPS
 
     @property
@@ -264,6 +267,7 @@ class PhysicsProfile:
         return v0y * v0y / (2.0 * self.gravity) if v0y < 0 else 0.0
 
     def describe(self) -> str:
+        """The profile in one line of designer numbers (cells, seconds), for reports."""
         extra = ""
         if self.variable_jump:
             extra += f", lowest jump {self.jump_height_min:.2f} cells"

@@ -108,6 +108,7 @@ class GraphEngine:
 
     @property
     def radj(self) -> dict[int, list[int]]:
+        """The ground graph's reverse adjacency, built on first use."""
         if self._radj is None:
             self._radj = self.graph.reverse_adjacency()
         return self._radj
@@ -141,15 +142,19 @@ class GraphEngine:
         return jumpgraph.reach_from(self.radj, targets)
 
     def reached_from(self, spawn: Cell) -> Callable[[Cell], bool | None]:
+        """A test of which cells the ground graph reaches from ``spawn``."""
         reach, passed = self._reach(spawn)
         return lambda cell: self._reaches_cell(reach, passed, cell)
 
     def reaches(self, a: Cell, b: Cell) -> bool | None:
+        """Whether ``b`` is reachable from ``a`` (graph search; never None)."""
         return self.reached_from(a)(b)
 
     def softlocks(
         self, spawn: Cell, goal: Cell | None, reachable: Sequence[Platform]
     ) -> dict[Platform, bool | None]:
+        """For each reachable platform, whether standing on it can never lead on to the goal (or
+        back to the spawn's landing without one)."""
         if goal is not None:
             good = self._nodes_reaching(goal)
         elif flat(self.problem, spawn) not in self.ground:
@@ -161,6 +166,7 @@ class GraphEngine:
     def ledge_pairs(
         self, ledges: Sequence[Cell], progress: Progress | None
     ) -> tuple[list[Pair], set[Pair]]:
+        """The ordered ledge pairs, and the subset reachable one from the other."""
         flats = {c: flat(self.problem, c) for c in ledges}
         pairs: list[Pair] = []
         for i, a in enumerate(ledges):
@@ -173,6 +179,7 @@ class GraphEngine:
     def reached_by_others(
         self, platforms: Sequence[Platform], pairs: Sequence[Pair]
     ) -> dict[Platform, bool | None]:
+        """For each platform, whether another platform's ledges reach it."""
         reach = {p: self._reach((p.x0, p.y))[0] for p in platforms}
         return {
             p: any(flat(self.problem, (p.x0, p.y)) in reach[q] for q in platforms if q is not p)
@@ -181,11 +188,13 @@ class GraphEngine:
 
     def path(self, a: Cell, b: Cell) -> PathResult:
         # The graph holds edges, not paths: one PAA* search, under the same problem.
+        """A PAA* path from ``a`` to ``b`` (the graph holds edges only: one search, kept)."""
         if (a, b) not in self._paths:
             self._paths[(a, b)] = self.problem.paastar(a, b)
         return self._paths[(a, b)]
 
     def stats(self) -> dict:
+        """Search counters for reports (the graph engine runs no per-question searches)."""
         return {
             "searches": 0,
             "expanded": 0,
@@ -220,12 +229,14 @@ class PairwiseEngine:
         return self._results[(a, b)]
 
     def reaches(self, a: Cell, b: Cell) -> bool | None:
+        """Whether ``b`` is reachable from ``a``: one PAA* search; None when it hits its limit."""
         if a == b:
             return True
         result = self._search(a, b)
         return None if result.status == "unknown" else result.found
 
     def reached_from(self, spawn: Cell) -> Callable[[Cell], bool | None]:
+        """A test of which cells are reachable from ``spawn`` (one search per cell asked)."""
         return lambda cell: self.reaches(spawn, cell)
 
     def softlocks(
@@ -233,6 +244,8 @@ class PairwiseEngine:
     ) -> dict[Platform, bool | None]:
         # Without a goal, "back to the spawn" means back to where the spawn's first fall
         # lands when it is placed in mid-air, as in the graph engine.
+        """For each reachable platform, whether standing on it can never lead on to the goal (or
+        back to the spawn's landing without one)."""
         targets = [goal] if goal is not None else _spawn_landings(self.problem, spawn)
         out: dict[Platform, bool | None] = {}
         for p in reachable:
@@ -244,6 +257,7 @@ class PairwiseEngine:
     def ledge_pairs(
         self, ledges: Sequence[Cell], progress: Progress | None
     ) -> tuple[list[Pair], set[Pair]]:
+        """The ordered ledge pairs, and the subset reachable one from the other (one search each)."""
         pairs: list[Pair] = []
         unknown: set[Pair] = set()
         total = len(ledges) * (len(ledges) - 1)
@@ -265,6 +279,8 @@ class PairwiseEngine:
     def reached_by_others(
         self, platforms: Sequence[Platform], pairs: Sequence[Pair]
     ) -> dict[Platform, bool | None]:
+        """For each platform, whether another platform's ledges reach it, from the pairs already
+        searched."""
         owner = {c: p for p in platforms for c in p.ledges}
         out: dict[Platform, bool | None] = {}
         for a, b in pairs:  # a ledge of another platform reaches one of its ledges
@@ -284,9 +300,11 @@ class PairwiseEngine:
         return out
 
     def path(self, a: Cell, b: Cell) -> PathResult:
+        """The PAA* path from ``a`` to ``b`` (the search behind the verdict, kept)."""
         return self._search(a, b)
 
     def stats(self) -> dict:
+        """How many searches ran, the nodes they expanded and how many hit the limit."""
         return {"searches": self.searches, "expanded": self.expanded, "limit_hits": self.limit_hits}
 
 

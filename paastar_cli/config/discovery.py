@@ -67,6 +67,8 @@ class Resolver:
         self._cache: dict[Path, ConfigFile | None] = {}
 
     def config_for(self, level: str | Path) -> ConfigFile | None:
+        """The configuration file for ``level`` (``--config``, the nearest one, or None with
+        ``--no-config``)."""
         if self.isolated:
             return None
         if self.explicit is not None:
@@ -74,4 +76,6 @@ class Resolver:
         return find_config(level, self.cwd, self._cache)
 
     def resolve(self, level: str | Path, cli: CommandLine | None = None) -> Settings:
+        """The :class:`Settings` of ``level``: defaults, its configuration file and the command
+        line merged."""
         return resolve(level, self.config_for(level), cli)

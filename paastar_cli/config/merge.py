@@ -59,6 +59,7 @@ class CommandLine:
         fail_on: tuple[str, ...] | None = None,
         **physics: Any,
     ) -> CommandLine:
+        """The command line's flags as sourced values (only those the user gave)."""
         unknown = set(physics) - set(PHYSICS_KEYS)
         if unknown:
             raise TypeError(f"not physics keys: {', '.join(sorted(unknown))}")
@@ -99,6 +100,7 @@ class Settings:
         return self.values[key].value
 
     def physics_value(self, key: str) -> Any:
+        """The value of physics key ``key`` (its source is in :attr:`values`)."""
         return self.values[f"physics.{key}"].value
 
     @property
@@ -116,35 +118,43 @@ class Settings:
 
     @property
     def top(self) -> str:
+        """How the map's top edge reads: ``solid`` or ``open``."""
         return str(self.physics_value("top"))
 
     @property
     def agent(self) -> tuple[int, int]:
+        """The agent's ``(width, height)`` in cells."""
         return parse_agent(self.physics_value("agent"))
 
     @property
     def factor(self) -> int:
+        """The search's scale: search cells per tile."""
         return int(self.physics_value("factor"))
 
     @property
     def bottom(self) -> str:
+        """How the map's bottom edge reads (a :class:`~paastar_cli.levels.BottomEdge`)."""
         return str(self.physics_value("bottom"))
 
     @property
     def tile_size(self) -> int:
+        """Pixels per tile of a PNG level."""
         return int(self.physics_value("tile_size"))
 
     @property
     def fail_on(self) -> tuple[str, ...]:
+        """The finding categories that make the exit code fail."""
         return tuple(self["fail-on"])
 
     def text_legend(self) -> TextLegend:
+        """The legend text levels are read with (characters -> tile classes and markers)."""
         tiles = {ch: TILE_CLASSES[c] for c in TILE_CLASSES for ch in self[f"legend.{c}"]}
         return MarkerLegend(
             tiles=tiles, spawn=_char(self["legend.spawn"]), goal=_char(self["legend.goal"])
         )
 
     def png_legend(self) -> PngLegend:
+        """The legend PNG levels are read with (colours -> tile classes and markers)."""
         tiles = {rgb: TILE_CLASSES[c] for c in TILE_CLASSES for rgb in self[f"legend.png.{c}"]}
         return PngLegend(
             tiles=tiles,

@@ -44,12 +44,17 @@ from .schema import (
 
 @dataclass(frozen=True)
 class PhysicsTable:
+    """A file's ``[physics]`` table: its values and its preset, each with its source."""
+
     values: Mapping[str, Sourced] = field(default_factory=dict)
     preset: Sourced | None = None
 
 
 @dataclass(frozen=True)
 class LegendTable:
+    """A file's ``[legend]`` table: its preset, text characters and PNG colours, each with its
+    source."""
+
     preset: Sourced | None = None
     text: Mapping[str, Sourced] = field(default_factory=dict)  # class -> chars; marker -> str
     png: Mapping[str, Sourced] = field(
@@ -59,6 +64,8 @@ class LegendTable:
 
 @dataclass(frozen=True)
 class Override:
+    """One ``[[overrides]]`` entry: its ``files`` globs and the settings it changes."""
+
     patterns: tuple[str, ...]
     label: str  # its source text: override FILE files="glob"
     profile: Sourced | None = None
@@ -68,6 +75,8 @@ class Override:
     editors: Mapping[str, Mapping[str, Sourced]] = field(default_factory=dict)  # [ldtk] ...
 
     def matches(self, relative: str | None, name: str) -> bool:
+        """Whether the entry's globs match a level (``relative`` path to the file's folder, or its
+        ``name``)."""
         for p in self.patterns:
             if "/" in p:
                 if relative is not None and glob_regex(p).match(relative):
@@ -79,6 +88,8 @@ class Override:
 
 @dataclass(frozen=True)
 class ConfigFile:
+    """One validated configuration file: where it is, how it is shown, and its tables."""
+
     path: Path  # absolute
     display: str  # as messages show it
     prefix: str  # "" for paastar.toml, "tool.paastar" for pyproject.toml
@@ -93,6 +104,7 @@ class ConfigFile:
 
     @property
     def folder(self) -> Path:
+        """The folder the file's globs are relative to."""
         return self.path.parent
 
 

@@ -145,6 +145,8 @@ def read_bytes(path: Path, where: str | None = None) -> bytes:
 
 
 def decode_utf8(raw: bytes, label: str) -> str:
+    """``raw`` as UTF-8 text (a byte-order mark dropped); a :class:`LevelError` naming ``label``
+    otherwise."""
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -177,6 +179,7 @@ def as_dict(value: Any) -> dict[str, Any]:
 
 
 def check_cells(label: str, width: int, height: int, what: str = "level") -> None:
+    """Refuse an empty level or one larger than :data:`MAX_CELLS` cells, naming ``label``."""
     if width < 1 or height < 1:
         raise LevelError(f"{label}: empty {what} ({width} x {height} cells)")
     if width * height > MAX_CELLS:
@@ -223,6 +226,8 @@ class Markers:
     extra: dict[str, int] = field(default_factory=dict)
 
     def role(self, name: str | None) -> str | None:
+        """``"spawn"`` or ``"goal"`` when an entity called ``name`` is that marker (case-
+        insensitive), else None."""
         key = str(name or "").strip().lower()
         if key and key == self.options.spawn.strip().lower():
             return "spawn"
@@ -231,6 +236,7 @@ class Markers:
         return None
 
     def add(self, role: str, cell: Cell, desc: str) -> None:
+        """Record a marker found at ``cell``; a second one of the same role is counted, not kept."""
         if role in self.found:
             self.extra[role] = self.extra.get(role, 0) + 1
         else:

@@ -90,12 +90,15 @@ class Ctor:
 
 @dataclass
 class Section:
+    """One ``[tag attr=value ...]`` section of a ``.tscn`` file and its ``key = value`` properties."""
+
     tag: str
     attrs: dict[str, Any]
     line: int
     props: dict[str, tuple[Any, int, int]] = field(default_factory=dict)  # key -> (value, line, col)
 
     def get(self, key: str, default: Any = None) -> Any:
+        """The value of property ``key``, or ``default`` when the section has none."""
         entry = self.props.get(key)
         return default if entry is None else entry[0]
 

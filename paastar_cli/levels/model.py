@@ -62,10 +62,12 @@ class Level:
 
     @property
     def width(self) -> int:
+        """Columns, in cells."""
         return int(self.tiles.shape[1])
 
     @property
     def height(self) -> int:
+        """Rows, in cells."""
         return int(self.tiles.shape[0])
 
     @property
@@ -84,6 +86,7 @@ class Level:
         return self.tiles == Tile.HAZARD
 
     def in_bounds(self, cell: Cell) -> bool:
+        """Whether ``cell`` = ``(x, y)`` lies inside the map."""
         x, y = cell
         return 0 <= x < self.width and 0 <= y < self.height
 

@@ -112,6 +112,8 @@ def parse_text(text: str, source: str = "<string>", legend: TextLegend = DEFAULT
 
 
 def load_text(path: str | Path, legend: TextLegend = DEFAULT_LEGEND) -> Level:
+    """Read a text level (one character per cell, read through ``legend``); bad input raises
+    :class:`LevelError` with the file and line."""
     path = Path(path)
     try:
         raw = path.read_bytes()

@@ -21,6 +21,9 @@ LIMIT = "limit"  # the expansion budget ran out: unknown
 
 @dataclass(frozen=True)
 class SearchOutcome(Generic[N]):
+    """What one A* run ended with: its status, the path and its cost, and how many nodes it
+    expanded."""
+
     status: str  # FOUND | EXHAUSTED | LIMIT
     path: list[N] = field(default_factory=list)
     cost: float = 0.0
@@ -30,6 +33,7 @@ class SearchOutcome(Generic[N]):
 
     @property
     def found(self) -> bool:
+        """Whether a path to the goal was found."""
         return self.status == FOUND
 
 

@@ -94,6 +94,8 @@ class ChainSet:
         chains: Mapping[int, Sequence[str]] = PAPER_CHAINS,
         post: Sequence[str] = PAPER_POST,
     ) -> ChainSet:
+        """Resolve chains given as filter ids (per movement state) and post-filter ids through the
+        registry; an unknown id is a KeyError."""
         resolved = tuple(tuple(get(i) for i in chains[m]) for m in (GROUNDED, JUMPING, FALLING))
         return cls(chains=resolved, post=tuple(get(i) for i in post))  # type: ignore[arg-type]
 

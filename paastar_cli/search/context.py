@@ -29,6 +29,7 @@ class SearchCaches:
     bound_chains: tuple = (None, None)
 
     def clear(self) -> None:
+        """Drop every cached result (a new physics profile or grid invalidates them)."""
         self.reach.clear()
         self.trajectory.clear()
         self.exact = None
@@ -37,6 +38,9 @@ class SearchCaches:
 
 @dataclass(eq=False)
 class FilterContext:
+    """What every filter reads: the body grid, the physics in search cells and the scale
+    ``factor``, with fast per-cell look-ups."""
+
     body: BodyGrid
     physics: PhysicsProfile  # in search cells (already scaled by ``factor``)
     factor: int = 1
@@ -68,13 +72,17 @@ class FilterContext:
         self.jump_v0y = -self.physics.jump_speed
 
     def is_valid(self, x: int, y: int) -> bool:
+        """Whether the agent's body fits at ``(x, y)`` (False outside the grid)."""
         return 0 <= x < self.width and 0 <= y < self.height and self.valid[y][x]
 
     def is_ground(self, x: int, y: int) -> bool:
+        """Whether the agent stands on ground at ``(x, y)`` (False outside the grid)."""
         return 0 <= x < self.width and 0 <= y < self.height and self.ground[y][x]
 
     def is_clear(self, x: int, y: int) -> bool:
+        """Whether ``(x, y)`` is free of solid tiles for the body (False outside the grid)."""
         return 0 <= x < self.width and 0 <= y < self.height and self.clear[y][x]
 
     def is_hazard(self, x: int, y: int) -> bool:
+        """Whether the body at ``(x, y)`` touches a hazard (False outside the grid)."""
         return 0 <= x < self.width and 0 <= y < self.height and self.hazard[y][x]

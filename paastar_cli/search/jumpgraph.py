@@ -52,22 +52,26 @@ class GroundGraph:
     relative_states: int = 0  # batch builder: relative air states visited
 
     def adjacency(self) -> dict[int, list[int]]:
+        """Node -> the nodes its edges lead to."""
         adj: dict[int, list[int]] = {int(n): [] for n in self.nodes.tolist()}
         for s, d in zip(self.src.tolist(), self.dst.tolist(), strict=False):
             adj[s].append(d)
         return adj
 
     def reverse_adjacency(self) -> dict[int, list[int]]:
+        """Node -> the nodes with an edge into it."""
         radj: dict[int, list[int]] = {int(n): [] for n in self.nodes.tolist()}
         for s, d in zip(self.src.tolist(), self.dst.tolist(), strict=False):
             radj[d].append(s)
         return radj
 
     def edge_set(self) -> set[tuple[int, int]]:
+        """Every edge as a ``(source, destination)`` pair of flat cell indices."""
         return set(zip(self.src.tolist(), self.dst.tolist(), strict=False))
 
 
 def reach_from(adj: dict[int, list[int]], sources: Iterable[int]) -> set[int]:
+    """Every node reachable from ``sources`` (included) in the graph ``adj`` (breadth-first)."""
     seen = set(sources)
     todo = deque(seen)
     while todo:
@@ -166,29 +170,37 @@ class BatchGrid:
         self.w = w
 
     def to_padded(self, flat: np.ndarray) -> np.ndarray:
+        """Flat cell indices of the level -> indices into the padded arrays."""
         y, x = np.divmod(flat, self.w)
         return (y + self.pad_y) * self.pw + x + self.pad_x
 
     def to_flat(self, padded: np.ndarray) -> np.ndarray:
+        """Indices into the padded arrays -> flat cell indices of the level."""
         y, x = np.divmod(padded, self.pw)
         return (y - self.pad_y) * self.w + (x - self.pad_x)
 
     def valid_at(self, origins: np.ndarray, dx: int, dy: int) -> np.ndarray:
+        """For each origin, whether the body fits at the offset ``(dx, dy)`` from it."""
         return self.valid[origins + (dy * self.pw + dx)]
 
     def ground_at(self, origins: np.ndarray, dx: int, dy: int) -> np.ndarray:
+        """For each origin, whether the offset ``(dx, dy)`` from it is ground."""
         return self.ground[origins + (dy * self.pw + dx)]
 
     def hazard_at(self, origins: np.ndarray, dx: int, dy: int) -> np.ndarray:
+        """For each origin, whether the body touches a hazard at the offset ``(dx, dy)``."""
         return self.hazard[origins + (dy * self.pw + dx)]
 
     def clear_at(self, origins: np.ndarray, dx: int, dy: int) -> np.ndarray:
+        """For each origin, whether the offset ``(dx, dy)`` is free of solid tiles."""
         return self.clear[origins + (dy * self.pw + dx)]
 
     def one_way_below_at(self, origins: np.ndarray, dx: int, dy: int) -> np.ndarray:
+        """For each origin, whether a one-way platform is under the body at ``(dx, dy)``."""
         return self.one_way_below[origins + (dy * self.pw + dx)]
 
     def all_valid(self, origins: np.ndarray, cells) -> np.ndarray:
+        """For each origin, whether the body fits at every offset of ``cells``."""
         ok = np.ones(len(origins), dtype=bool)
         for dx, dy in cells:
             ok &= self.valid[origins + (dy * self.pw + dx)]

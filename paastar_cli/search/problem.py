@@ -70,6 +70,7 @@ class PathResult:
 
     @property
     def found(self) -> bool:
+        """Whether the search found a path."""
         return self.status == "found"
 
 
@@ -111,6 +112,9 @@ def _status(outcome: core.SearchOutcome) -> str:
 
 
 class Problem:
+    """One level, agent, physics profile and scale factor, ready to search: PAA*, plain A* and
+    indirect validation over one collision grid."""
+
     def __init__(
         self,
         level: Level,
@@ -174,10 +178,13 @@ class Problem:
     # Coordinates --------------------------------------------------------------------------
 
     def to_fine(self, cell: Cell) -> Cell:
+        """A file cell -> the search cell of its bottom-left corner (scaled by ``factor``, below
+        the open top's rows)."""
         n = self.factor
         return (cell[0] * n, (cell[1] + self.top_rows) * n + n - 1)
 
     def to_coarse(self, fine: tuple[int, int]) -> Cell:
+        """A search cell -> the file cell holding it."""
         n = self.factor
         return (fine[0] // n, fine[1] // n - self.top_rows)
 
@@ -202,6 +209,7 @@ class Problem:
     # States -------------------------------------------------------------------------------
 
     def start_state(self, fine: tuple[int, int]) -> State:
+        """The state at search cell ``fine``: Grounded on ground, else Falling from there."""
         x, y = fine
         if self.ctx.is_ground(x, y):
             return State(x, y, GROUNDED, x, y, 0.0)
@@ -416,8 +424,11 @@ class Problem:
         return verdict
 
     def validate(self, fine_cells: Sequence[tuple[int, int]]) -> list[ImpossibleJump]:
+        """The impossible jumps of a path of search cells (paper, Section 3.2: indirect
+        validation)."""
         return self.replay(fine_cells)[1]
 
 
 def path_cells(result: PathResult) -> Iterable[tuple[int, int]]:
+    """The search cells of a PAA* path, without their movement states."""
     return [(s[0], s[1]) for s in result.fine_path]

@@ -29,16 +29,20 @@ class State(NamedTuple):
 
     @property
     def cell(self) -> tuple[int, int]:
+        """``(x, y)``, the search cell."""
         return (self.x, self.y)
 
     @property
     def origin(self) -> tuple[int, int]:
+        """``(gx, gy)``, the take-off cell of the current air time (the cell itself on the ground)."""
         return (self.gx, self.gy)
 
     @property
     def mode_name(self) -> str:
+        """The movement state's name (grounded, jumping, falling)."""
         return MODE_NAMES[self.mode]
 
 
 def grounded(x: int, y: int) -> State:
+    """The Grounded state at ``(x, y)``: its own origin, at rest."""
     return State(x, y, GROUNDED, x, y, 0.0)

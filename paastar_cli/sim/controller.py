@@ -52,6 +52,8 @@ EVEN_STEPS = 12  # speed fractions tried by the ``even`` schedules
 
 @dataclass(frozen=True)
 class Waypoint:
+    """One cell of a PAA* path, in search cells, and whether the agent is rising there."""
+
     x: int
     y: int
     rising: bool
@@ -59,12 +61,16 @@ class Waypoint:
 
 @dataclass(frozen=True)
 class Walk:
+    """A walk along the ground to column ``x`` (search cells)."""
+
     x: int  # target column (search cells)
     y: int
 
 
 @dataclass(frozen=True)
 class Air:
+    """One air time of the path: a jump, a fall or a drop, its take-off and landing cells."""
+
     kind: str  # jump | fall | drop (placed in mid-air)
     take_off: tuple[int, int]
     landing: tuple[int, int]
@@ -75,16 +81,21 @@ class Air:
 
 @dataclass
 class Divergence:
+    """Where and when the replay left the path, and why."""
+
     cell: tuple[int, int]  # file cells
     time: float  # seconds since the start of the replay
     reason: str
 
     def to_json(self) -> dict:
+        """The record as JSON-ready data (cells as lists, time rounded to 0.1 ms)."""
         return {"cell": list(self.cell), "time": round(self.time, 4), "reason": self.reason}
 
 
 @dataclass
 class JumpReplay:
+    """The replay of one air time: whether it landed where the path did, and how."""
+
     kind: str
     take_off: tuple[int, int]  # file cells
     landing: tuple[int, int]
@@ -95,6 +106,7 @@ class JumpReplay:
     events: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict:
+        """The record as JSON-ready data."""
         out = {
             "kind": self.kind,
             "from": list(self.take_off),
@@ -109,6 +121,8 @@ class JumpReplay:
 
 @dataclass
 class VerifyResult:
+    """The replay of one whole path: executed or not, where it diverged, the trajectory and inputs."""
+
     executed: bool
     divergence: Divergence | None
     time: float
@@ -128,6 +142,7 @@ class VerifyResult:
         return self.executed and all(j.overhang <= 1e-9 for j in self.jumps)
 
     def to_json(self, trajectory: bool = False) -> dict:
+        """The record as JSON-ready data (with the trajectory only when asked)."""
         out: dict = {
             "executed": self.executed,
             "aligned": self.aligned,
@@ -200,6 +215,7 @@ class Replayer:
 
     # helpers
     def coarse(self, c: tuple[int, int]) -> tuple[int, int]:
+        """A search cell -> the file cell holding it."""
         n = self.factor
         return (c[0] // n, c[1] // n - self.top_rows)
 
@@ -208,6 +224,7 @@ class Replayer:
         self.trajectory.append((s.t, s.x / n, s.y / n - self.top_rows))
 
     def platform_at(self, cell: tuple[int, int]):
+        """The platform containing ``cell`` (file cells), or None."""
         x, y = cell
         for p in self.platforms:
             if p.y == y and p.x0 <= x <= p.x1:
@@ -225,6 +242,7 @@ class Replayer:
         return False, 0.0
 
     def describe_cell(self, s: SimState) -> tuple[int, int]:
+        """The file cell the simulated agent's feet are in."""
         n = self.factor
         return (math.floor(s.x / n + 1e-9), math.ceil(s.y / n - 1e-9) - 1 - self.top_rows)
 
@@ -360,6 +378,7 @@ class Replayer:
         return policy
 
     def late_policy(self, air: Air, hold: float):
+        """An air-control policy that holds still for ``hold`` seconds, then steers to the landing."""
         v0x, dt = self.sim.physics.run_speed, self.sim.dt
         target = float(air.landing[0])
 
@@ -371,6 +390,7 @@ class Replayer:
         return policy
 
     def even_policy(self, air: Air, frac: float):
+        """An air-control policy that steers to the landing at ``frac`` of full air speed."""
         v0x, dt = self.sim.physics.run_speed, self.sim.dt
         target = float(air.landing[0])
 
@@ -381,6 +401,7 @@ class Replayer:
         return policy
 
     def strategies(self, air: Air):
+        """The ``(name, policy)`` pairs tried, in order, to fly one air time."""
         p = self.sim.physics
         if p.air_control == "none":  # ballistic: only the take-off speed can be chosen
             fracs = sorted({k / BALLISTIC_SPEEDS for k in range(BALLISTIC_SPEEDS + 1)}
@@ -453,6 +474,7 @@ class Replayer:
         return f"hit a wall at {_fmt(cell)}"
 
     def replay(self, states: list[State]) -> VerifyResult:
+        """Fly the PAA* path ``states`` in the simulator and say whether it executes."""
         sim = self.sim
         steps = plan(states)
         jumps: list[JumpReplay] = []

@@ -80,6 +80,9 @@ class GTPlatform:
 
 @dataclass
 class GroundTruth:
+    """Exhaustive reachability of a level's platforms in the continuous simulator (the reference
+    the search is measured against)."""
+
     level: Level
     physics: PhysicsProfile
     agent: tuple[int, int] = (1, 1)
@@ -109,6 +112,7 @@ class GroundTruth:
         return find_gt_platforms(self.world, self.agent)
 
     def platform_of(self, cell: tuple[int, int]) -> GTPlatform | None:
+        """The platform containing ``cell``, or None."""
         x, y = cell
         for p in self._by_row.get(y, ()):
             if p.x0 <= x <= p.x1:
@@ -179,6 +183,7 @@ class GroundTruth:
         return sorted(speeds, reverse=True)
 
     def reachable_from(self, p: GTPlatform, reading: str = "strict") -> set[int]:
+        """The indices of every platform reachable from ``p`` under ``reading``."""
         seen = {p.index}
         todo = deque([p.index])
         while todo:
@@ -190,6 +195,8 @@ class GroundTruth:
         return seen
 
     def reaches(self, a: tuple[int, int], b: tuple[int, int], reading: str = "strict") -> bool:
+        """Whether the platform of ``b`` is reachable from that of ``a``; a ValueError when either
+        cell is on no platform."""
         pa, pb = self.platform_of(a), self.platform_of(b)
         if pa is None or pb is None:
             raise ValueError(

@@ -168,6 +168,7 @@ class InputScript:
 
     @property
     def dt(self) -> float:
+        """Seconds per tick."""
         return 1.0 / self.tick_rate
 
     def inputs(self) -> list[tuple[float, bool]]:
@@ -177,6 +178,7 @@ class InputScript:
     # Files --------------------------------------------------------------------------------
 
     def to_json(self) -> dict:
+        """The script as JSON-ready data (the file format ``--inputs`` writes)."""
         ticks = []
         for t in self.ticks:
             item: dict = {"tick": t.tick, "buttons": list(t.buttons), "x": t.x, "y": t.y}
@@ -330,6 +332,7 @@ class ScriptReplay:
     died: bool
 
     def to_json(self) -> dict:
+        """The replay as JSON-ready data."""
         return {
             "ticks": self.ticks,
             "reached": self.reached,

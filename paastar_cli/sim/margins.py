@@ -28,6 +28,9 @@ RESOLUTION = 0.01  # cells
 
 @dataclass(frozen=True)
 class JumpMargin:
+    """How close one jump of a path comes to the profile's limits (height and distance used against
+    the limits)."""
+
     kind: str  # jump | fall | drop
     take_off: tuple[int, int]  # file cells
     landing: tuple[int, int]
@@ -39,13 +42,16 @@ class JumpMargin:
 
     @property
     def height_slack(self) -> float | None:
+        """Cells of jump height left over, or None when the jump needs none."""
         return None if self.height_used is None else self.height_limit - self.height_used
 
     @property
     def distance_slack(self) -> float | None:
+        """Cells of jump distance left over, or None when the jump needs none."""
         return None if self.distance_used is None else self.distance_limit - self.distance_used
 
     def describe(self) -> str:
+        """The margin in one line for reports."""
         if not self.feasible:
             return "not feasible with the exact arc at this profile"
         parts = []
@@ -56,6 +62,7 @@ class JumpMargin:
         return ", ".join(parts)
 
     def to_json(self) -> dict:
+        """The record as JSON-ready data (cells rounded to 0.001)."""
         def r(v):
             return None if v is None else round(v, 3)
 

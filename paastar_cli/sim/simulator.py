@@ -54,6 +54,8 @@ class Event(NamedTuple):
 
 @dataclass
 class SimState:
+    """The simulated agent: position, velocity, time and whether it stands on ground."""
+
     x: float
     y: float
     vx: float = 0.0
@@ -64,6 +66,7 @@ class SimState:
     steps: int = 0
 
     def copy(self) -> SimState:
+        """An independent copy (steps mutate states in place)."""
         return replace(self)
 
     def aligned_cell(self) -> tuple[int, int]:
@@ -77,6 +80,8 @@ class SimState:
 
 @dataclass
 class Simulator:
+    """Continuous physics of the agent's box in a world, stepped at ``dt`` seconds."""
+
     world: World
     physics: PhysicsProfile
     agent: tuple[int, int] = (1, 1)

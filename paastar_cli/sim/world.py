@@ -76,6 +76,8 @@ class World:
         return cls(subdivide(level.tiles, factor), bottom)
 
     def kind(self, c: int, r: int) -> int:
+        """The tile class at column ``c``, row ``r``: solid beyond the sides and above, per the
+        bottom edge below."""
         if c < 0 or c >= self.width or r < 0:
             return SOLID
         if r >= self.height:
@@ -83,11 +85,13 @@ class World:
         return self.rows[r][c]
 
     def blocks_side(self, c: int, r: int) -> bool:
+        """Whether the tile at ``(c, r)`` stops horizontal motion."""
         return self.kind(c, r) == SOLID
 
     # Static box tests ---------------------------------------------------------------------
 
     def box_cells(self, x: float, y: float, w: int, h: int):
+        """Every cell the box of ``w`` x ``h`` cells at ``(x, y)`` overlaps."""
         for r in rows_of(y, h):
             for c in cols_of(x, w):
                 yield c, r
@@ -97,6 +101,7 @@ class World:
         return all(self.kind(c, r) not in (SOLID, HAZARD) for c, r in self.box_cells(x, y, w, h))
 
     def box_hazard(self, x: float, y: float, w: int, h: int) -> tuple[int, int] | None:
+        """The first hazard cell the box overlaps, or None."""
         for c, r in self.box_cells(x, y, w, h):
             if self.kind(c, r) == HAZARD:
                 return (c, r)

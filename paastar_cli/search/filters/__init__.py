@@ -55,6 +55,7 @@ def get(filter_id: str) -> Filter:
 
 
 def all_ids() -> list[str]:
+    """The ids of every registered filter, in registry order."""
     return list(_FILTERS)
 
 

@@ -33,6 +33,7 @@ class Reject:
 
     @property
     def message(self) -> str:
+        """The rejection's reason in search cells (factor 1)."""
         return self.render(1)
 
     def __repr__(self) -> str:
@@ -96,8 +97,10 @@ class Filter:
 
     @property
     def has_batch(self) -> bool:
+        """Whether this filter overrides :meth:`batch` (the jump graph's vectorised path)."""
         return type(self).batch is not Filter.batch
 
 
 def sign(v: int) -> int:
+    """-1, 0 or 1: the sign of ``v``."""
     return (v > 0) - (v < 0)

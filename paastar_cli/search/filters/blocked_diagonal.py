@@ -20,6 +20,9 @@ from .base import Filter, Reject
 
 
 class BlockedDiagonal(Filter):
+    """Rejects a diagonal move squeezing between two blocked cardinal neighbours (paper, Figure
+    5a)."""
+
     id = "blocked-diagonal"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:

@@ -20,6 +20,8 @@ from .base import Filter, Reject
 
 
 class DownwardOnly(Filter):
+    """While falling, allows only downward and diagonal-downward moves (paper, Figure 5d)."""
+
     id = "downward-only"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

@@ -9,6 +9,9 @@ from .base import Filter
 
 
 class FallingMovement(Filter):
+    """Keeps a falling candidate Falling, with its air time's take-off cell and ``v0`` (paper,
+    Figure 4c)."""
+
     id = "falling-movement"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

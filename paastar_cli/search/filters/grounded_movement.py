@@ -21,6 +21,9 @@ from .base import Filter
 
 
 class GroundedMovement(Filter):
+    """Turns a move from the ground into a jump, a walk or the start of a fall; never rejects
+    (paper, Figure 4a)."""
+
     id = "grounded-movement"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State:

@@ -36,6 +36,8 @@ from .base import Filter, Reject
 
 
 class Hazard(Filter):
+    """Rejects a candidate at which the agent's body touches a hazard cell."""
+
     id = "hazard"
 
     @staticmethod

@@ -81,6 +81,8 @@ def reach(physics: PhysicsProfile, dx: int, dy: int, v0y: float) -> Reject | Non
 
 
 class JumpReachability(Filter):
+    """Rejects air cells beyond the reach of the jump's parabola (paper, Section 3, Figure 5b)."""
+
     id = "jump-reachability"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

@@ -88,6 +88,8 @@ def _polyline(points: list[Offset]) -> tuple[Offset, ...]:
 
 @lru_cache(maxsize=200_000)
 def plan(physics: PhysicsProfile, dx: int, dy: int, v0y: float, rising: bool) -> Plan:
+    """The cells the paper's two-segment approximation of the arc to ``(dx, dy)`` sweeps (cached
+    per profile and offset)."""
     end = (dx, dy)
     if v0y >= 0:  # walked off a ledge (or dropped in mid-air): step aside, then fall
         points = [(0, 0), (sign(dx), 0), end] if dx else [(0, 0), end]
@@ -136,6 +138,8 @@ class Bonk:
 
 @lru_cache(maxsize=200_000)
 def bonk(physics: PhysicsProfile, p: Plan, v0y: float, index: int) -> Bonk:
+    """Where a rising arc that hits the ceiling at ``p.rise_cells[index]`` falls from, and whether
+    it still lands (cached)."""
     ceiling, at = p.rise_cells[index], p.rise_cells[index - 1]
     end = p.end
     rise = float(-at[1])
@@ -232,6 +236,8 @@ def trajectory(ctx: FilterContext, gx: int, gy: int, x: int, y: int, v0y: float,
 
 
 class JumpTrajectory(Filter):
+    """Rejects a jump whose approximated arc crosses a blocked cell (paper, Section 3, Figure 5e)."""
+
     id = "jump-trajectory"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:

@@ -496,6 +496,9 @@ def exact_verdict(
 
 
 class JumpTrajectoryExact(Filter):
+    """Rejects air cells the agent's box cannot reach along the true parabola (``--trajectory
+    exact``)."""
+
     id = "jump-trajectory-exact"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:

@@ -16,6 +16,8 @@ from .base import Filter
 
 
 class JumpingMovement(Filter):
+    """Keeps an upward move Jumping; any other move starts the fall (paper, Figure 4b)."""
+
     id = "jumping-movement"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

@@ -22,6 +22,8 @@ from .base import Filter, Reject, sign
 
 
 class MomentumPreservation(Filter):
+    """Rejects a horizontal reversal in the air (paper, Figure 5c)."""
+
     id = "momentum-preservation"
     # Reads no grid: the jump graph may run it once on a state relative to take-off.
     grid_free = True

@@ -58,6 +58,8 @@ from .base import Filter, Reject
 
 
 class OneWayPlatform(Filter):
+    """Makes one-way platforms solid from above only: jump up through them, land on them."""
+
     id = "one-way-platform"
 
     @staticmethod

@@ -9,6 +9,8 @@ from .base import Filter
 
 
 class TransitionToGround(Filter):
+    """Post-filter: a candidate on ground becomes Grounded there, origin reset, ``v0 = (0, 0)``."""
+
     id = "transition-to-ground"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State:

@@ -18,6 +18,8 @@ from .base import Filter, Reject
 
 
 class ValidCell(Filter):
+    """Rejects a candidate where the agent's whole body does not fit."""
+
     id = "valid-cell"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
