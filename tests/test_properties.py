@@ -55,7 +55,7 @@ def cases(draw, agents=((1, 1),), bottoms=("floor", "pit")):
     profile = draw(PROFILES)
     problem = Problem(level, PhysicsProfile.from_jump(*profile), agent=agent, bottom=bottom)
     ys, xs = np.nonzero(problem.coarse_body.ground)
-    ground = sorted(zip(xs.tolist(), ys.tolist(), strict=False))
+    ground = sorted(zip(xs.tolist(), ys.tolist()))
     assume(len(ground) >= 2)
     start = draw(st.sampled_from(ground))
     goal = draw(st.sampled_from([c for c in ground if c != start]))
@@ -97,7 +97,7 @@ def test_paastar_paths_pass_indirect_validation():
         assert cells[0] == problem.to_fine(start) and problem.to_coarse(cells[-1]) == goal, where
         # Every step is one of plain A*'s moves, and the cost is their sum.
         total = 0.0
-        for a, b in zip(cells, cells[1:], strict=False):
+        for a, b in zip(cells, cells[1:]):
             moves = dict(problem.geometric_successors(a))
             assert b in moves, where
             total += moves[b]
