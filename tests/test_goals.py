@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import level_of
 from hypothesis import given
 from hypothesis import strategies as st
 
-from helpers import level_of
 from paastar_cli.body import BodyGrid
 from paastar_cli.goals import (
     GoalError,
