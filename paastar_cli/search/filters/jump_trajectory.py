@@ -50,7 +50,7 @@ from ...physics import EPS, PhysicsProfile
 from ..context import FilterContext
 from ..geometry import line_offsets
 from ..state import JUMPING, State
-from .base import Reject, sign
+from .base import Filter, Reject, sign
 from .jump_reachability import adjusted_run
 
 _MISSING = object()
@@ -149,7 +149,7 @@ def bonk(physics: PhysicsProfile, p: Plan, v0y: float, index: int) -> Bonk:
         )
     rise_times = physics.times_at_drop(v0y, -rise)
     t_bonk = rise_times[0] if rise_times else 0.0
-    covered = physics.run_speed * (t_bonk + math.sqrt(2.0 * drop / physics.gravity))
+    covered = physics.run_speed * (t_bonk + physics.fall_time(0.0, drop))
     need = float(adjusted_run(end[0], v0y))
     if need > covered + EPS:
         return Bonk(
@@ -231,15 +231,15 @@ def trajectory(ctx: FilterContext, gx: int, gy: int, x: int, y: int, v0y: float,
     )
 
 
-class JumpTrajectory:
+class JumpTrajectory(Filter):
     id = "jump-trajectory"
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
         rising = cand.mode == JUMPING
         key = (cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising)
-        verdict = ctx.trajectory_cache.get(key, _MISSING)
+        verdict = ctx.caches.trajectory.get(key, _MISSING)
         if verdict is _MISSING:
-            verdict = ctx.trajectory_cache[key] = trajectory(
+            verdict = ctx.caches.trajectory[key] = trajectory(
                 ctx, cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising
             )
         return cand if verdict is None else verdict  # type: ignore[return-value]
