@@ -69,6 +69,8 @@ class BodyGrid:
     * ``one_way_below[y, x]``: a one-way cell is directly under at least one column of the
       body at (x, y) (row y + 1; never on the bottom row);
     * ``clear``: ``valid & ~hazard``, the positions an air path may pass through;
+    * ``climb`` / ``hang``: positions on a ladder (ground positions: the agent holds on),
+      and those of them with nothing to stand on (see the ``ladder`` filter);
     * ``build_ms``: how long building took.
 
     On a level of solid and empty cells ``hazard`` and ``one_way_below`` are all False,
@@ -88,9 +90,15 @@ class BodyGrid:
     clear: np.ndarray = None  # type: ignore[assignment]
     hazard_cells: np.ndarray = None  # type: ignore[assignment]  # the level's tiles, [y, x]
     one_way_cells: np.ndarray = None  # type: ignore[assignment]
+    # Ladders (filter ``ladder``): ``climb`` = clear positions whose body overlaps a ladder
+    # cell (the agent holds on there: they are ground positions too); ``hang`` = the climb
+    # positions with nothing to stand on (no jump from there). A ladder cell directly under
+    # the body holds it up like a one-way top (the top of a ladder is a floor).
+    climb: np.ndarray = None  # type: ignore[assignment]
+    hang: np.ndarray = None  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
-        for name in ("hazard", "one_way_below", "hazard_cells", "one_way_cells"):
+        for name in ("hazard", "one_way_below", "hazard_cells", "one_way_cells", "climb", "hang"):
             if getattr(self, name) is None:
                 object.__setattr__(self, name, np.zeros_like(self.valid, dtype=bool))
         if self.clear is None:
@@ -147,14 +155,27 @@ class BodyGrid:
         support_row[-1] = bottom == BottomEdge.FLOOR
         support = (_box_sum(support_row, w, 1) > 0) | one_way_below
         clear = valid & ~hazard
+        ladder = level.ladder
+        if ladder.any():
+            ladder_row = np.zeros_like(ladder)
+            ladder_row[:-1] = ladder[1:]
+            on_ladder = _box_sum(ladder, w, h) > 0
+            # The top of a ladder is a floor: a ladder cell under a body that is not itself
+            # on the ladder holds it up.
+            support |= (_box_sum(ladder_row, w, 1) > 0) & ~on_ladder
+            climb = clear & on_ladder
+        else:
+            climb = np.zeros_like(valid)
         ground = clear & support
-        for a in (valid, ground, hazard, one_way_below, clear, hazard_cells, one_way):
+        hang = climb & ~ground
+        ground = ground | climb
+        for a in (valid, ground, hazard, one_way_below, clear, hazard_cells, one_way, climb, hang):
             a.setflags(write=False)
         build_ms = (time.perf_counter() - start) * 1000.0
         return cls(
             width=w, height=h, valid=valid, ground=ground, bottom=bottom, build_ms=build_ms,
             hazard=hazard, one_way_below=one_way_below, clear=clear,
-            hazard_cells=hazard_cells, one_way_cells=one_way,
+            hazard_cells=hazard_cells, one_way_cells=one_way, climb=climb, hang=hang,
         )
 
     @property

@@ -30,7 +30,7 @@ def test_legend_reads_one_way_and_hazard_and_writes_them_back():
     level = parse_text("#=^.\n")
     assert level.tiles.tolist() == [[Tile.SOLID, Tile.ONE_WAY, Tile.HAZARD, Tile.EMPTY]]
     assert to_text(level) == "#=^.\n"
-    assert DEFAULT_LEGEND.describe() == "# X solid, . - space empty, = one-way, ^ hazard, S spawn, G goal"
+    assert DEFAULT_LEGEND.describe() == "# X solid, . - space empty, = one-way, ^ hazard, | ladder, S spawn, G goal"
 
 
 def test_neither_class_is_solid():

@@ -23,6 +23,8 @@ class Tile(IntEnum):
     SOLID = 1
     ONE_WAY = 2  # solid only from above: jump up through it, land on it
     HAZARD = 3  # the agent must never touch it
+    LADDER = 4  # climbable: the agent holds on anywhere its body overlaps one (filter ``ladder``)
+    SPRING = 5  # solid; standing on it bounces the agent to ``spring_height`` (filter ``spring``)
 
 
 class BottomEdge:
@@ -70,8 +72,8 @@ class Level:
 
     @property
     def solid(self) -> np.ndarray:
-        """Cells that block movement from every side."""
-        return self.tiles == Tile.SOLID
+        """Cells that block movement from every side (a spring is solid too)."""
+        return (self.tiles == Tile.SOLID) | (self.tiles == Tile.SPRING)
 
     @property
     def one_way(self) -> np.ndarray:
@@ -82,6 +84,16 @@ class Level:
     def hazard(self) -> np.ndarray:
         """Hazard cells: passable for the geometry, deadly to touch."""
         return self.tiles == Tile.HAZARD
+
+    @property
+    def ladder(self) -> np.ndarray:
+        """Ladder cells: passable; the agent climbs where its body overlaps one."""
+        return self.tiles == Tile.LADDER
+
+    @property
+    def spring(self) -> np.ndarray:
+        """Spring cells: solid (they block like a wall), and they bounce what lands on them."""
+        return self.tiles == Tile.SPRING
 
     def in_bounds(self, cell: Cell) -> bool:
         x, y = cell

@@ -1,7 +1,7 @@
 """Text levels: one character per cell, rows top to bottom.
 
 Default legend: ``#`` and ``X`` solid; ``.``, ``-`` and space empty; ``=`` one-way platform
-(solid from above only); ``^`` hazard (must never be touched); ``S`` spawn and ``G`` goal
+(solid from above only); ``^`` hazard (must never be touched); ``|`` ladder; ``S`` spawn and ``G`` goal
 (both empty cells that also mark a position). Ragged rows are padded with empty cells
 and a warning; an unknown character is an error naming the file, line and column.
 """
@@ -35,6 +35,7 @@ class TextLegend:
             " ": Tile.EMPTY,
             "=": Tile.ONE_WAY,
             "^": Tile.HAZARD,
+            "|": Tile.LADDER,
         }
     )
     spawn: str = "S"
@@ -44,7 +45,7 @@ class TextLegend:
         """The legend in one line, grouped by tile class.
 
         >>> DEFAULT_LEGEND.describe()
-        '# X solid, . - space empty, = one-way, ^ hazard, S spawn, G goal'
+        '# X solid, . - space empty, = one-way, ^ hazard, | ladder, S spawn, G goal'
         """
         groups: dict[Tile, list[str]] = {}
         for c, tile in self.tiles.items():
@@ -53,7 +54,14 @@ class TextLegend:
         return ", ".join([*parts, f"{self.spawn} spawn", f"{self.goal} goal"])
 
 
-_CLASS_NAMES = {Tile.EMPTY: "empty", Tile.SOLID: "solid", Tile.ONE_WAY: "one-way", Tile.HAZARD: "hazard"}
+_CLASS_NAMES = {
+    Tile.EMPTY: "empty",
+    Tile.SOLID: "solid",
+    Tile.ONE_WAY: "one-way",
+    Tile.HAZARD: "hazard",
+    Tile.LADDER: "ladder",
+    Tile.SPRING: "spring",
+}
 
 
 DEFAULT_LEGEND = TextLegend()

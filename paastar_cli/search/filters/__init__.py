@@ -14,6 +14,7 @@ from typing import Any
 from .base import Filter, NoBatch, Reject
 from .blocked_diagonal import BlockedDiagonal
 from .downward_only import DownwardOnly
+from .drop_through import DropThroughStart, OneWayDropThrough
 from .falling_movement import FallingMovement
 from .grounded_movement import GroundedMovement
 from .hazard import Hazard
@@ -21,10 +22,12 @@ from .jump_reachability import JumpReachability
 from .jump_trajectory import JumpTrajectory
 from .jump_trajectory_exact import JumpTrajectoryExact
 from .jumping_movement import JumpingMovement
+from .ladder import Ladder
 from .momentum import MomentumPreservation
 from .one_way_platform import OneWayPlatform
 from .transition_to_ground import TransitionToGround
 from .valid_cell import ValidCell
+from .wrap import Wrap
 
 _FILTERS: dict[str, Filter] = {
     f.id: f
@@ -42,6 +45,11 @@ _FILTERS: dict[str, Filter] = {
         JumpTrajectory(),
         JumpTrajectoryExact(),
         TransitionToGround(),
+        # The moves of search/moves.py (ladders, drop-through, wrap-around maps).
+        Ladder(),
+        OneWayDropThrough(),
+        DropThroughStart(),
+        Wrap(),
     )
 }
 

@@ -24,6 +24,11 @@ IDS = {
     "jump-trajectory",
     "jump-trajectory-exact",
     "transition-to-ground",
+    # The moves (search/moves.py).
+    "ladder",
+    "one-way-drop-through",
+    "drop-through",
+    "wrap",
 }
 
 
@@ -154,7 +159,10 @@ def test_every_filter_declares_its_hooks_on_the_base_class():
         "jumping-movement", "falling-movement", "downward-only", "momentum-preservation",
         "jump-reachability",
     }
-    assert all(filters.get(fid).has_batch or filters.get(fid).grid_free for fid in IDS)
+    # drop-through starts an air time below its take-off cell, which the arc filters' batch
+    # forms (take-off = the origin) cannot express: with it the graph is built scalar.
+    assert all(filters.get(fid).has_batch or filters.get(fid).grid_free for fid in IDS - {"drop-through"})
+    assert not filters.get("drop-through").has_batch
 
 
 def test_a_filter_without_batch_form_sends_the_graph_to_the_scalar_builder():

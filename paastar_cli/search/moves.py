@@ -1,0 +1,104 @@
+"""The moves beyond the paper's walk, jump and fall, as settings that change the chains
+(each move is a filter of its own module in ``search/filters/``):
+
+* ``ladder`` (always in the chains; it applies only on a level with ladder tiles): climb up
+  and down, step off sideways, jump off at the top (``filters/ladder.py``);
+* ``drop_through`` (off by default): down + jump falls through a one-way platform
+  (``filters/drop_through.py``: ``one-way-drop-through`` replaces ``one-way-platform`` in
+  the grounded chain, ``drop-through`` starts the fall below the platform's top);
+* ``wrap`` (``none`` by default): leaving one side enters the opposite side
+  (``filters/wrap.py``, a post-filter, and :class:`~paastar_cli.search.wrap.WrappedProblem`).
+
+:func:`with_moves` adds them to any chain set (paper or exact), so every trajectory mode
+and both engines see the same moves; :func:`make_problem` builds the problem the settings
+call for.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..levels.model import BottomEdge, Level, TopEdge
+from ..physics import PhysicsProfile
+from .chains import ChainSet
+from .filters import get
+from .filters.wrap import WRAPS
+from .problem import Problem
+from .state import GROUNDED
+
+
+@dataclass(frozen=True)
+class Moves:
+    """Which optional moves a character and map have (the profile settings of the same
+    names). The defaults are the paper's character on a map with edges."""
+
+    drop_through: bool = False
+    wrap: str = "none"
+
+    def __post_init__(self) -> None:
+        if self.wrap not in WRAPS:
+            raise ValueError(f"wrap must be one of {', '.join(WRAPS)}, got {self.wrap!r}")
+
+    def describe(self) -> str:
+        """The non-default moves, for reports (``""`` when there are none)."""
+        parts = []
+        if self.drop_through:
+            parts.append("drop-through")
+        if self.wrap != "none":
+            parts.append(f"wrap {self.wrap}")
+        return ", ".join(parts)
+
+
+def with_moves(base: ChainSet, moves: Moves = Moves()) -> ChainSet:
+    """``base`` with the moves' filters: ``ladder`` right after ``grounded-movement`` (it
+    turns a jump straight up a ladder back into a climb), ``one-way-drop-through`` in place
+    of ``one-way-platform`` when ``drop_through`` is on, and ``wrap`` after the
+    post-filters when the map wraps."""
+    ladder = get("ladder")
+    drop = get("one-way-drop-through")
+    drop_start = get("drop-through")
+    chains = []
+    for mode, chain in enumerate(base.chains):
+        out = []
+        for f in chain:
+            if f.id == "one-way-platform" and moves.drop_through and mode == GROUNDED:
+                out.append(drop)
+                continue
+            if f.id in ("ladder", "one-way-drop-through", "drop-through"):
+                continue  # already there: with_moves is idempotent
+            out.append(f)
+            if f.id == "grounded-movement" and mode == GROUNDED:
+                out.append(ladder)
+                if moves.drop_through:
+                    out.append(drop_start)
+        chains.append(tuple(out))
+    post = tuple(f for f in base.post if f.id != "wrap")
+    if moves.wrap != "none":
+        post = (*post, get("wrap"))
+    return ChainSet(chains=tuple(chains), post=post)  # type: ignore[arg-type]
+
+
+def make_problem(
+    level: Level,
+    physics: PhysicsProfile,
+    agent: tuple[int, int] = (1, 1),
+    factor: int = 1,
+    bottom: str = BottomEdge.FLOOR,
+    chains: ChainSet | None = None,
+    top: str = TopEdge.SOLID,
+    moves: Moves = Moves(),
+) -> Problem:
+    """The search problem for these settings: a :class:`Problem`, or a
+    :class:`~paastar_cli.search.wrap.WrappedProblem` when the map wraps; the chains (the
+    paper's by default) get the moves' filters."""
+    from .chains import PAPER
+
+    chainset = with_moves(PAPER if chains is None else chains, moves)
+    if moves.wrap != "none":
+        from .wrap import WrappedProblem
+
+        return WrappedProblem(level, physics, agent, factor, bottom, chainset, top, moves.wrap)
+    return Problem(level, physics, agent, factor, bottom, chainset, top)
+
+
+__all__ = ["Moves", "make_problem", "with_moves"]
