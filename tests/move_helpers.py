@@ -13,8 +13,8 @@ from paastar_cli.search.moves import Moves, make_problem
 CHAINS = {"paper": PAPER, "exact": EXACT}
 
 
-def problem(text, H=1.5, D=3.0, moves=Moves(), trajectory="exact", **kw):
-    return make_problem(level_of(text), PhysicsProfile.from_jump(H, D), chains=CHAINS[trajectory], moves=moves, **kw)
+def problem(text, H=1.5, D=3.0, moves=None, trajectory="exact", **kw):
+    return make_problem(level_of(text), PhysicsProfile.from_jump(H, D), chains=CHAINS[trajectory], moves=moves or Moves(), **kw)
 
 
 def reaches(p, start=None, goal=None) -> bool:

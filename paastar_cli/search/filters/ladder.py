@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..context import FilterContext
-from ..state import GROUNDED, JUMPING, State
+from ..state import GROUNDED, State
 from .base import Filter, Reject
 
 
