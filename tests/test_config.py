@@ -367,7 +367,7 @@ def test_top_level_legend_name_and_override_legend(tmp_path: Path) -> None:
         ),
         (
             "[legend]\nsolids = ['#']\n",
-            "paastar.toml: legend.solids: unknown key (known: preset, solid, empty, one_way, hazard, spawn, goal, png)",
+            "paastar.toml: legend.solids: unknown key (known: preset, solid, empty, one_way, hazard, ladder, spring, spawn, goal, png)",
         ),
         ("[legend.png]\nground = []\n", "paastar.toml: legend.png.ground: unknown key"),
         (
