@@ -151,6 +151,11 @@ class _Exact:
         clear = getattr(ctx.body, "clear", None)
         valid = np.asarray(ctx.body.valid if clear is None else clear, dtype=bool)
         ground = np.asarray(ctx.body.ground, dtype=bool)
+        # Ladder positions with nothing underfoot (filters/ladder.py) are ground (the agent
+        # holds on there) but hold nothing up: the box moves down through them.
+        hang = getattr(ctx.body, "hang", None)
+        hang = np.zeros_like(ground) if hang is None else np.asarray(hang, dtype=bool)
+        supported = ground & ~hang
         self.h, self.w = valid.shape
         h = self.h
         self.pair: dict[int, _Runs] = {}
@@ -171,11 +176,12 @@ class _Exact:
                 self.solid_pair[r] = _Runs(sa & sb)
             else:
                 self.solid_pair[r] = self.pair[r]
-            gr = ground[r] if 0 <= r < h else empty
+            gr = supported[r] if 0 <= r < h else empty
             self.down[r] = _Runs(both & ~gr)
         self._none = _Runs(empty)
         self.ground = ground.tolist()
         self.valid = valid.tolist()
+        self.hang = hang.tolist()
         self.cache: dict[tuple[int, int, float], frozenset] = {}
         self.index: dict[float, dict[tuple[int, int], np.ndarray]] = {}
 
@@ -252,6 +258,10 @@ class _Exact:
                     x = gx + side
                     if self.is_valid(x, gy) and not self.is_ground(x, gy):
                         starts.append((d, [(float(x), float(x))]))
+                if self.hang[gy][gx]:
+                    # Holding a ladder with nothing underfoot (filters/ladder.py): letting
+                    # go drops from rest where it is, as a box placed in mid-air does.
+                    starts.append((d, [(float(gx), float(gx))]))
             else:  # placed in mid-air: drops from rest where it is
                 starts.append((d, [(float(gx), float(gx))]))
             for dd, ivs in starts:

@@ -95,3 +95,21 @@ def test_a_fall_past_a_ladder_grabs_it() -> None:
 @pytest.mark.parametrize("level", [CLIMB, NO_JUMP_OFF], ids=["climb", "no-jump-off"])
 def test_fast_engine_and_batch_builder_agree_with_ladders(level: str, trajectory: str) -> None:
     assert graph_agrees(problem(level, H=2.5, D=5.0, trajectory=trajectory)) > 10
+
+
+@pytest.mark.parametrize("trajectory", ["paper", "exact"])
+def test_letting_go_at_the_bottom_of_a_ladder_in_a_shaft(trajectory: str) -> None:
+    # The ladder ends in a one-wide shaft: the only way down is to let go and drop
+    # straight down from the last rung (a fall from rest, no step sideways possible).
+    level = """
+    ...S...
+    ###|###
+    ###|###
+    ###.###
+    ###.###
+    ...G...
+    #######
+    """
+    p = problem(level, H=1.5, D=3.0, trajectory=trajectory)
+    assert reaches(p)
+    assert graph_agrees(p) > 5
