@@ -15,7 +15,8 @@ Goal and spawn items
                             may be a marker character: ``column:F`` is the column of ``F``
 ``edge:SIDE``               the outermost column or row on ``left``, ``right``, ``top``,
                             ``bottom`` (goal)
-``rect:X0,Y0,X1,Y1``        the cells of a rectangle, corners included (goal)
+``rect:X0,Y0,X1,Y1``        the cells of a rectangle, corners included, clipped to the level
+                            (goal)
 ``leftmost`` ``rightmost``  a placement among the agent's ground positions (both; see
 ``bottom`` ``top``          :mod:`paastar_cli.presets`)
 ``columnN-floor``           the Mario AI Framework's start rule in column ``N``: from the
@@ -516,7 +517,7 @@ def _resolve_item(item: Item, site: Site, role: str) -> Part | None:
             raise ValueError("resolving a placement needs Site.ground")
         cell = place(site.ground, str(args[0]))
         if cell is None:
-            return None
+            raise GoalError(f"{role} {item.text!r}: the agent has nowhere to stand in the level")
         return Part(Rect(cell[0], cell[1], cell[0], cell[1]), True, item.text)
     if kind == "floor":
         if site.solid is None:
@@ -546,10 +547,17 @@ def _resolve_item(item: Item, site: Site, role: str) -> Part | None:
         }[str(side)]
         return Part(rect, False, item.text)
     if kind == "rect":
+        # Clipped to the level (a legend's "the top 12 rows" fits a shorter level too); a
+        # rectangle wholly outside it is an error.
         x0, y0, x1, y1 = (int(a) for a in args)  # type: ignore[call-overload]
-        x0, x1 = (_index(v, w, "column", item, role) for v in (x0, x1))
-        y0, y1 = (_index(v, h, "row", item, role) for v in (y0, y1))
-        return Part(Rect(min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1)), False, item.text)
+        x0, x1 = (v + w if v < 0 else v for v in (x0, x1))
+        y0, y1 = (v + h if v < 0 else v for v in (y0, y1))
+        x0, x1 = min(x0, x1), max(x0, x1)
+        y0, y1 = min(y0, y1), max(y0, y1)
+        if x1 < 0 or y1 < 0 or x0 >= w or y0 >= h:
+            raise GoalError(f"{role} {item.text!r}: the rectangle is outside the {w} x {h} level")
+        rect = Rect(max(x0, 0), max(y0, 0), min(x1, w - 1), min(y1, h - 1))
+        return Part(rect, False, item.text)
     raise AssertionError(kind)
 
 

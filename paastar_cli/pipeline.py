@@ -1,11 +1,12 @@
 """The core pipeline: one level walked forward once, for ``check``, ``path`` and ``diff``.
 
     path ─settings─▶ Settings ─load─▶ Level ─grid─▶ Problem (one collision grid)
-         ─markers─▶ spawn, goal ─engine─▶ CheckReport / RouteReport ─replay─▶ verification
+         ─specs─▶ spawn cell, goal region ─engine─▶ CheckReport / RouteReport ─replay─▶ verification
          ─▶ FileResult / RouteResult / DiffResult ─▶ a reporter
 
-Settings are resolved once per file; the collision grid is built once (the legend's spawn
-and goal placements use the problem's own ground grid); ``--verify`` replays the paths the
+Settings are resolved once per file; the collision grid is built once (the spawn and goal
+specs of :mod:`paastar_cli.goals` are resolved against the level's markers and the problem's
+own ground grid); ``--verify`` replays the paths the
 engine already found (see :mod:`paastar_cli.sim.verify`). Nothing here prints or exits:
 bad input raises :class:`~paastar_cli.errors.PaastarError`, and :func:`check_file` turns
 it into its file's error so one bad file never stops the others. The commands in
@@ -29,6 +30,7 @@ from .analysis.rules import DEFAULT_FAIL_ON
 from .config import CommandLine, Resolver, Settings, show
 from .errors import LevelError, PaastarError, UsageError
 from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from .goals import GoalError, Region, Site, point, resolve_goal, resolve_spawn
 from .levels import Level, load_level
 from .levels.image import PNG_SIGNATURE, load_png
 from .levels.model import Cell
@@ -77,8 +79,13 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
     check_physics_fits(level, settings)
+    from .search.moves import make_problem
+
     try:
-        return Problem(level, physics, settings.agent, settings.factor, settings.bottom, chains=chains)
+        return make_problem(
+            level, physics, settings.agent, settings.factor, settings.bottom, chains=chains,
+            moves=settings.moves,
+        )
     except ValueError as exc:
         raise LevelError(f"{level.source}: {exc}") from None
 
@@ -112,17 +119,56 @@ def with_physics(problem: Problem, physics: PhysicsProfile) -> Problem:
         return problem
     other = copy.copy(problem)
     other.physics = physics
-    other.ctx = FilterContext(problem.body, physics.scaled(problem.factor), problem.factor)
+    ctx = FilterContext(problem.body, physics.scaled(problem.factor), problem.factor)
+    wrap = getattr(problem.ctx, "wrap", None)
+    if wrap is not None:  # a map that wraps keeps its geometry (search/wrap.py)
+        from .search.filters.wrap import WrapContext
+
+        ctx = WrapContext(problem.body, ctx.physics, problem.factor, wrap=wrap)
+    other.ctx = ctx
     return other
 
 
-def place_markers(level: Level, settings: Settings, problem: Problem, png: bool) -> Level:
-    """``level`` with the spawn or goal the legend asks to place (``leftmost``, ...) put
-    among the agent's ground positions of ``problem``'s grid."""
-    spawn, goal = settings.placements(png)
-    if spawn is None and goal is None:
+def site(level: Level, settings: Settings, ground, png: bool) -> Site:
+    """What the spawn and goal specs are resolved against: the level's size and solid cells,
+    its markers by character (the text legend's spawn and goal characters; in every format
+    the loaded markers also answer to ``S`` and ``G``) and the agent's ground positions."""
+    markers: dict[str, Cell] = {}
+    legend = settings.text_legend()
+    for ch, cell in ((legend.spawn, level.spawn), (legend.goal, level.goal), ("S", level.spawn), ("G", level.goal)):
+        if ch and cell is not None and ch not in markers:
+            markers[ch] = cell
+    return Site(level.width, level.height, markers, level.solid, ground)
+
+
+def places(level: Level, settings: Settings, ground, png: bool) -> tuple[Cell | None, Region | None]:
+    """The spawn cell and the goal region of ``level`` under its settings' specs."""
+    where = site(level, settings, ground, png)
+    legend = settings.text_legend()
+    known = [m for m in dict.fromkeys((legend.spawn, legend.goal, "S", "G")) if m]
+    try:
+        specs = {role: settings.spec(role, png) for role in ("spawn", "goal")}
+        for role, spec in specs.items():
+            for m in spec.markers:
+                if m not in known:
+                    raise UsageError(
+                        f"{level.source}: {role} {spec.text!r}: {m!r} is not a marker of the "
+                        f"legend (its markers: {', '.join(known)}); give X,Y for a cell"
+                    )
+        spawn = resolve_spawn(specs["spawn"], where)
+        goal = resolve_goal(specs["goal"], replace(where, spawn=spawn))
+    except GoalError as exc:
+        raise LevelError(f"{level.source}: {exc}") from None
+    return spawn, goal
+
+
+def with_places(level: Level, spawn: Cell | None, goal: Region | None) -> Level:
+    """``level`` with the spawn and, for a one-cell goal, the goal as its markers (a larger
+    region has no marker cell: the level's goal is then ``None``)."""
+    cell = goal.cell if goal is not None else None
+    if spawn == level.spawn and cell == level.goal:
         return level
-    return presets.place_markers(level, spawn, goal, problem.coarse_body.ground)
+    return Level(tiles=level.tiles, source=level.source, spawn=spawn, goal=cell, warnings=level.warnings)
 
 
 @dataclass(frozen=True)
@@ -133,40 +179,56 @@ class Loaded:
     level: Level
     problem: Problem
     png: bool
+    goal: Region | None = None  # the goal region (its cell is also ``level.goal``)
+
+    @property
+    def spawn(self) -> Cell | None:
+        return self.level.spawn
 
 
 def prepare(
     path: Path, settings: Settings, trajectory: str = DEFAULT_TRAJECTORY, margin: float = 0.0
 ) -> Loaded:
-    """Load ``path``, build its one collision grid and problem, and place its markers."""
+    """Load ``path``, build its one collision grid and problem, and resolve its spawn and
+    goal specs (markers, placements, regions)."""
     png = is_png(path)
     level = load(path, settings)
     problem = problem_for(level, settings, trajectory, margin)
-    return Loaded(settings, place_markers(level, settings, problem, png), problem, png)
+    spawn, goal = places(level, settings, problem.coarse_body.ground, png)
+    return Loaded(settings, with_places(level, spawn, goal), problem, png, goal)
 
 
 def load_configured(path: Path, settings: Settings) -> Level:
-    """The level of ``path`` under ``settings`` with its markers placed (no search)."""
+    """The level of ``path`` under ``settings`` with its spawn and (one-cell) goal placed (no
+    search; :func:`load_places` also gives a region goal)."""
+    return load_places(path, settings)[0]
+
+
+def load_places(path: Path, settings: Settings) -> tuple[Level, Region | None]:
+    """The level of ``path`` with its spawn placed, and its goal region."""
     png = is_png(path)
     level = load(path, settings)
-    spawn, goal = settings.placements(png)
-    if spawn is None and goal is None:
-        return level
     from .body import BodyGrid
 
     try:
         ground = BodyGrid.build(level, settings.agent, settings.bottom).ground
     except ValueError as exc:
         raise LevelError(f"{path}: {exc}") from None
-    return presets.place_markers(level, spawn, goal, ground)
+    spawn, goal = places(level, settings, ground, png)
+    return with_places(level, spawn, goal), goal
 
 
 def marker_label(path: Path, settings: Settings, name: str) -> str:
     """`` 'S'`` or `` #00ff00`` — the marker a level of this format would have — or ``""``."""
+    given = settings.values.get(name)
+    if given is not None and given.value is not None:
+        return f" {show(given.value)}"
     value = settings[f"legend.png.{name}" if is_png(path) else f"legend.{name}"]
-    if isinstance(value, tuple):
+    if isinstance(value, tuple) and len(value) == 3 and all(isinstance(v, int) for v in value):
         return " " + show(value).strip('"')
-    return f" {value!r}" if len(value) == 1 else ""
+    if isinstance(value, str) and len(value) == 1:
+        return f" {value!r}"
+    return f" ({show(value)})" if value != presets.NO_MARKER else ""
 
 
 # check ------------------------------------------------------------------------------------
@@ -220,8 +282,12 @@ def check_file(
         settings = resolver(options.config, options.no_config).resolve(path, options.cli)
         loaded = prepare(path, settings, options.trajectory, options.margin)
         level, problem = loaded.level, loaded.problem
-        spawn, goal = options.spawn or level.spawn, options.goal or level.goal
-        engine = make_engine(options.engine, problem, [goal] if goal is not None else [], options.max_states)
+        spawn = options.spawn or level.spawn
+        goal: Region | None = loaded.goal
+        if options.goal is not None:
+            goal = point(options.goal, level.width, level.height)
+        target = goal.cell if goal is not None and goal.cell is not None else goal
+        engine = make_engine(options.engine, problem, [target] if target is not None else [], options.max_states)
         report = check_level(
             problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
             max_expansions=options.max_states, progress=progress,
@@ -284,6 +350,13 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
     goal = options.goal or level.goal
     if start is None:
         raise UsageError(f"{path}: no spawn{marker_label(path, settings, 'spawn')} in the level; give --from X,Y")
+    if goal is None and loaded.goal is not None:
+        # A goal region: the route goes to the first of its cells PAA* reaches (or, when
+        # none is reachable, to the region's cell nearest the start, for the explanation).
+        from .search.regions import paastar_region
+
+        found = paastar_region(loaded.problem, start, loaded.goal, options.max_states)
+        goal = (found.steps[-1].x, found.steps[-1].y) if found.found else loaded.goal.anchor(start)
     if goal is None:
         raise UsageError(f"{path}: no goal{marker_label(path, settings, 'goal')} in the level; give --to X,Y")
     report = analyse_route(loaded.problem, start, goal, options.max_states)
@@ -344,7 +417,7 @@ def diff_files(
             continue
         loaded = prepare(p, settings, options.trajectory, options.margin)
         warnings.extend(loaded.level.warnings)
-        report = check_level(loaded.problem, loaded.level.spawn, loaded.level.goal, max_expansions=options.max_states)
+        report = check_level(loaded.problem, loaded.level.spawn, loaded.goal, max_expansions=options.max_states)
         reports.append(report)
     old, new = reports
     assert new is not None

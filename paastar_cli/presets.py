@@ -44,17 +44,30 @@ each game's ``legend.json``:
 * ``vglc-smb`` (Super Mario Bros.): ``X`` ground, ``S`` brick, ``?`` and ``Q`` question
   blocks, ``<`` ``>`` ``[`` ``]`` pipe, ``B`` and ``b`` Bullet Bill cannon are solid; ``-``
   empty, ``o`` coin and ``E`` enemy are empty (enemies move, so they are not terrain). VGLC
-  marks no start or end: the spawn is placed ``leftmost`` and the goal ``rightmost``.
+  marks no start or end: the spawn is placed ``leftmost`` and the goal is the right edge
+  (``edge:right``: the last column at any height, standing or in the air).
 * ``vglc-kid-icarus``: ``#`` ground and ``D`` door solid; ``T`` platform and ``M`` moving
   platform one-way (the moving one taken where it is drawn); ``H`` hazard; ``-`` empty. The
-  spawn is placed at the ``bottom``; there is no goal (the level ends at a door near the top,
-  which VGLC does not mark). Kid Icarus screens wrap around horizontally; paastar's levels do
-  not, so routes that leave one side and come back on the other are not found.
+  spawn is placed at the ``bottom``. The level ends at a door in its top screen, which VGLC
+  does not mark, and the map's top row is inside the ceiling there, so the goal is the top
+  screen: ``rect:0,0,-1,11`` (rows 0 to 11, at any height in them). The screens wrap around
+  horizontally (``wrap = "horizontal"``, which the legend sets unless the configuration or a
+  flag says otherwise).
 * ``vglc-megaman``: ``#`` ground, ``B`` breakable, ``M`` and ``D`` moving blocks (taken where
   drawn), ``C`` cannon and ``@`` out-of-map are solid (so the agent cannot leave the map);
-  ``H`` spikes are a hazard; ``-``, ``t``, the power-ups ``L l W w + * U`` and the ladders
-  ``|`` are empty; ``P`` marks the spawn; there is no goal. paastar has no ladder mechanic, so
-  a ladder is air: routes that need one to climb are reported unreachable.
+  ``H`` spikes are a hazard; ``|`` ladders are ladders (climbed, ``paastar_cli/search/filters/
+  ladder.py``); ``-``, ``t`` and the power-ups ``L l W w + * U`` are empty; ``P`` marks the
+  spawn. VGLC marks no exit and the levels' exits differ (see :data:`MEGAMAN_EXITS`), so the
+  legend has no goal (reachability only); give ``goal`` per level in the configuration.
+* ``mario-ai``: the Mario AI Framework's text format (../shared/specs/mario-ai-framework-physics.md,
+  framework 0.8.0): ``X # @ ! B b C Q < > [ ] ? S U L D t T *`` solid; ``%`` jump-through
+  (one-way); ``|`` background, ``-`` and ``o`` coin empty; the hidden blocks ``1`` ``2``
+  empty (they block only upward motion until bumped; not modelled: a jump that would bump
+  one is allowed); the enemies ``g G k K r R y Y`` empty (they move). ``M`` is the start,
+  else the framework's own rule (``column0-floor``: column 0, above the first solid run from
+  the bottom); ``F`` is the exit, reached by passing its column at any height
+  (``column:F``), else the last column (``column:-1``). Meant for the ``mario-ai-small``
+  profile.
 
 Marker placement
 ----------------
@@ -81,6 +94,14 @@ import numpy as np
 from .errors import LevelError
 from .levels.model import Cell, Level
 
+# Where the reference routes of the VGLC Mega Man levels leave them (read off
+# ../shared/corpus/vglc/megaman/paths): the exits a configuration can name per level.
+MEGAMAN_EXITS = {
+    "megaman_1_1": "edge:right", "megaman_1_2": "edge:right", "megaman_1_4": "edge:right",
+    "megaman_1_5": "edge:right", "megaman_1_6": "edge:right", "megaman_1_9": "edge:right",
+    "megaman_1_8": "edge:bottom",
+}
+
 # Marker placements (see the module docstring), and the marker value meaning "no marker".
 PLACEMENTS = ("leftmost", "rightmost", "bottom", "top")
 NO_MARKER = "none"
@@ -97,15 +118,18 @@ class ProfilePreset:
 
 @dataclass(frozen=True)
 class LegendPreset:
-    """A named text legend: characters per tile class, and the spawn and goal markers (a
-    character, a placement from :data:`PLACEMENTS`, or :data:`NO_MARKER`)."""
+    """A named text legend: characters per tile class, the spawn and goal (a marker
+    character, a placement from :data:`PLACEMENTS`, :data:`NO_MARKER` or any spawn / goal
+    spec of :mod:`paastar_cli.goals`), and the map settings the game implies (``wrap``),
+    applied unless the configuration or a flag sets them."""
 
     name: str
-    classes: Mapping[str, tuple[str, ...]]  # "solid" | "empty" | "one_way" | "hazard" -> chars
-    spawn: str
-    goal: str
+    classes: Mapping[str, tuple[str, ...]]  # tile class ("solid", "ladder", ...) -> chars
+    spawn: str | tuple[str, ...]
+    goal: str | tuple[str, ...]
     summary: str
     notes: tuple[str, ...] = field(default=())
+    settings: Mapping[str, object] = field(default_factory=dict)  # e.g. {"wrap": "horizontal"}
 
 
 PROFILES: dict[str, ProfilePreset] = {
@@ -139,7 +163,7 @@ LEGENDS: dict[str, LegendPreset] = {
                 "hazard": (),
             },
             spawn="leftmost",
-            goal="rightmost",
+            goal="edge:right",
             summary="VGLC Super Mario Bros. text levels",
             notes=("enemies 'E' are empty: they move",),
         ),
@@ -152,27 +176,45 @@ LEGENDS: dict[str, LegendPreset] = {
                 "hazard": ("H",),
             },
             spawn="bottom",
-            goal=NO_MARKER,
+            goal="rect:0,0,-1,11",
             summary="VGLC Kid Icarus text levels",
             notes=(
-                "no goal: VGLC does not mark the exit door",
-                "screens wrap around in the game, not here",
+                "goal: the top screen (VGLC does not mark the exit door)",
+                "the screens wrap around horizontally",
             ),
+            settings={"wrap": "horizontal"},
         ),
         LegendPreset(
             "vglc-megaman",
             {
                 "solid": ("#", "B", "M", "D", "C", "@"),
-                "empty": ("-", "t", "|", "L", "l", "W", "w", "+", "*", "U"),
+                "empty": ("-", "t", "L", "l", "W", "w", "+", "*", "U"),
                 "one_way": (),
                 "hazard": ("H",),
+                "ladder": ("|",),
             },
             spawn="P",
             goal=NO_MARKER,
             summary="VGLC Mega Man text levels",
             notes=(
-                "ladders '|' are empty: paastar has no ladder mechanic",
-                "no goal: VGLC does not mark it",
+                "ladders '|' are climbed",
+                "no goal: VGLC does not mark the exits, which differ per level",
+            ),
+        ),
+        LegendPreset(
+            "mario-ai",
+            {
+                "solid": tuple("X#@!BbCQ<>[]?SULDtT*"),
+                "empty": ("-", "|", "o", "1", "2", "g", "G", "k", "K", "r", "R", "y", "Y"),
+                "one_way": ("%",),
+                "hazard": (),
+            },
+            spawn=("M", "column0-floor"),
+            goal="column:F else column:-1",
+            summary="Mario AI Framework text levels (use with the mario-ai-small profile)",
+            notes=(
+                "M start, else column 0's first floor; F exit column, else the last column",
+                "hidden blocks 1 2 and enemies are empty",
             ),
         ),
     )

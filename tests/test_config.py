@@ -319,7 +319,8 @@ def test_legend_preset_then_keys(tmp_path: Path) -> None:
     assert s["legend"] == "vglc-smb" and s["legend.spawn"] == "leftmost"
     assert s.values["legend.solid"].source == "preset:vglc-smb via paastar.toml:[legend].preset"
     assert s.values["legend.empty"].source == "paastar.toml:[legend].empty"
-    assert s.placements(png=False) == ("leftmost", "rightmost")
+    assert s.placements(png=False) == ("leftmost", None)
+    assert s.spec("goal").text == "edge:right"
     # --legend replaces the whole text legend
     s = settings_for(tmp_path / "a.txt", CommandLine.from_flags(legend="default"))
     assert s["legend.spawn"] == "S" and "." in s["legend.empty"] and "S" not in s["legend.solid"]
@@ -355,11 +356,11 @@ def test_top_level_legend_name_and_override_legend(tmp_path: Path) -> None:
     [
         (
             "jumpheight = 3\n",
-            "paastar.toml: jumpheight: unknown key (known: fail-on, profile, physics, profiles, legend, overrides)",
+            "paastar.toml: jumpheight: unknown key (known: fail-on, profile, physics, profiles, legend, overrides, spawn, goal)",
         ),
         (
             "agent = '1x1'\n",
-            "paastar.toml: agent: unknown key (known: fail-on, profile, physics, profiles, legend, overrides) — physics settings go in [physics]",
+            "paastar.toml: agent: unknown key (known: fail-on, profile, physics, profiles, legend, overrides, spawn, goal) — physics settings go in [physics]",
         ),
         (
             "[physics]\njump_hieght = 3\n",
@@ -451,7 +452,7 @@ def test_top_level_legend_name_and_override_legend(tmp_path: Path) -> None:
         ),
         (
             "[legend]\nspawn = 'start'\n",
-            "paastar.toml: legend.spawn: must be one character, \"none\", or one of leftmost, rightmost, bottom, top; got 'start'",
+            "paastar.toml: legend.spawn: spawn 'start': not a cell X,Y, a marker character, a placement (leftmost, rightmost, bottom, top, columnN-floor)",
         ),
         (
             "[legend]\nspawn = 'A'\ngoal = 'A'\n",

@@ -50,6 +50,7 @@ def site_of(text: str, markers: dict | None = None) -> Site:
         ("edge:left", {(0, y) for y in range(5)}),
         ("edge:bottom", {(x, 4) for x in range(10)}),
         ("rect:8,3,9,2", {(8, 2), (9, 2), (8, 3), (9, 3)}),
+        ("rect:8,3,12,20", {(x, y) for x in (8, 9) for y in (3, 4)}),  # clipped
         ("column:F; edge:top", {(4, y) for y in range(5)} | {(x, 0) for x in range(10)}),
         (["edge:right", "3,1"], {(9, y) for y in range(5)} | {(3, 1)}),
         ("G else column:-1", {(9, y) for y in range(5)}),
@@ -108,6 +109,7 @@ def test_first_floor_follows_the_framework_scan() -> None:
     "value, role, message",
     [
         ("column:300", "goal", "column 300 is outside the level"),
+        ("rect:20,0,30,2", "goal", "the rectangle is outside the 10 x 5 level"),
         ("edge:up", "goal", "left, right, top, bottom"),
         ("rect:1,2,3", "goal", "rect:X0,Y0,X1,Y1"),
         ("column:FF", "goal", "one marker character"),

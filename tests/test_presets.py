@@ -12,7 +12,9 @@ from paastar_cli import presets
 from paastar_cli.body import BodyGrid
 from paastar_cli.commands.common import load_configured
 from paastar_cli.config import CommandLine, ConfigError, resolve
+from paastar_cli.config.schema import TILE_CLASSES
 from paastar_cli.errors import LevelError
+from paastar_cli.goals import parse_spec
 from paastar_cli.levels import Level, Tile, parse_text
 from paastar_cli.physics import resolve_profile
 
@@ -26,6 +28,15 @@ def level_file(tmp_path: Path, text: str, name: str = "level.txt") -> Path:
 def load(path: Path, **flags):
     settings = resolve(path, None, CommandLine.from_flags(**flags))
     return load_configured(path, settings), settings
+
+
+def load_goal(path: Path, **flags):
+    """The level, its goal region and its settings."""
+    from paastar_cli.pipeline import load_places
+
+    settings = resolve(path, None, CommandLine.from_flags(**flags))
+    level, goal = load_places(path, settings)
+    return level, goal, settings
 
 
 # The Mario profile ------------------------------------------------------------------------
@@ -59,13 +70,11 @@ def test_legend_presets_are_consistent(name: str) -> None:
     p = presets.legend(name)
     chars = [c for cls in p.classes.values() for c in cls]
     assert len(chars) == len(set(chars)), "a character in two classes"
-    assert set(p.classes) == {"solid", "empty", "one_way", "hazard"}
-    for marker in (p.spawn, p.goal):
-        assert (
-            marker in presets.PLACEMENTS
-            or marker == presets.NO_MARKER
-            or (len(marker) == 1 and marker not in chars)
-        )
+    assert {"solid", "empty", "one_way", "hazard"} <= set(p.classes) <= set(TILE_CLASSES)
+    for role, value in (("spawn", p.spawn), ("goal", p.goal)):
+        spec = parse_spec(list(value) if isinstance(value, tuple) else value, role)
+        assert not set(spec.markers) & set(chars), "a marker that is also a tile"
+    assert set(p.settings) <= {"wrap"}
 
 
 def test_vglc_smb_places_spawn_and_goal_and_reads_bricks_as_solid(tmp_path: Path) -> None:
@@ -79,12 +88,14 @@ def test_vglc_smb_places_spawn_and_goal_and_reads_bricks_as_solid(tmp_path: Path
         XXXXXXX--XXXXXXX
     """,
     )
-    level, settings = load(path, legend="vglc-smb", bottom="pit")
+    level, goal, settings = load_goal(path, legend="vglc-smb", bottom="pit")
     assert level.tiles[0, 0] == Tile.SOLID and level.tiles[3, 5] == Tile.EMPTY
     # Column 0 is a brick wall: its top (0, -1) is not a ground position, and the cells
     # nearest the bottom-left corner are (1, 3), not the wall's side.
     assert level.spawn == (1, 3)
-    assert level.goal == (15, 3)
+    # The goal is the right edge: the last column, at any height.
+    assert goal.label == "edge:right" and set(goal.cells()) == {(15, y) for y in range(5)}
+    assert level.goal is None  # a region has no marker cell
     assert settings["legend.spawn"] == "leftmost"
 
 
@@ -98,9 +109,9 @@ def test_vglc_megaman_spawn_marker_ladders_and_out_of_map(tmp_path: Path) -> Non
         ########
     """,
     )
-    level, _ = load(path, legend="vglc-megaman")
-    assert level.spawn == (1, 2) and level.goal is None
-    assert level.tiles[2, 3] == Tile.EMPTY  # a ladder is air: no ladder mechanic
+    level, goal, _ = load_goal(path, legend="vglc-megaman")
+    assert level.spawn == (1, 2) and level.goal is None and goal is None
+    assert level.tiles[2, 3] == Tile.LADDER
     assert level.tiles[0, 0] == Tile.SOLID and level.tiles[1, 6] == Tile.HAZARD
 
 
@@ -115,13 +126,20 @@ def test_vglc_kid_icarus_one_way_and_bottom_spawn(tmp_path: Path) -> None:
         ########
     """,
     )
-    level, _ = load(path, legend="vglc-kid-icarus")
+    level, goal, settings = load_goal(path, legend="vglc-kid-icarus")
     assert (
         level.tiles[1, 2] == Tile.ONE_WAY
         and level.tiles[2, 4] == Tile.HAZARD
         and level.tiles[0, 7] == Tile.SOLID
     )
-    assert level.spawn == (2, 3) and level.goal is None
+    assert level.spawn == (2, 3)
+    # The goal is the top screen (rows 0-11, here the whole 5-row level) and the map wraps.
+    assert goal.label == "rect:0,0,-1,11" and goal.contains((0, 0)) and goal.contains((7, 4))
+    assert settings.moves.wrap == "horizontal"
+    assert settings.values["physics.wrap"].source.startswith("legend preset:vglc-kid-icarus")
+    # A flag still wins over the legend's map setting.
+    _, _, flat = load_goal(path, legend="vglc-kid-icarus", wrap="none")
+    assert flat.moves.wrap == "none"
 
 
 def test_an_unknown_character_error_lists_the_preset_legend(tmp_path: Path) -> None:
@@ -173,7 +191,7 @@ def test_placement_uses_the_agent_body(tmp_path: Path) -> None:
 
 def test_no_place_to_stand_is_a_level_error(tmp_path: Path) -> None:
     path = level_file(tmp_path, "XXXX\nXXXX\n")
-    with pytest.raises(LevelError, match="legend spawn 'leftmost': the agent has nowhere to stand"):
+    with pytest.raises(LevelError, match="spawn 'leftmost': the agent has nowhere to stand"):
         load(path, legend="vglc-smb")
 
 

@@ -20,15 +20,23 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Protocol
 
+from ..goals import Region
 from ..levels.model import Cell
 from ..search import jumpgraph
 from ..search.problem import DEFAULT_MAX_EXPANSIONS, PathResult, Problem
+from ..search.regions import fine_flats, paastar_region
 from .platforms import Platform
 
 ENGINES = ("fast", "pairwise")
 
 Progress = Callable[[int, int], None]  # (done, total)
 Pair = tuple[Cell, Cell]
+Target = Cell | Region  # a cell, or a goal region (paastar_cli/goals.py)
+
+
+def as_cell(target: Target) -> Cell | None:
+    """The cell of a cell or a one-cell region, else ``None``."""
+    return target.cell if isinstance(target, Region) else target
 
 
 class Engine(Protocol):
@@ -39,19 +47,19 @@ class Engine(Protocol):
 
     name: str
 
-    def reached_from(self, spawn: Cell) -> Callable[[Cell], bool | None]:
-        """A function telling whether a cell can be reached from ``spawn``."""
+    def reached_from(self, spawn: Cell) -> Callable[[Target], bool | None]:
+        """A function telling whether a cell or a goal region can be reached from ``spawn``."""
         ...
 
-    def reaches(self, a: Cell, b: Cell) -> bool | None:
-        """Whether ``b`` can be reached from ``a`` (one question)."""
+    def reaches(self, a: Cell, b: Target) -> bool | None:
+        """Whether ``b`` (a cell or a region) can be reached from ``a`` (one question)."""
         ...
 
     def softlocks(
-        self, spawn: Cell, goal: Cell | None, reachable: Sequence[Platform]
+        self, spawn: Cell, goal: Target | None, reachable: Sequence[Platform]
     ) -> dict[Platform, bool | None]:
-        """For each reachable platform, whether the goal (without one: the spawn, or where
-        a mid-air spawn's first fall lands) is lost from it."""
+        """For each reachable platform, whether the goal is lost from it (a soft-lock).
+        Without a goal there is no soft-lock: the answer is empty."""
         ...
 
     def ledge_pairs(
@@ -76,23 +84,17 @@ def flat(problem: Problem, cell: Cell) -> int:
     return y * problem.ctx.width + x
 
 
-def _spawn_landings(problem: Problem, spawn: Cell) -> list[Cell]:
-    """Where a spawn's first fall lands (file cells); the spawn itself when it stands."""
-    if problem.ctx.is_ground(*problem.to_fine(spawn)):
-        return [spawn]
-    landings, _, _ = jumpgraph.air_time(problem, problem.start_state(problem.to_fine(spawn)))
-    w = problem.ctx.width
-    return sorted({problem.to_coarse((f % w, f // w)) for f in landings})
-
-
 class GraphEngine:
     """The fast engine: reachability questions answered on the ground graph."""
 
     name = "fast"
 
-    def __init__(self, problem: Problem, watch: Sequence[Cell]) -> None:
+    def __init__(self, problem: Problem, watch: Sequence[Target]) -> None:
         self.problem = problem
-        self.graph = jumpgraph.build(problem, [flat(problem, c) for c in watch])
+        cells: list[int] = []
+        for t in watch:
+            cells.extend(self._flats(t))
+        self.graph = jumpgraph.build(problem, sorted(set(cells)))
         self.adj = self.graph.adjacency()
         self._radj: dict[int, list[int]] | None = None
         self.ground = set(self.graph.nodes.tolist())
@@ -118,36 +120,47 @@ class GraphEngine:
         srcs, passed = self.sources(cell)
         return jumpgraph.reach_from(self.adj, srcs), passed
 
-    def _reaches_cell(self, reach: set[int], passed: set[int], cell: Cell) -> bool:
-        f = flat(self.problem, cell)
-        if f in self.ground:
-            return f in reach
-        if f in passed:
-            return True
-        return bool(self.graph.watched.get(f, set()) & reach)
+    def _flats(self, target: Target) -> list[int]:
+        """The search cells that reaching ``target`` means: a cell's standing fine cell, a
+        region's fine cells where the agent fits."""
+        cell = as_cell(target)
+        if cell is not None:
+            return [flat(self.problem, cell)]
+        assert isinstance(target, Region)
+        return fine_flats(self.problem, target).tolist()
 
-    def _nodes_reaching(self, cell: Cell) -> set[int]:
-        """Ground nodes from which ``cell`` can be reached."""
-        f = flat(self.problem, cell)
-        targets = {f} if f in self.ground else set(self.graph.watched.get(f, set()))
+    def _reaches_cell(self, reach: set[int], passed: set[int], target: Target) -> bool:
+        for f in self._flats(target):
+            if f in self.ground:
+                if f in reach:
+                    return True
+            elif f in passed or self.graph.watched.get(f, set()) & reach:
+                return True
+        return False
+
+    def _nodes_reaching(self, target: Target) -> set[int]:
+        """Ground nodes from which ``target`` can be reached."""
+        targets: set[int] = set()
+        for f in self._flats(target):
+            if f in self.ground:
+                targets.add(f)
+            else:
+                targets |= self.graph.watched.get(f, set())
         return jumpgraph.reach_from(self.radj, targets)
 
-    def reached_from(self, spawn: Cell) -> Callable[[Cell], bool | None]:
+    def reached_from(self, spawn: Cell) -> Callable[[Target], bool | None]:
         reach, passed = self._reach(spawn)
-        return lambda cell: self._reaches_cell(reach, passed, cell)
+        return lambda target: self._reaches_cell(reach, passed, target)
 
-    def reaches(self, a: Cell, b: Cell) -> bool | None:
+    def reaches(self, a: Cell, b: Target) -> bool | None:
         return self.reached_from(a)(b)
 
     def softlocks(
-        self, spawn: Cell, goal: Cell | None, reachable: Sequence[Platform]
+        self, spawn: Cell, goal: Target | None, reachable: Sequence[Platform]
     ) -> dict[Platform, bool | None]:
-        if goal is not None:
-            good = self._nodes_reaching(goal)
-        elif flat(self.problem, spawn) not in self.ground:
-            good = jumpgraph.reach_from(self.radj, self.sources(spawn)[0])
-        else:
-            good = self._nodes_reaching(spawn)
+        if goal is None:
+            return {}
+        good = self._nodes_reaching(goal)
         return {p: flat(self.problem, (p.x0, p.y)) not in good for p in reachable}
 
     def ledge_pairs(
@@ -162,10 +175,10 @@ class GraphEngine:
                 progress(i + 1, len(ledges))
         return pairs, set()
 
-    def path(self, a: Cell, b: Cell) -> PathResult:
+    def path(self, a: Cell, b: Target) -> PathResult:
         # The graph holds edges, not paths: one PAA* search, under the same problem.
         if (a, b) not in self._paths:
-            self._paths[(a, b)] = self.problem.paastar(a, b)
+            self._paths[(a, b)] = _search(self.problem, a, b)
         return self._paths[(a, b)]
 
     def stats(self) -> dict:
@@ -192,9 +205,9 @@ class PairwiseEngine:
         self.limit_hits = 0
         self._results: dict[Pair, PathResult] = {}
 
-    def _search(self, a: Cell, b: Cell) -> PathResult:
+    def _search(self, a: Cell, b: Target) -> PathResult:
         if (a, b) not in self._results:
-            result = self.problem.paastar(a, b, self.max_expansions)
+            result = _search(self.problem, a, b, self.max_expansions)
             self.searches += 1
             self.expanded += result.expanded
             if result.status == "unknown":
@@ -202,25 +215,24 @@ class PairwiseEngine:
             self._results[(a, b)] = result
         return self._results[(a, b)]
 
-    def reaches(self, a: Cell, b: Cell) -> bool | None:
+    def reaches(self, a: Cell, b: Target) -> bool | None:
+        b = as_cell(b) or b
         if a == b:
             return True
         result = self._search(a, b)
         return None if result.status == "unknown" else result.found
 
-    def reached_from(self, spawn: Cell) -> Callable[[Cell], bool | None]:
-        return lambda cell: self.reaches(spawn, cell)
+    def reached_from(self, spawn: Cell) -> Callable[[Target], bool | None]:
+        return lambda target: self.reaches(spawn, target)
 
     def softlocks(
-        self, spawn: Cell, goal: Cell | None, reachable: Sequence[Platform]
+        self, spawn: Cell, goal: Target | None, reachable: Sequence[Platform]
     ) -> dict[Platform, bool | None]:
-        # Without a goal, "back to the spawn" means back to where the spawn's first fall
-        # lands when it is placed in mid-air, as in the graph engine.
-        targets = [goal] if goal is not None else _spawn_landings(self.problem, spawn)
+        if goal is None:
+            return {}
         out: dict[Platform, bool | None] = {}
         for p in reachable:
-            answers = [self.reaches((p.x0, p.y), t) for t in targets]
-            back = True if any(answers) else None if None in answers else False
+            back = self.reaches((p.x0, p.y), goal)
             out[p] = None if back is None else not back
         return out
 
@@ -245,15 +257,22 @@ class PairwiseEngine:
                     progress(done, total)
         return pairs, unknown
 
-    def path(self, a: Cell, b: Cell) -> PathResult:
-        return self._search(a, b)
+    def path(self, a: Cell, b: Target) -> PathResult:
+        return self._search(a, as_cell(b) or b)
 
     def stats(self) -> dict:
         return {"searches": self.searches, "expanded": self.expanded, "limit_hits": self.limit_hits}
 
 
+def _search(problem: Problem, a: Cell, b: Target, max_expansions: int | None = DEFAULT_MAX_EXPANSIONS) -> PathResult:
+    """One PAA* search to a cell or a region."""
+    if isinstance(b, Region):
+        return paastar_region(problem, a, b, max_expansions)
+    return problem.paastar(a, b, max_expansions)
+
+
 def make_engine(
-    name: str, problem: Problem, watch: Sequence[Cell], max_expansions: int | None = DEFAULT_MAX_EXPANSIONS
+    name: str, problem: Problem, watch: Sequence[Target], max_expansions: int | None = DEFAULT_MAX_EXPANSIONS
 ) -> Engine:
     """The engine called ``name`` (see :data:`ENGINES`) for ``problem``; ``watch`` names the
     mid-air cells (the goal) the graph engine must track."""

@@ -87,15 +87,17 @@ def explain(problem: Problem, target: Platform, sources: Sequence[Cell], fallbac
     return Explanation(start, goal, [], [])
 
 
-def goal_findings(goal: Cell | None, spawn: Cell | None, goal_status: str) -> list[Finding]:
-    """PAA001 when the goal is proved unreachable, PAA005 when that is unknown."""
+def goal_findings(goal: Cell | None, spawn: Cell | None, goal_status: str, label: str | None = None) -> list[Finding]:
+    """PAA001 when the goal is proved unreachable, PAA005 when that is unknown. ``label`` is
+    the goal as written (``column:200``); ``goal`` the cell the finding points at."""
     if goal is None:
         return []
+    label = label or f"{goal[0]},{goal[1]}"
     if goal_status == "unreachable":
         assert spawn is not None
-        return [Finding(RULES["PAA001"], f"goal {goal[0]},{goal[1]} cannot be reached from the spawn {spawn[0]},{spawn[1]}", goal)]
+        return [Finding(RULES["PAA001"], f"goal {label} cannot be reached from the spawn {spawn[0]},{spawn[1]}", goal)]
     if goal_status == "unknown":
-        return [Finding(RULES["PAA005"], f"unknown whether goal {goal[0]},{goal[1]} can be reached: a search hit --max-states", goal, about="goal")]
+        return [Finding(RULES["PAA005"], f"unknown whether goal {label} can be reached: a search hit --max-states", goal, about="goal")]
     return []
 
 
@@ -118,7 +120,7 @@ def platform_findings(
         p = ps.platform
         anchor = p.ledges[0] if p.ledges else (p.x0, p.y)
         if ps.softlock:
-            what = "the goal" if goal is not None else "the spawn"
+            what = "the goal"
             findings.append(Finding(RULES["PAA002"], f"soft-lock: platform {p.label} can be reached from the spawn, but {what} cannot be reached from it", anchor, platform=p))
         elif ps.softlock is None and ps.reachable:
             findings.append(Finding(RULES["PAA005"], f"unknown whether the goal can be reached from platform {p.label}: a search hit --max-states", anchor, platform=p, about="softlock"))

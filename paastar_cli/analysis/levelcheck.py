@@ -7,8 +7,13 @@ soft-locks, and for each unreachable platform the jump that physics forbids.
 them to the same answers) and :mod:`paastar_cli.analysis.findings` turns the answers into
 findings.
 
-Soft-locks are only reported when the goal is reachable from the spawn: when it is not, the
-level fails on PAA001 already and every place would trivially be a soft-lock.
+The goal is a cell or a region (:mod:`paastar_cli.goals`: ``column:X``, ``edge:right``, ...;
+reached when the agent is anywhere in it, standing or in the air). A soft-lock is a place
+the spawn reaches from which the goal can no longer be reached; they are only reported when
+the goal is reachable from the spawn (when it is not, the level fails on PAA001 already and
+every place would trivially be a soft-lock). A level without a goal gets reachability only:
+no soft-locks, since "lost" needs something to lose (give ``goal = "spawn"`` for the old
+rule "a place from which the spawn cannot be reached again").
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
+from ..goals import Region, point
 from ..levels.model import Cell
 from ..search.problem import DEFAULT_MAX_EXPANSIONS, Problem
 from .engines import ENGINES, Engine, Progress, make_engine
@@ -43,6 +49,16 @@ class CheckReport:
     stats: dict = field(default_factory=dict)
     failing: bool = False  # set by :func:`with_fail_on`
     verify: object | None = None  # --verify: a :class:`~paastar_cli.sim.verify.CheckVerification`
+    # The goal as a region (None without a goal); ``goal`` is then its cell, or for a larger
+    # region the cell of it nearest the spawn (where a report points an editor).
+    goal_region: Region | None = None
+
+    @property
+    def goal_label(self) -> str:
+        """The goal as the user wrote it: ``12,3``, ``column:200``, ``edge:top; 3,4``."""
+        if self.goal_region is not None:
+            return self.goal_region.label
+        return "" if self.goal is None else f"{self.goal[0]},{self.goal[1]}"
 
     @property
     def ledges(self) -> list[Cell]:
@@ -66,7 +82,7 @@ def _goal_status(g: bool | None) -> str:
 def check_level(
     problem: Problem,
     spawn: Cell | None,
-    goal: Cell | None,
+    goal: Cell | Region | None,
     all_pairs: bool = False,
     engine: str | Engine = "fast",
     max_expansions: int | None = DEFAULT_MAX_EXPANSIONS,
@@ -81,12 +97,20 @@ def check_level(
         raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
     t0 = time.perf_counter()
     level = problem.level
-    for cell, what in ((spawn, "spawn"), (goal, "goal")):
-        if cell is not None:
-            problem.check_cell(cell, what)
+    region: Region | None
+    if goal is None or isinstance(goal, Region):
+        region = goal
+    else:
+        region = point(goal, level.width, level.height)
+    goal = None if region is None else region.anchor(spawn)
+    if spawn is not None:
+        problem.check_cell(spawn, "spawn")
+    if region is not None and region.cell is not None:
+        problem.check_cell(region.cell, "goal")
+    target = region.cell if region is not None and region.cell is not None else region
     platforms = find_platforms(problem.coarse_body)
     mode = "all-pairs" if (all_pairs or spawn is None) else "spawn"
-    eng = make_engine(engine, problem, [goal] if goal is not None else [], max_expansions) if isinstance(engine, str) else engine
+    eng = make_engine(engine, problem, [target] if target is not None else [], max_expansions) if isinstance(engine, str) else engine
     statuses: list[PlatformStatus] = []
     goal_status = "no-goal"
     goal_reachable: bool | None = None
@@ -101,13 +125,13 @@ def check_level(
             verdicts.append((p, reached((p.x0, p.y))))
             if progress:
                 progress(i + 1, total)
-        if goal is not None:
-            goal_reachable = reached(goal)
+        if target is not None:
+            goal_reachable = reached(target)
             goal_status = _goal_status(goal_reachable)
-        # Soft-locks: reachable places from which the goal (or, without one, the spawn) is lost.
+        # Soft-locks: reachable places from which the goal is lost (none without a goal).
         soft: dict = {}
-        if goal_status in ("reachable", "no-goal"):
-            soft = eng.softlocks(spawn, goal, [p for p, r in verdicts if r])
+        if goal_status == "reachable":
+            soft = eng.softlocks(spawn, target, [p for p, r in verdicts if r])
         statuses = [PlatformStatus(p, r, soft.get(p, False)) for p, r in verdicts]
         if progress:
             progress(total, total)
@@ -126,12 +150,12 @@ def check_level(
                 statuses.append(PlatformStatus(p, None))
             else:
                 statuses.append(PlatformStatus(p, False))
-        if spawn is not None and goal is not None:
-            goal_reachable = eng.reaches(spawn, goal)
+        if spawn is not None and target is not None:
+            goal_reachable = eng.reaches(spawn, target)
             goal_status = _goal_status(goal_reachable)
 
     engine_ms = (time.perf_counter() - t0) * 1e3
-    findings = goal_findings(goal, spawn, goal_status)
+    findings = goal_findings(goal, spawn, goal_status, region.label if region is not None else None)
     findings += platform_findings(problem, statuses, mode, spawn, goal, explain)
     stats = {
         "engine_ms": engine_ms,
@@ -153,6 +177,7 @@ def check_level(
         findings=findings,
         reachable_pairs=pairs,
         stats=stats,
+        goal_region=region,
     )
 
 

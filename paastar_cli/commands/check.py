@@ -17,9 +17,12 @@ from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
     Agent,
     Bottom,
+    ClimbSpeed,
     ConfigFileOpt,
+    DropThrough,
     Factor,
     Format,
+    GoalSpec,
     Gravity,
     JumpDistance,
     JumpHeight,
@@ -30,14 +33,15 @@ from .common import (
     NoConfig,
     Profile,
     RunSpeed,
+    SpawnSpec,
     TileSize,
     Trajectory,
     Verify,
+    Wrap,
     check_output,
     echo_warnings,
     fail,
     get_reporter,
-    parse_cell,
     shared_options,
 )
 from .inputs import expand, run_all
@@ -98,12 +102,8 @@ def check(
         list[Path],
         typer.Argument(metavar="LEVEL...", help="Text or PNG levels.", show_default=False),
     ],
-    spawn: Annotated[
-        Optional[str], typer.Option("--spawn", help="Spawn cell X,Y [default: the level's S].")
-    ] = None,
-    goal: Annotated[
-        Optional[str], typer.Option("--goal", help="Goal cell X,Y [default: the level's G].")
-    ] = None,
+    spawn: SpawnSpec = None,
+    goal: GoalSpec = None,
     all_pairs: Annotated[
         bool,
         typer.Option(
@@ -134,6 +134,9 @@ def check(
     factor: Factor = None,
     bottom: Bottom = None,
     tile_size: TileSize = None,
+    climb_speed: ClimbSpeed = None,
+    drop_through: DropThrough = None,
+    wrap: Wrap = None,
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[
@@ -171,24 +174,22 @@ def check(
         if engine not in ENGINES:
             raise UsageError(f"--engine must be one of {', '.join(ENGINES)}, got {engine!r}")
         categories = fail_on_categories(fail_on)
-        spawn_cell = parse_cell(spawn, "--spawn")
-        goal_cell = parse_cell(goal, "--goal")
         level_files = expand(level_files)
         if not level_files:
             raise UsageError("no level files to check")
         images = _image_paths(level_files, image, image_dir)
         # The shared options are checked once, before any file is read.
-        cli = shared_options(locals(), fail_on=categories)
+        cli = shared_options(locals(), fail_on=categories, spawn=spawn, goal=goal)
     except PaastarError as exc:
         raise fail(exc) from None
 
     options = CheckOptions(
-        cli=cli, config=config, no_config=no_config, spawn=spawn_cell, goal=goal_cell, all_pairs=all_pairs,
+        cli=cli, config=config, no_config=no_config, all_pairs=all_pairs,
         engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
     )
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []
-    with _progress_bar(enabled=all_pairs or spawn_cell is None or len(work) > 1) as progress:
+    with _progress_bar(enabled=all_pairs or spawn is None or len(work) > 1) as progress:
         if jobs > 1 and len(work) > 1:
             overall = progress("levels")
             outcomes = []

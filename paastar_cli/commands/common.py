@@ -86,6 +86,49 @@ Bottom = Annotated[
         help="The grid's bottom edge: 'floor' (stand on it) or 'pit' (falling out is death) [default: floor].",
     ),
 ]
+ClimbSpeed = Annotated[
+    Optional[float],
+    typer.Option(
+        "--climb-speed",
+        show_default=False,
+        help="Cells/s up and down a ladder ('|'; only the simulator's clock) [default: 4].",
+    ),
+]
+DropThrough = Annotated[
+    Optional[bool],
+    typer.Option(
+        "--drop-through/--no-drop-through",
+        show_default=False,
+        help="Down + jump falls through a one-way platform [default: no].",
+    ),
+]
+Wrap = Annotated[
+    Optional[str],
+    typer.Option(
+        "--wrap",
+        show_default=False,
+        help="Leaving one side of the map enters the opposite one: none, horizontal, vertical, both [default: none].",
+    ),
+]
+GoalSpec = Annotated[
+    Optional[list[str]],
+    typer.Option(
+        "--goal",
+        show_default=False,
+        help="Goal: a cell X,Y, a marker, column:X, row:Y, edge:left|right|top|bottom, "
+        "rect:X0,Y0,X1,Y1, 'A else B'; repeat for any of several [default: the legend's goal].",
+    ),
+]
+SpawnSpec = Annotated[
+    Optional[str],
+    typer.Option(
+        "--spawn",
+        show_default=False,
+        help="Spawn: a cell X,Y, a marker, a placement (leftmost, ..., column0-floor), "
+        "'A else B' [default: the legend's spawn].",
+    ),
+]
+
 TileSize = Annotated[
     Optional[int],
     typer.Option(
@@ -182,12 +225,15 @@ SHARED_OPTIONS = (
     "profile", "legend", "agent", "jump_height", "jump_distance", "gravity", "run_speed",
     "jump_speed", "factor", "bottom", "tile_size",
 )
+# The moves' settings (search/moves.py): commands without them pass None (not given).
+MOVE_OPTIONS = ("climb_speed", "drop_through", "wrap")
 
 
 def shared_options(params: dict[str, Any], **extra: Any) -> CommandLine:
     """:func:`command_line` from a command's parameters (pass ``locals()``), so each command
     does not spell out the shared options a second time."""
-    return command_line(**{k: params[k] for k in SHARED_OPTIONS}, **extra)
+    moves = {k: params.get(k) for k in MOVE_OPTIONS}
+    return command_line(**{k: params[k] for k in SHARED_OPTIONS}, **moves, **extra)
 
 
 def command_line(
@@ -195,10 +241,27 @@ def command_line(
     profile: str | None = None,
     legend: str | None = None,
     fail_on: tuple[str, ...] | None = None,
+    spawn: Any = None,
+    goal: Any = None,
     **physics: Any,
 ) -> CommandLine:
     """The flags the user gave, checked once before any file is read: an agent that does not
-    parse, two flags of one pair, a bad --bottom or an unknown --legend are usage errors."""
+    parse, two flags of one pair, a bad --bottom, --wrap, --spawn or --goal or an unknown
+    --legend are usage errors."""
+    from ..config.schema import check_physics_value, check_spec
+
+    for role, value in (("spawn", spawn), ("goal", goal)):
+        if value is not None:
+            try:
+                check_spec(value, role)
+            except ValueError as exc:
+                raise UsageError(f"--{role}: {exc}") from None
+    for key in ("climb_speed", "wrap"):
+        if physics.get(key) is not None:
+            try:
+                check_physics_value(key, physics[key])
+            except ValueError as exc:
+                raise UsageError(f"--{key.replace('_', '-')}: {exc}") from None
     agent = physics.get("agent")
     bottom = physics.get("bottom")
     try:
@@ -218,7 +281,11 @@ def command_line(
         raise UsageError(
             f"--legend: unknown built-in legend {legend!r} (built-in: {', '.join(legend_names())})"
         )
-    return CommandLine.from_flags(profile=profile, legend=legend, fail_on=fail_on, **physics)
+    if isinstance(goal, list):
+        goal = goal[0] if len(goal) == 1 else tuple(goal)
+    return CommandLine.from_flags(
+        profile=profile, legend=legend, fail_on=fail_on, spawn=spawn, goal=goal, **physics
+    )
 
 
 Trajectory = Annotated[

@@ -23,7 +23,9 @@ from .check import fail_on_categories
 from .common import (
     Agent,
     Bottom,
+    ClimbSpeed,
     ConfigFileOpt,
+    DropThrough,
     Factor,
     Gravity,
     JumpDistance,
@@ -34,6 +36,7 @@ from .common import (
     Profile,
     RunSpeed,
     TileSize,
+    Wrap,
     fail,
     resolver,
     shared_options,
@@ -88,6 +91,12 @@ def write_table(settings: Settings, out: TextIO) -> None:
     line(f"# configuration: {settings.config or 'none found (built-in defaults and flags)'}")
     setting("profile", "profile")
     setting("fail-on", "fail-on")
+    for role in ("spawn", "goal"):
+        s = settings.values.get(role)
+        if s is not None and s.value is not None:
+            line(f"{role} = {show(s.value)}", s.source)
+        else:
+            line(f"# {role}: the legend's", "default")
     line("")
     line("[physics]")
     for k in PHYSICS_KEYS:
@@ -145,6 +154,9 @@ def config(
     factor: Factor = None,
     bottom: Bottom = None,
     tile_size: TileSize = None,
+    climb_speed: ClimbSpeed = None,
+    drop_through: DropThrough = None,
+    wrap: Wrap = None,
     fmt: Annotated[
         str, typer.Option("--format", "-f", help=f"Output format: {', '.join(FORMATS)}.")
     ] = "table",

@@ -15,7 +15,9 @@ from ..search.problem import DEFAULT_MAX_EXPANSIONS
 from .common import (
     Agent,
     Bottom,
+    ClimbSpeed,
     ConfigFileOpt,
+    DropThrough,
     Factor,
     Format,
     Gravity,
@@ -31,6 +33,7 @@ from .common import (
     TileSize,
     Trajectory,
     Verify,
+    Wrap,
     check_output,
     echo_warnings,
     fail,
@@ -61,6 +64,9 @@ def path(
     factor: Factor = None,
     bottom: Bottom = None,
     tile_size: TileSize = None,
+    climb_speed: ClimbSpeed = None,
+    drop_through: DropThrough = None,
+    wrap: Wrap = None,
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[

@@ -38,9 +38,13 @@ class _Legend:
         self.png["goal"] = Sourced(PngLegend().goal, "default")
         self.order: dict[tuple[str, str], int] = {}
         self._n = 0
+        # The map settings of the last legend preset chosen (``wrap`` for Kid Icarus), with
+        # their source; the merge applies them where nothing else set the key.
+        self.settings: dict[str, Sourced] = {}
 
     def preset(self, name: str, source: str, where: tuple[str, str] | None) -> None:
         if name == DEFAULT_LEGEND_NAME:
+            self.settings = {}
             fresh = _Legend()
             for c in (*TILE_CLASSES, *MARKERS):
                 self._set(
@@ -51,6 +55,7 @@ class _Legend:
         p = presets.legend(name)
         src = f"preset:{name} via {source}"
         self.name = Sourced(name, source, where)
+        self.settings = {k: Sourced(v, f"legend {src}") for k, v in p.settings.items()}
         for c in TILE_CLASSES:
             self._set(self.text, "text", c, Sourced(tuple(p.classes.get(c, ())), src))
         self._set(self.text, "text", "spawn", Sourced(p.spawn, src))
@@ -81,30 +86,53 @@ class _Legend:
         for part, store, label in (("text", self.text, "legend"), ("png", self.png, "legend.png")):
             colour = part == "png"
             for marker in MARKERS:
-                m = store[marker].value
-                if m in presets.PLACEMENTS or m == presets.NO_MARKER:
-                    continue
-                clashes = [c for c in TILE_CLASSES if m in store[c].value]
-                if marker == "goal" and store["spawn"].value == m:
-                    clashes.append("spawn")
-                for c in clashes:
-                    mine, theirs = store[marker], store[c]
-                    order = self.order.get
-                    blame_marker = order((part, marker), 0) >= order((part, c), 0)
-                    if theirs.where is None:
-                        blame_marker = True
-                    elif mine.where is None:
-                        blame_marker = False
-                    culprit, other = (mine, theirs) if blame_marker else (theirs, mine)
-                    what = "the spawn marker" if c == "spawn" else f"a {c.replace('_', '-')} tile"
-                    shown = format_rgb(m) if colour else repr(m)
-                    msg = (
-                        f"{shown} is both the {marker} marker and {what} "
-                        f"(the other from {other.source})"
-                    )
-                    if culprit.where is None:
-                        raise ConfigError(f"{label}: {msg}")
-                    raise ConfigError(f"{culprit.where[0]}: {culprit.where[1]}: {msg}")
+                for m in marker_chars(store[marker].value, colour):
+                    clashes = [c for c in TILE_CLASSES if m in store[c].value]
+                    if marker == "goal" and m in marker_chars(store["spawn"].value, colour):
+                        clashes.append("spawn")
+                    for c in clashes:
+                        mine, theirs = store[marker], store[c]
+                        order = self.order.get
+                        blame_marker = order((part, marker), 0) >= order((part, c), 0)
+                        if theirs.where is None:
+                            blame_marker = True
+                        elif mine.where is None:
+                            blame_marker = False
+                        culprit, other = (mine, theirs) if blame_marker else (theirs, mine)
+                        what = "the spawn marker" if c == "spawn" else f"a {c.replace('_', '-')} tile"
+                        shown = format_rgb(m) if colour else repr(m)
+                        msg = (
+                            f"{shown} is both the {marker} marker and {what} "
+                            f"(the other from {other.source})"
+                        )
+                        if culprit.where is None:
+                            raise ConfigError(f"{label}: {msg}")
+                        raise ConfigError(f"{culprit.where[0]}: {culprit.where[1]}: {msg}")
+
+
+def marker_chars(value: Any, colour: bool = False) -> tuple[Any, ...]:
+    """The marker characters (or colours) a legend's spawn or goal setting names: the
+    character or colour itself, the markers of a spec (``column:F else column:-1``: ``F``),
+    nothing for a placement or ``none``.
+
+    >>> marker_chars("S"), marker_chars(("M", "column0-floor")), marker_chars("leftmost")
+    (('S',), ('M',), ())
+    """
+    if colour:
+        return (value,) if isinstance(value, tuple) else ()
+    if isinstance(value, str) and len(value) == 1:
+        return (value,)
+    if value in presets.PLACEMENTS or value == presets.NO_MARKER:
+        return ()
+    from ..goals import GoalError, parse_spec
+
+    try:
+        return parse_spec(list(value) if isinstance(value, tuple) else value, "goal").markers
+    except GoalError:
+        try:
+            return parse_spec(list(value) if isinstance(value, tuple) else value, "spawn").markers
+        except GoalError:
+            return ()
 
 
 def legend_names() -> list[str]:
@@ -112,8 +140,11 @@ def legend_names() -> list[str]:
     return [DEFAULT_LEGEND_NAME, *presets.LEGENDS]
 
 
-def _char(marker: str) -> str:
-    return marker if len(marker) == 1 else ""  # "" never matches a character: no marker
+def _char(marker: Any) -> str:
+    """The marker character of a legend's spawn or goal setting ("" for none: "" never
+    matches a character)."""
+    chars = marker_chars(marker)
+    return chars[0] if chars else ""
 
 
 def _colour(marker: Any) -> tuple[int, int, int] | None:

@@ -43,6 +43,8 @@ class CommandLine:
     profile: str | None = None
     legend: str | None = None
     fail_on: tuple[str, ...] | None = None
+    spawn: Any = None  # a spawn spec (--spawn), None: not given
+    goal: Any = None  # a goal spec (--goal; repeated: a tuple, any of them)
 
     @classmethod
     def from_flags(
@@ -51,12 +53,16 @@ class CommandLine:
         profile: str | None = None,
         legend: str | None = None,
         fail_on: tuple[str, ...] | None = None,
+        spawn: Any = None,
+        goal: Any = None,
         **physics: Any,
     ) -> CommandLine:
         unknown = set(physics) - set(PHYSICS_KEYS)
         if unknown:
             raise TypeError(f"not physics keys: {', '.join(sorted(unknown))}")
-        return cls({k: v for k, v in physics.items() if v is not None}, profile, legend, fail_on)
+        return cls(
+            {k: v for k, v in physics.items() if v is not None}, profile, legend, fail_on, spawn, goal
+        )
 
 
 class _Physics:
@@ -122,9 +128,39 @@ class Settings:
         return tuple(self["fail-on"])
 
     def text_legend(self) -> TextLegend:
+        """The text legend: the classes' characters and the legend's spawn and goal marker
+        characters (a ``spawn``/``goal`` setting refers to markers, it never makes one)."""
         tiles = {ch: TILE_CLASSES[c] for c in TILE_CLASSES for ch in self[f"legend.{c}"]}
         return MarkerLegend(
             tiles=tiles, spawn=_char(self["legend.spawn"]), goal=_char(self["legend.goal"])
+        )
+
+    def spec(self, role: str, png: bool = False):
+        """The goal or spawn spec (:class:`paastar_cli.goals.Spec`) for this level: the
+        ``spawn``/``goal`` setting when given (flag, override, configuration), else the
+        legend's. In a PNG (and any format whose loader finds its own markers) the loaded
+        markers are called ``S`` and ``G``."""
+        from ..goals import parse_spec
+
+        given = self.values.get(role)
+        if given is not None and given.value is not None:
+            value = given.value
+        elif png:
+            value = self[f"legend.png.{role}"]
+            if isinstance(value, tuple):  # a colour: the marker the PNG loader found
+                value = "S" if role == "spawn" else "G"
+        else:
+            value = self[f"legend.{role}"]
+        return parse_spec(list(value) if isinstance(value, tuple) else value, role)
+
+    @property
+    def moves(self):
+        """The optional moves (:class:`paastar_cli.search.moves.Moves`)."""
+        from ..search.moves import Moves
+
+        return Moves(
+            drop_through=bool(self.physics_value("drop_through")),
+            wrap=str(self.physics_value("wrap")),
         )
 
     def png_legend(self) -> PngLegend:
@@ -206,6 +242,10 @@ def resolve(
     if cli.legend is not None:
         legend.preset(cli.legend, "command line (--legend)", None)
     legend.check()
+    # The legend's map settings (Kid Icarus wraps) where no file or flag set them.
+    for key, s in legend.settings.items():
+        if physics.values[key].source == "default":
+            physics.values[key] = s
 
     from ..analysis.rules import DEFAULT_FAIL_ON
 
@@ -218,12 +258,27 @@ def resolve(
     if cli.fail_on is not None:
         fail_on = Sourced(cli.fail_on, "command line (--fail-on)")
 
+    # Spawn and goal specs over the legend's: the configuration, its overrides, the flags.
+    specs: dict[str, Sourced] = {}
+    for role in MARKERS:
+        chosen_spec = Sourced(None, "default")  # None: the legend's spawn or goal
+        if config is not None and getattr(config, role) is not None:
+            chosen_spec = getattr(config, role)
+        for o in overrides:
+            if getattr(o, role) is not None:
+                chosen_spec = getattr(o, role)
+        flag = getattr(cli, role)
+        if flag is not None:
+            chosen_spec = Sourced(flag, f"command line (--{role})")
+        specs[role] = chosen_spec
+
     values: dict[str, Sourced] = {"profile": chosen}
     values.update({f"physics.{k}": physics.values[k] for k in PHYSICS_KEYS})
     values["legend"] = legend.name
     values.update({f"legend.{k}": legend.text[k] for k in (*TILE_CLASSES, *MARKERS)})
     values.update({f"legend.png.{k}": legend.png[k] for k in (*TILE_CLASSES, *MARKERS)})
     values["fail-on"] = fail_on
+    values.update(specs)
     return Settings(
         level=str(level), config=config.display if config is not None else None, values=values
     )

@@ -18,7 +18,7 @@ from .. import presets
 from ..errors import ConfigError
 from ..levels.image import format_rgb
 from .globs import glob_regex
-from .legends import legend_names
+from .legends import legend_names, marker_chars
 from .schema import (
     DEFAULT_LEGEND_NAME,
     DEFAULT_PROFILE,
@@ -33,6 +33,7 @@ from .schema import (
     _marker,
     _members,
     check_physics_value,
+    check_spec,
     parse_fail_on,
     show,
 )
@@ -61,6 +62,8 @@ class Override:
     fail_on: Sourced | None = None
     physics: Mapping[str, Sourced] = field(default_factory=dict)
     legend: LegendTable | None = None
+    spawn: Sourced | None = None  # a spawn spec (paastar_cli/goals.py)
+    goal: Sourced | None = None  # a goal spec
 
     def matches(self, relative: str | None, name: str) -> bool:
         for p in self.patterns:
@@ -83,6 +86,8 @@ class ConfigFile:
     profiles: Mapping[str, PhysicsTable] = field(default_factory=dict)
     legend: LegendTable | None = None
     overrides: tuple[Override, ...] = ()
+    spawn: Sourced | None = None  # a spawn spec for every level (over the legend's)
+    goal: Sourced | None = None  # a goal spec for every level
 
     @property
     def folder(self) -> Path:
@@ -147,10 +152,18 @@ class _Reader:
                 kw["legend"] = self.legend(v, k)
             elif c == "overrides":
                 kw["overrides"] = self.overrides(v, k, top)
+            elif c in ("spawn", "goal"):
+                kw[c] = self.sourced(self.spec(v, c, self.key(k)), "", k)
             else:
                 hint = " — physics settings go in [physics]" if c in PHYSICS_KEYS else ""
                 raise self.unknown("", k, TOP_KEYS, hint)
         return ConfigFile(path=self.path, display=self.display, prefix=self.prefix, **kw)
+
+    def spec(self, value: Any, role: str, keypath: str) -> Any:
+        try:
+            return check_spec(value, role)
+        except ValueError as exc:
+            raise self.error(keypath, str(exc)) from None
 
     def fail_on(self, value: Any, keypath: str) -> tuple[str, ...]:
         try:
@@ -268,7 +281,7 @@ class _Reader:
             if c not in TILE_CLASSES and c not in MARKERS:
                 raise self.unknown(table, k, known)
             try:
-                value = _members(v, colour) if c in TILE_CLASSES else _marker(v, colour)
+                value = _members(v, colour) if c in TILE_CLASSES else _marker(v, colour, c)
             except ValueError as exc:
                 raise self.error(self.key(table, k), str(exc)) from None
             if c in TILE_CLASSES:
@@ -279,19 +292,20 @@ class _Reader:
                         )
                     owner[m] = k
             out[c] = self.sourced(value, table, k, source)
-        for c in MARKERS:
-            if c in out and out[c].value in owner:
-                m = out[c].value
-                raise self.error(
-                    self.key(table, entries[c][0]),
-                    f"{name(m)} is also a tile in {self.key(table, owner[m])}",
-                )
-        if "spawn" in out and "goal" in out and out["spawn"].value == out["goal"].value:
-            v = out["spawn"].value
-            if v not in presets.PLACEMENTS and v != presets.NO_MARKER:
-                raise self.error(
-                    self.key(table, entries["goal"][0]), f"{name(v)} is also the spawn marker"
-                )
+        chars = {c: marker_chars(out[c].value, colour) for c in MARKERS if c in out}
+        for c, ms in chars.items():
+            for m in ms:
+                if m in owner:
+                    raise self.error(
+                        self.key(table, entries[c][0]),
+                        f"{name(m)} is also a tile in {self.key(table, owner[m])}",
+                    )
+        if "spawn" in chars and "goal" in chars:
+            for v in chars["goal"]:
+                if v in chars["spawn"]:
+                    raise self.error(
+                        self.key(table, entries["goal"][0]), f"{name(v)} is also the spawn marker"
+                    )
         return out
 
     def overrides(
@@ -343,6 +357,8 @@ class _Reader:
                     kw["fail_on"] = self.sourced(self.fail_on(v, self.key(path, k)), path, k, label)
                 elif c == "legend":
                     kw["legend"] = self.legend(v, f"{path}.{k}", source=label)
+                elif c in ("spawn", "goal"):
+                    kw[c] = self.sourced(self.spec(v, c, self.key(path, k)), path, k, label)
                 elif c in PHYSICS_KEYS:
                     physics[c] = (k, v)
                 else:

@@ -11,6 +11,8 @@ The schema (in ``pyproject.toml`` the same under ``[tool.paastar]``). Keys are t
 line's flag names; ``jump_height`` and ``jump-height`` are the same key::
 
     fail-on = ["goal", "softlock"]    # or "goal,softlock"
+    goal = "edge:right"               # the goal for every level, over the legend's (a goal
+    spawn = "leftmost"                # or spawn spec, as in [legend]); overrides may set them
     profile = "swim"                  # the profile for every level (default: [physics])
     legend = "vglc-smb"               # a built-in legend, or a [legend] table
 
@@ -23,6 +25,10 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     factor = 1                        # 1..8
     bottom = "floor"                  # floor | pit
     tile_size = 1                     # PNG pixels per cell
+    climb_speed = 4.0                 # cells/s up and down a ladder (the simulator's clock)
+    drop_through = false              # down + jump falls through a one-way platform
+    wrap = "none"                     # none | horizontal | vertical | both (leave one side,
+                                      # enter the opposite one)
 
     [profiles.swim]                   # named profiles: [physics], then these keys
     jump_height = 6.0                 # (a profile may have its own preset)
@@ -33,8 +39,13 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     empty = [".", "-", " "]
     one_way = ["="]
     hazard = ["^"]
-    spawn = "S"                       # a character, "none", or leftmost | rightmost | bottom | top
-    goal = "G"
+    ladder = ["|"]
+    spawn = "S"                       # a spawn spec: a character, X,Y, a placement
+                                      # (leftmost | rightmost | bottom | top | columnN-floor),
+                                      # "none", or alternatives: ["M", "column0-floor"]
+    goal = "G"                        # a goal spec (paastar_cli/goals.py): a character, X,Y,
+                                      # column:X, row:Y, edge:SIDE, rect:X0,Y0,X1,Y1, a
+                                      # placement, "A else B", a list (any of them)
 
     [legend.png]                      # PNG colours; unlisted colours: dark solid, light empty
     solid = ["#000000"]
@@ -42,7 +53,7 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
 
     [[overrides]]                     # for the levels matching a glob, later ones win
     files = "levels/water/*.txt"      # or a list; relative to this file's folder
-    profile = "swim"                  # and/or physics keys, legend, fail-on
+    profile = "swim"                  # and/or physics keys, legend, fail-on, goal, spawn
 
 Precedence, lowest first: defaults; ``[physics]`` (after its preset); the selected profile
 (``--profile``, else the last matching override's ``profile``, else the top-level
@@ -76,6 +87,15 @@ from ..physics import DEFAULT_GRAVITY, DEFAULT_JUMP_DISTANCE, DEFAULT_JUMP_HEIGH
 CONFIG_FILE = "paastar.toml"
 PYPROJECT = "pyproject.toml"
 
+# The moves of issue 11 (paastar_cli/search/moves.py), set like the physics keys.
+MOVE_KEYS = ("climb_speed", "drop_through", "wrap")
+MOVE_DEFAULTS: dict[str, Any] = {
+    "climb_speed": 4.0,  # cells/s; only the simulator's clock reads it
+    "drop_through": False,
+    "wrap": "none",
+}
+BOOLEAN_KEYS = ("drop_through",)  # --X / --no-X on the command line
+
 PHYSICS_KEYS = (
     "jump_height",
     "jump_distance",
@@ -86,6 +106,7 @@ PHYSICS_KEYS = (
     "factor",
     "bottom",
     "tile_size",
+    *MOVE_KEYS,
 )
 PHYSICS_DEFAULTS: dict[str, Any] = {
     "jump_height": DEFAULT_JUMP_HEIGHT,
@@ -97,6 +118,7 @@ PHYSICS_DEFAULTS: dict[str, Any] = {
     "factor": 1,
     "bottom": BottomEdge.FLOOR,
     "tile_size": 1,
+    **MOVE_DEFAULTS,
 }
 # Each replaces the other: the higher layer's wins.
 PAIRS = (("jump_height", "jump_speed"), ("jump_distance", "run_speed"))
@@ -111,8 +133,8 @@ TILE_CLASSES: dict[str, Tile] = {
     "spring": Tile.SPRING,
 }
 MARKERS = ("spawn", "goal")
-TOP_KEYS = ("fail_on", "profile", "physics", "profiles", "legend", "overrides")
-OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on")
+TOP_KEYS = ("fail_on", "profile", "physics", "profiles", "legend", "overrides", "spawn", "goal")
+OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on", "spawn", "goal")
 DEFAULT_PROFILE = "default"  # the name of the [physics] table as a profile
 DEFAULT_LEGEND_NAME = "default"  # the built-in default legend, as a legend name
 
@@ -188,7 +210,41 @@ def check_physics_value(key: str, value: Any) -> Any:
         if value not in BottomEdge.ALL:
             raise ValueError(f"must be one of {', '.join(BottomEdge.ALL)}, got {value!r}")
         return value
+    if key == "climb_speed":
+        return _positive(value, "cells/s")
+    if key in BOOLEAN_KEYS:
+        if not isinstance(value, bool):
+            raise ValueError(f"must be true or false, got {value!r}")
+        return value
+    if key == "wrap":
+        from ..search.filters.wrap import WRAPS
+
+        if value not in WRAPS:
+            raise ValueError(f"must be one of {', '.join(WRAPS)}, got {value!r}")
+        return value
     raise KeyError(key)
+
+
+def check_spec(value: Any, role: str) -> Any:
+    """A goal or spawn spec (:mod:`paastar_cli.goals`) as written: a string, or a list of
+    strings (kept as a tuple); ``ValueError`` with the parser's message otherwise.
+
+    >>> check_spec(["M", "column0-floor"], "spawn")
+    ('M', 'column0-floor')
+    >>> check_spec("edge:up", "goal")
+    Traceback (most recent call last):
+    ...
+    ValueError: goal 'edge:up': the side must be one of left, right, top, bottom
+    """
+    from ..goals import GoalError, parse_spec
+
+    if not isinstance(value, (str, list, tuple)):
+        raise ValueError(f"must be a {role} spec (a string or a list of strings), got {value!r}")
+    try:
+        parse_spec(list(value) if isinstance(value, tuple) else value, role)
+    except GoalError as exc:
+        raise ValueError(str(exc)) from None
+    return value if isinstance(value, str) else tuple(value)
 
 
 def parse_fail_on(values: str | Iterable[str]) -> tuple[str, ...]:
@@ -219,8 +275,9 @@ def parse_fail_on(values: str | Iterable[str]) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _marker(value: Any, colour: bool) -> Any:
-    """A marker setting: a character (or a colour), ``"none"`` or a placement."""
+def _marker(value: Any, colour: bool, role: str = "goal") -> Any:
+    """A marker setting: a character (or a colour), ``"none"`` or a placement; in a text
+    legend also any spawn or goal spec (:func:`check_spec`: ``["M", "column0-floor"]``)."""
     if isinstance(value, str) and (value == presets.NO_MARKER or value in presets.PLACEMENTS):
         return value
     choices = f'"{presets.NO_MARKER}", or one of {", ".join(presets.PLACEMENTS)}'
@@ -231,7 +288,9 @@ def _marker(value: Any, colour: bool) -> Any:
             raise ValueError(f'must be a colour like "#00ff00", {choices}; got {value!r}') from None
     if isinstance(value, str) and len(value) == 1 and value not in "\r\n":
         return value
-    raise ValueError(f"must be one character, {choices}; got {value!r}")
+    if isinstance(value, (str, list)) and value:
+        return check_spec(value, role)
+    raise ValueError(f"must be one character, {choices}, or a {role} spec; got {value!r}")
 
 
 def _members(value: Any, colour: bool) -> tuple[Any, ...]:

@@ -42,6 +42,8 @@ GOAL_RGB = (0xF5, 0xB8, 0x00)
 GOAL_EDGE_RGB = (0x7A, 0x5A, 0x00)
 HALO_RGB = (0xFF, 0xFF, 0xFF)
 LEGEND_BG_RGB = (0xFF, 0xFF, 0xFF)
+LADDER_RGB = (0xC8, 0x96, 0x50)  # a ladder cell: its two rails and rungs
+SPRING_RGB = (0x2E, 0x9E, 0x4E)
 LEGEND_TEXT_RGB = (0x20, 0x20, 0x20)
 LEGEND_RULE_RGB = (0xB0, 0xB0, 0xB0)
 
@@ -105,7 +107,18 @@ def tile_pixels(level: Level, scale: int) -> np.ndarray:
     """RGB array of the tiles, ``scale`` pixels per cell, with a faint grid."""
     solid = level.tiles == Tile.SOLID
     fill = np.where(solid[..., None], SOLID_RGB, EMPTY_RGB).astype(np.uint8)
+    fill[level.tiles == Tile.SPRING] = SPRING_RGB
     pixels = np.repeat(np.repeat(fill, scale, axis=0), scale, axis=1)
+    ladder = level.tiles == Tile.LADDER
+    if ladder.any():
+        # Two rails at a quarter and three quarters of the cell, a rung across its middle.
+        cell = np.zeros((scale, scale), dtype=bool)
+        w = max(1, scale // 8)
+        for x in (scale // 4, (3 * scale) // 4 - w):
+            cell[:, x : x + w] = True
+        cell[scale // 2 : scale // 2 + w, scale // 4 : (3 * scale) // 4] = True
+        mask = np.kron(ladder, cell).astype(bool)
+        pixels[mask] = LADDER_RGB
     if scale >= GRID_MIN_SCALE:
         grid = np.where(solid[..., None], SOLID_GRID_RGB, EMPTY_GRID_RGB).astype(np.uint8)
         # Grid lines on each cell's top row and left column of pixels.
@@ -171,6 +184,40 @@ def mark_endpoints(
         mark_spawn(draw, canvas.center(start), s)
     if goal is not None:
         mark_goal(draw, canvas.center(goal), s)
+
+
+def draw_ladders(draw: ImageDraw.ImageDraw, canvas: Canvas, level: Level) -> None:
+    """Ladder rails and rungs on top of whatever tints their cells (a climbable platform)."""
+    s = canvas.scale
+    w = max(1, s // 8)
+    ys, xs = np.nonzero(level.tiles == Tile.LADDER)
+    for x, y in zip(xs.tolist(), ys.tolist()):
+        left, top = x * s, y * s
+        for rx in (left + s // 4, left + (3 * s) // 4 - w):
+            draw.rectangle((rx, top, rx + w - 1, top + s - 1), fill=LADDER_RGB)
+        draw.rectangle((left + s // 4, top + s // 2, left + (3 * s) // 4 - 1, top + s // 2 + w - 1), fill=LADDER_RGB)
+
+
+def mark_region(draw: ImageDraw.ImageDraw, canvas: Canvas, region) -> None:
+    """A goal region (:class:`paastar_cli.goals.Region`) larger than one cell: each of its
+    rectangles outlined in the goal's colour over a light hatch, so a column or an edge reads
+    as "anywhere here"."""
+    s = canvas.scale
+    width = max(2, round(s / 6))
+    for part in region.parts:
+        r = part.rect
+        if part.point:
+            continue
+        left, top = r.x0 * s, r.y0 * s
+        right, bottom = (r.x1 + 1) * s - 1, (r.y1 + 1) * s - 1
+        step = max(4, s // 2)
+        for k in range(left - (bottom - top), right + 1, step):  # 45-degree hatch
+            x0, y0 = max(k, left), bottom - max(0, left - k)
+            x1 = min(k + (bottom - top), right)
+            y1 = bottom - (x1 - k)
+            if x0 <= x1:
+                draw.line([(x0, y0), (x1, y1)], fill=GOAL_RGB, width=1)
+        draw.rectangle((left, top, right, bottom), outline=GOAL_EDGE_RGB, width=width)
 
 
 def level_canvas(level: Level, scale: int | None = None) -> Canvas:

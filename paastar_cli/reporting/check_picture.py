@@ -25,11 +25,13 @@ from .canvas import (
     draw_arrow_head,
     draw_cross,
     draw_endpoint_swatch,
+    draw_ladders,
     draw_legend,
     draw_x,
     layout_legend,
     mark_endpoints,
     mark_goal,
+    mark_region,
     resolve_scale,
     tile_pixels,
 )
@@ -222,7 +224,7 @@ def _check_legend_entries(report: CheckReport, n_jumps: int) -> list[tuple[str, 
     if report.spawn is not None:
         entries.append(("start", f"spawn {report.spawn[0]},{report.spawn[1]}"))
     if report.goal is not None:
-        label = f"goal {report.goal[0]},{report.goal[1]}"
+        label = f"goal {report.goal_label}"
         if report.goal_status == "unreachable":
             entries.append(("goal_x", label + " (unreachable)"))
         else:
@@ -269,6 +271,7 @@ def check_canvas(level: Level, report: CheckReport, scale: int | None = None) ->
             continue
         for cell in ps.platform.cells:
             draw.rectangle(_cell_fill_box(canvas, cell), fill=STATUS_RGB[state])
+    draw_ladders(draw, canvas, level)
     for ps in report.platforms:
         for cell, side in _ledge_sides(ps.platform):
             _draw_ledge_tick(draw, _cell_fill_box(canvas, cell), side, s)
@@ -284,6 +287,9 @@ def check_canvas(level: Level, report: CheckReport, scale: int | None = None) ->
     for j in jumps:
         draw_x(draw, canvas.center(tuple(j.at)), s)
 
+    region = report.goal_region
+    if region is not None and region.cell is None:
+        mark_region(draw, canvas, region)
     mark_endpoints(draw, canvas, report.spawn, report.goal)
     if report.goal is not None and report.goal_status == "unreachable":
         # Thinner than the jump X and reaching past the star's points, so the star shows.

@@ -13,6 +13,12 @@ from ..analysis.route import RouteReport
 from ..search.problem import ImpossibleJump, PathResult
 
 
+def _region(region) -> dict | None:
+    if region is None:
+        return None
+    return {"label": region.label, "rects": [list(p.rect) for p in region.parts]}
+
+
 def _cell(c) -> list[int]:
     return [int(c[0]), int(c[1])]
 
@@ -124,6 +130,9 @@ def check_file_dict(r) -> dict[str, Any]:
         "engine": r.engine,
         "spawn": _cell(r.spawn) if r.spawn else None,
         "goal": _cell(r.goal) if r.goal else None,
+        # The goal as written and its cell rectangles [x0, y0, x1, y1] (corners included);
+        # a one-cell goal is one rectangle of one cell.
+        "goal_region": _region(getattr(r, "goal_region", None)),
         "goal_reachable": r.goal_reachable,
         "goal_status": r.goal_status,
         "ledges": [_cell(c) for c in r.ledges],

@@ -6,6 +6,7 @@ import os
 from typing import TextIO
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from ..analysis.route import RouteReport
@@ -77,12 +78,16 @@ def route(report: RouteReport, out: TextIO) -> None:
 
 
 def _goal_text(r) -> str:
-    return {
+    text = {
         "reachable": "[green]reachable[/]",
         "unreachable": "[red]UNREACHABLE[/]",
         "unknown": "[yellow]unknown[/]",
         "no-goal": "[dim]no goal[/]",
     }[r.goal_status]
+    region = getattr(r, "goal_region", None)
+    if region is not None and region.cell is None:
+        text += f" ({escape(region.label)})"  # a region goal says which: column:200, edge:top
+    return text
 
 
 def check(results, summary, out: TextIO) -> None:

@@ -146,7 +146,10 @@ def questions(report) -> list[tuple[Cell, Cell]]:
     qs: list[tuple[Cell, Cell]] = []
     if report.mode == "spawn" and report.spawn is not None:
         if report.goal is not None and report.goal_reachable:
-            qs.append((report.spawn, report.goal))
+            # A goal region is asked as the region (the path ends at the first of its cells).
+            region = getattr(report, "goal_region", None)
+            target = region if region is not None and region.cell is None else report.goal
+            qs.append((report.spawn, target))
         for ps in report.platforms:
             if ps.reachable:
                 qs.append((report.spawn, (ps.platform.x0, ps.platform.y)))
@@ -172,6 +175,8 @@ def verify_paths(
     replays = []
     for a, b in qs:
         res = path_for(a, b)
+        if not isinstance(b, tuple):  # a goal region: the replay names the cell it ends at
+            b = (res.steps[-1].x, res.steps[-1].y) if res.found else b.anchor(a)
         if not res.found:
             replays.append(Replay(a, b, False, False, None, f"search {res.status}"))
             continue
@@ -187,4 +192,9 @@ def verify_path_json(problem, result, dt: float = DEFAULT_DT, trajectory: bool =
 
 def verify_check(problem, report, dt: float = DEFAULT_DT, limit: int | None = None) -> dict:
     """:func:`verify_paths` with one PAA* search per question, as the JSON ``verify`` object."""
-    return verify_paths(problem, report, lambda a, b: problem.paastar(a, b), dt, limit).to_json()
+    from ..search.regions import paastar_region
+
+    def path_for(a, b):
+        return problem.paastar(a, b) if isinstance(b, tuple) else paastar_region(problem, a, b)
+
+    return verify_paths(problem, report, path_for, dt, limit).to_json()

@@ -147,11 +147,13 @@ def test_mid_air_goal_and_spawn_agree(mode: str) -> None:
 
 
 @every_mode
-def test_mid_air_spawn_without_goal_agrees(mode: str) -> None:
+def test_mid_air_spawn_with_a_region_goal_agrees(mode: str) -> None:
+    from paastar_cli.goals import Site, parse_spec, resolve_goal
     from paastar_cli.levels import parse_text
 
     # The spawn hangs in the air above a plateau and lands on it; the floor below the
-    # plateau's edge can be fallen onto but never left: a soft-lock against "the spawn".
+    # plateau's edge can be fallen onto but never left. Without a goal there is nothing to
+    # lose (no soft-locks); with the goal "the plateau's row" the floor is a soft-lock.
     text = (
         "..........\n"
         "..S.......\n"
@@ -168,4 +170,11 @@ def test_mid_air_spawn_without_goal_agrees(mode: str) -> None:
     fast = check_level(problem, level.spawn, None, engine="fast")
     pair = check_level(problem, level.spawn, None, engine="pairwise")
     assert _summary(fast) == _summary(pair)
+    assert [(ps.platform.label, ps.reachable, ps.softlock) for ps in fast.platforms] == [
+        ("0..4,3", True, False), ("5..9,7", True, False)
+    ]
+    row = resolve_goal(parse_spec("row:3", "goal"), Site(level.width, level.height))
+    fast = check_level(problem, level.spawn, row, engine="fast")
+    pair = check_level(problem, level.spawn, row, engine="pairwise")
+    assert _summary(fast) == _summary(pair) and fast.goal_status == "reachable"
     assert [(ps.platform.label, ps.softlock) for ps in fast.platforms] == [("0..4,3", False), ("5..9,7", True)]

@@ -79,13 +79,18 @@ def test_all_pairs_lists_ordered_pairs_and_engines_agree(cli) -> None:
         assert pair[0] != pair[1]
 
 
-def test_level_without_goal_uses_the_spawn_for_softlocks(cli, tmp_path: Path) -> None:
+def test_level_without_goal_reports_reachability_only(cli, tmp_path: Path) -> None:
     text = (EXAMPLES / "softlock_pit.txt").read_text().replace("G", ".")
     p = tmp_path / "nogoal.txt"
     p.write_text(text)
     doc = as_json(cli, p)
     (f,) = doc["files"]
     assert f["goal_reachable"] is None and f["goal_status"] == "no-goal"
+    assert f["softlocks"] == []  # nothing to lose: no soft-lock without a goal
+    # The old rule, "a place from which the spawn cannot be reached again", on request.
+    doc = as_json(cli, p, "--goal", "spawn")
+    (f,) = doc["files"]
+    assert f["goal_status"] == "reachable"
     assert [(s["x0"], s["y"]) for s in f["softlocks"]] == [(7, 11)]
 
 
@@ -107,7 +112,8 @@ def test_a_broken_file_does_not_stop_the_others(cli, tmp_path: Path) -> None:
         (["--engine", "slow"], "--engine must be one of"),
         (["--fail-on", "lava"], "--fail-on takes"),
         (["--fail-on", "none,goal"], "cannot be combined"),
-        (["--spawn", "1"], "--spawn must be X,Y"),
+        (["--spawn", "1"], "spawn '1': '1' is not a marker of the legend"),
+        (["--goal", "edge:up"], "--goal: goal 'edge:up': the side must be one of"),
         (["--spawn", "8,9"], "overlaps the solid cell"),
     ],
 )
