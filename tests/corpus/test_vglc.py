@@ -1,17 +1,19 @@
 """Every level of the Video Game Level Corpus in ``../shared/corpus`` (skipped when that
-folder is absent; nothing from it is copied here): it loads with its built-in legend and
-``check`` runs with the built-in Mario physics; Super Mario Bros. levels must reach their goal
-and agree with VGLC's reference routes.
+folder is absent; nothing from it is copied here), checked in the default mode (``--trajectory
+exact``) with its built-in legend and the built-in Mario physics: the levels load, their goals
+(regions: the right edge for Super Mario Bros., the top screen for Kid Icarus) are reached,
+goal-less levels report reachability only, and paastar agrees with VGLC's reference routes.
 
 A reference route (``paths/*_Annotated_Path.txt``, ``x`` along it) is evidence that the
-level can be crossed with SMB-like jump arcs. We compare paastar with it on the cells of the
-route where paastar's agent stands (its ground positions): each must be on a platform
-reachable from the spawn. Where paastar disagrees the test is an ``xfail`` whose reason says
-which part is at fault — the preset, the legend or the engine — as far as we could find out.
+level can be crossed. We compare paastar with it on the cells of the route where paastar's
+agent stands (its ground positions): each must be on a platform reachable from the spawn.
+Where paastar disagrees the test is a strict ``xfail`` whose reason names the mechanic that
+is missing, as far as we could find out.
 
 Physics: ``smb-small-mario`` for every game (the only game preset shipped; Pit's and Mega
 Man's jumps are not modelled), at its factor 2 for Super Mario Bros. and at factor 1 for the
-taller Kid Icarus and Mega Man levels, which keeps the whole module to about 20 s of CPU.
+taller Kid Icarus and Mega Man levels. The legends bring their games' moves: Mega Man's
+ladders, Kid Icarus's horizontal wrap.
 """
 
 from __future__ import annotations
@@ -22,9 +24,8 @@ from pathlib import Path
 import pytest
 
 from paastar_cli.analysis.levelcheck import CheckReport, check_level
-from paastar_cli.commands.common import load_configured, problem_for
 from paastar_cli.config import CommandLine, Settings, resolve
-from paastar_cli.levels import Level
+from paastar_cli.pipeline import Loaded, prepare
 
 CORPUS = Path(__file__).resolve().parents[2].parent / "shared" / "corpus"
 VGLC = CORPUS / "vglc"
@@ -33,26 +34,28 @@ pytestmark = pytest.mark.skipif(not VGLC.is_dir(), reason=f"no VGLC corpus at {V
 LEGENDS = {"smb": "vglc-smb", "kid_icarus": "vglc-kid-icarus", "megaman": "vglc-megaman"}
 FACTOR = {"smb": None, "kid_icarus": 1, "megaman": 1}  # None: the preset's own (2)
 
-# Disagreements with the reference routes, and whose fault they are.
-WRAP = (
-    "engine: Kid Icarus screens wrap around horizontally and the reference route leaves by "
-    "one side and comes back by the other (its x cells run into column 0 and on from column "
-    "15); paastar's levels have walls at their edges. Not the legend or the preset."
-)
-LADDER = (
-    "legend/engine: the reference route climbs a ladder '|' (every first unreached route cell "
-    "is beside one); paastar has no ladder mechanic, so vglc-megaman reads ladders as air, as "
-    "documented. Not the preset."
+# Disagreements with the reference routes in the default mode, and the missing mechanic.
+VARIABLE_JUMP = (
+    "missing mechanic: variable jump height (issue 10). Under --trajectory exact the preset's "
+    "jumps always rise the full 5 cells, and the route's short hops under low ceilings are "
+    "refused; with jump_height_min = 1 cell (PhysicsProfile.jump_speed_min) every route cell "
+    "is reached. Paper mode reaches them too."
 )
 KNOWN = {
-    "kidicarus_1": WRAP,
-    "kidicarus_3": WRAP,
-    "megaman_1_1": LADDER,
-    "megaman_1_10": LADDER,
-    "megaman_1_2": LADDER,
-    "megaman_1_3": LADDER,
-    "megaman_1_4": LADDER,
-    "megaman_1_7": LADDER,
+    "mario-4-2": VARIABLE_JUMP,
+    "kidicarus_3": VARIABLE_JUMP,
+    "kidicarus_5": VARIABLE_JUMP,
+    "megaman_1_3": (
+        "missing mechanics: moving platforms (out of scope: vglc-megaman takes 'M' where it is "
+        "drawn, and the route passes through the one at (9, 218)) and variable jump height "
+        "(issue 10: the route's hops between the moving blocks rise less than 5 cells)."
+    ),
+    "megaman_1_5": (
+        "missing: Mega Man's own fall (a profile with his terminal velocity; h5's "
+        "max_fall_speed). The route passes the pillar top (150..151, 48) in the air after a "
+        "long fall down the shaft at x = 152; with Mario's unbounded fall the agent is too fast "
+        "to drift one cell left onto it. Every other route cell is reached."
+    ),
 }
 
 
@@ -71,21 +74,15 @@ def _id(case: tuple[str, str]) -> str:
     return f"{case[0]}/{case[1]}"
 
 
-def checked(game: str, name: str, factor: int | None = None) -> tuple[Level, Settings, CheckReport]:
-    """Load and check one level (once per session: the tests share the result)."""
-    return _checked(game, name, FACTOR[game] if factor is None else factor)
-
-
 @functools.cache
-def _checked(game: str, name: str, factor: int | None) -> tuple[Level, Settings, CheckReport]:
+def checked(game: str, name: str) -> tuple[Loaded, Settings, CheckReport]:
+    """Load and check one level in the default mode (once per session: the tests share it)."""
     path = VGLC / game / "levels" / f"{name}.txt"
-    cli = CommandLine.from_flags(legend=LEGENDS[game], profile="smb-small-mario", factor=factor)
+    cli = CommandLine.from_flags(legend=LEGENDS[game], profile="smb-small-mario", factor=FACTOR[game])
     settings = resolve(path, None, cli)
-    level = load_configured(path, settings)
-    report = check_level(
-        problem_for(level, settings), level.spawn, level.goal, engine="fast", explain=game == "smb"
-    )
-    return level, settings, report
+    loaded = prepare(path, settings)
+    report = check_level(loaded.problem, loaded.spawn, loaded.goal, explain=game == "smb")
+    return loaded, settings, report
 
 
 def reference_cells(game: str, name: str) -> set[tuple[int, int]]:
@@ -93,12 +90,10 @@ def reference_cells(game: str, name: str) -> set[tuple[int, int]]:
     return {(x, y) for y, row in enumerate(rows) for x, ch in enumerate(row) if ch == "x"}
 
 
-def unreached_route_cells(
-    game: str, name: str, factor: int | None = None
-) -> tuple[list[tuple[int, int]], int]:
+def unreached_route_cells(game: str, name: str) -> tuple[list[tuple[int, int]], int]:
     """The reference route's cells where the agent stands but that paastar says cannot be
     reached from the spawn, and how many route cells were compared."""
-    _, _, report = checked(game, name, factor)
+    _, _, report = checked(game, name)
     reachable = {c: ps.reachable for ps in report.platforms for c in ps.platform.cells}
     on_ground = [c for c in sorted(reference_cells(game, name)) if c in reachable]
     return [c for c in on_ground if not reachable[c]], len(on_ground)
@@ -107,51 +102,69 @@ def unreached_route_cells(
 @pytest.mark.parametrize("case", _levels(), ids=_id)
 def test_every_level_loads_with_its_legend_and_checks(case: tuple[str, str]) -> None:
     game, name = case
-    level, settings, report = checked(game, name)
-    assert level.spawn is not None
-    assert report.mode == "spawn"
+    loaded, settings, report = checked(game, name)
+    level = loaded.level
+    assert level.spawn is not None and report.mode == "spawn"
     if game == "smb":
-        assert level.goal is not None and settings["legend.goal"] == "rightmost"
-        assert level.spawn[0] < 3 and level.goal[0] > level.width - 3
+        assert report.goal_label == "edge:right" and level.spawn[0] < 3
+        assert report.goal_region is not None and report.goal_region.contains((level.width - 1, 0))
+    elif game == "kid_icarus":
+        assert report.goal_label == "rect:0,0,-1,11" and settings.moves.wrap == "horizontal"
     else:
-        assert level.goal is None and report.goal_status == "no-goal"
+        # VGLC marks no Mega Man exit: reachability only, and so no soft-lock can be claimed
+        # (before goal-less levels were judged against "back to the spawn", and 1_5, 1_6, 1_8
+        # and 1_9 failed on what is one-way progress).
+        assert report.goal_status == "no-goal" and report.count("PAA002") == 0
     assert report.platforms and any(ps.reachable for ps in report.platforms)
 
 
-@pytest.mark.parametrize("case", _levels("smb"), ids=_id)
-def test_smb_goal_is_reachable_with_the_mario_preset(case: tuple[str, str]) -> None:
+@pytest.mark.parametrize("case", _levels("smb") + _levels("kid_icarus"), ids=_id)
+def test_goal_is_reachable_and_nothing_is_a_soft_lock(case: tuple[str, str], request) -> None:
     game, name = case
-    _, _, report = checked(game, name)
+    if game == "kid_icarus" and name in KNOWN:
+        request.applymarker(pytest.mark.xfail(reason=KNOWN[name], strict=True))
+    _, settings, report = checked(game, name)
     assert report.goal_status == "reachable", [f.message for f in report.findings][:5]
-    assert not report.failing and not any(ps.softlock for ps in report.platforms)
+    failing = [f.message for f in report.findings if f.category in settings.fail_on]
+    assert not failing, failing[:3]
 
 
 @pytest.mark.parametrize("case", _levels(), ids=_id)
-def test_reference_route_is_reachable(
-    case: tuple[str, str], request: pytest.FixtureRequest
-) -> None:
+def test_reference_route_is_reachable(case: tuple[str, str], request: pytest.FixtureRequest) -> None:
     game, name = case
     if name in KNOWN:
         request.applymarker(pytest.mark.xfail(reason=KNOWN[name], strict=True))
     unreached, compared = unreached_route_cells(game, name)
     assert compared >= 20
-    assert not unreached, (
-        f"{len(unreached)} of {compared} route cells unreached, first {unreached[:5]}"
-    )
+    assert not unreached, f"{len(unreached)} of {compared} route cells unreached, first {unreached[:5]}"
 
 
-@pytest.mark.skipif(not (VGLC / "smb").is_dir(), reason="no SMB levels")
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "engine, at factor 1: from the top of the staircase (70, 9) the only arc paastar "
-        "allows rises the full 5 rows and hits the brick at (75, 5); VGLC's route goes under "
-        "it with a 4-row hop, and in the game Mario can cut his jump short (let go of A) or "
-        "overhang the ledge. paastar's jumps have a fixed impulse (the paper's model) and at "
-        "factor 1 whole-cell positions; the preset's factor 2 lets the body overhang half a "
-        "tile and finds the route. Not the legend; the preset's numbers are the game's."
-    ),
-)
-def test_smb_3_1_goal_at_factor_1() -> None:
-    _, _, report = checked("smb", "mario-3-1", 1)
-    assert report.goal_status == "reachable"
+@pytest.mark.parametrize("name", ["megaman_1_1", "kidicarus_1"])
+def test_the_games_moves_are_what_reaches_the_route(name: str) -> None:
+    # Without Mega Man's ladders or Kid Icarus's wrap the same routes are not reached: the
+    # moves, not a looser model, are what makes the corpus pass.
+    game = "megaman" if name.startswith("megaman") else "kid_icarus"
+    path = VGLC / game / "levels" / f"{name}.txt"
+    flags = dict(legend=LEGENDS[game], profile="smb-small-mario", factor=1)
+    if game == "megaman":
+        from paastar_cli.levels.model import Tile
+
+        settings = resolve(path, None, CommandLine.from_flags(**flags))
+        loaded = prepare(path, settings)
+        level = loaded.level
+        tiles = level.tiles.copy()
+        tiles[tiles == Tile.LADDER] = Tile.EMPTY
+        from paastar_cli.levels.model import Level
+        from paastar_cli.search.chains import EXACT
+        from paastar_cli.search.moves import make_problem
+
+        flat = Level(tiles=tiles, source=level.source, spawn=level.spawn)
+        problem = make_problem(flat, settings.physics, settings.agent, 1, settings.bottom, EXACT, moves=settings.moves)
+        report = check_level(problem, level.spawn, None, explain=False)
+    else:
+        settings = resolve(path, None, CommandLine.from_flags(**flags, wrap="none"))
+        loaded = prepare(path, settings)
+        report = check_level(loaded.problem, loaded.spawn, loaded.goal, explain=False)
+    reachable = {c: ps.reachable for ps in report.platforms for c in ps.platform.cells}
+    route = [c for c in reference_cells(game, name) if c in reachable]
+    assert sum(1 for c in route if not reachable[c]) > 10
