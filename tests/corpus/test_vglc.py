@@ -42,7 +42,12 @@ VARIABLE_JUMP = (
     "is reached. Paper mode reaches them too."
 )
 KNOWN = {
-    "mario-4-2": VARIABLE_JUMP,
+    "mario-4-2": (
+        "missing setting: open sky (issue 10's top = open). The route runs along the top of "
+        "the map (the warp zone's ceiling, rows 1-4) and the preset's top edge is a ceiling; "
+        "with Problem(top='open') every route cell is reached. The preset cannot say so "
+        "until the configuration has a top key."
+    ),
     "kidicarus_3": VARIABLE_JUMP,
     "kidicarus_5": VARIABLE_JUMP,
     "megaman_1_3": (
