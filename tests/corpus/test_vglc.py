@@ -56,10 +56,12 @@ KNOWN = {
         "(issue 10: the route's hops between the moving blocks rise less than 5 cells)."
     ),
     "megaman_1_5": (
-        "missing: Mega Man's own fall (a profile with his terminal velocity; h5's "
-        "max_fall_speed). The route passes the pillar top (150..151, 48) in the air after a "
-        "long fall down the shaft at x = 152; with Mario's unbounded fall the agent is too fast "
-        "to drift one cell left onto it. Every other route cell is reached."
+        "legend data: the route climbs the 2-wide shaft at x 148-149 from row 59 to row 47 "
+        "(12 rows, no ledge in it), which in the game is a climb but which the VGLC file marks "
+        "with no ladder (h5 found the same). paastar reaches every other route cell another "
+        "way; the one left, the pillar top (150, 48), it could only reach from above by "
+        "drifting one cell left out of the fast fall down the shaft at x = 152, which the exact "
+        "sweep refuses (paper mode's approximated arc lines allow it)."
     ),
 }
 
