@@ -28,8 +28,8 @@ from .analysis.levelcheck import CheckReport, check_level, with_fail_on
 from .analysis.route import RouteReport, analyse_route
 from .analysis.rules import DEFAULT_FAIL_ON
 from .config import CommandLine, Resolver, Settings, show
-from .errors import LevelError, PaastarError, UsageError
-from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
+from .errors import LevelError, PaastarError, UsageError, internal_error_line
+from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
 from .goals import GoalError, Region, Site, point, resolve_goal, resolve_spawn
 from .levels import Level, load_level
 from .levels.image import PNG_SIGNATURE, load_png
@@ -61,10 +61,13 @@ def is_png(path: Path) -> bool:
 
 def load(path: Path, settings: Settings) -> Level:
     """Load a level with the legend of ``settings`` (the text legend, or for a PNG its
-    colour legend and tile size), markers as the file gives them."""
+    colour legend and tile size; for the level editors' formats their ``[ldtk]``,
+    ``[godot]``, ``[ogmo]`` names), markers as the file gives them."""
     if is_png(path):
         return load_png(path, settings.tile_size, settings.png_legend())
-    return load_level(path, tile_size=settings.tile_size, legend=settings.text_legend())
+    return load_level(
+        path, tile_size=settings.tile_size, legend=settings.text_legend(), editors=settings.editor_options()
+    )
 
 
 def problem_for(level: Level, settings: Settings, trajectory: str = "paper", margin: float = 0.0) -> Problem:
@@ -79,6 +82,7 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
     check_physics_fits(level, settings)
+    check_memory(level, settings.factor)
     from .search.moves import make_problem
 
     try:
@@ -99,6 +103,36 @@ def check_physics_fits(level: Level, settings: Settings) -> None:
     problem = level_bound_error(settings.physics, level.height, level.width)
     if problem is not None:
         raise UsageError(f"{level.source or 'level'}: {problem} ({physics_sources(settings)})")
+
+
+def check_memory(level: Level, factor: int) -> None:
+    """Refuse a level whose search cells alone would exceed the --max-memory budget
+    (:mod:`paastar_cli.memory`, step 1), before anything is allocated for them."""
+    from . import memory
+
+    what = f"{level.source or 'level'}: {level.width} x {level.height} cells at factor {factor}"
+    refusal = memory.over_budget(what, memory.grid_estimate(level.width, level.height, factor), memory.budget())
+    if refusal is not None:
+        raise LevelError(refusal)
+
+
+def check_graph_memory(path: Path, problem: Problem) -> None:
+    """Step 2 of the estimate, before the fast engine builds its ground graph."""
+    from . import memory
+
+    refusal = memory.over_budget(f"{path}: the ground graph", memory.reach_estimate(problem), memory.budget())
+    if refusal is not None:
+        raise LevelError(refusal)
+
+
+def out_of_memory(path: Path | str) -> str:
+    """The error for a level whose search ran out of the --max-memory budget anyway."""
+    from . import memory
+
+    return (
+        f"{path}: out of memory within the --max-memory budget of {memory.show_size(memory.budget())} "
+        "(the estimate was too low); raise --max-memory, or lower --factor"
+    )
 
 
 def physics_sources(settings: Settings) -> str:
@@ -192,7 +226,17 @@ def prepare(
     """Load ``path``, build its one collision grid and problem, and resolve its spawn and
     goal specs (markers, placements, regions)."""
     png = is_png(path)
-    level = load(path, settings)
+    return prepare_level(load(path, settings), settings, trajectory, margin, png)
+
+
+def prepare_level(
+    level: Level,
+    settings: Settings,
+    trajectory: str = DEFAULT_TRAJECTORY,
+    margin: float = 0.0,
+    png: bool = False,
+) -> Loaded:
+    """:func:`prepare` for a level already in memory (the Python API's way in)."""
     problem = problem_for(level, settings, trajectory, margin)
     spawn, goal = places(level, settings, problem.coarse_body.ground, png)
     return Loaded(settings, with_places(level, spawn, goal), problem, png, goal)
@@ -250,6 +294,8 @@ class CheckOptions:
     trajectory: str = DEFAULT_TRAJECTORY
     margin: float = 0.0
     verify: bool = False
+    suggest: bool = False  # --suggest: repair the findings that fail the run
+    suggest_unreachable: bool = False  # --suggest-unreachable: and every unreachable platform
 
 
 @dataclass(frozen=True)
@@ -263,6 +309,10 @@ class FileResult:
     error: str | None = None
     warnings: tuple[str, ...] = ()
     fail_on: tuple[str, ...] = ()
+    # An unexpected exception (a bug, exit code 3): ``error`` is then the one
+    # ``internal error: ...`` line and ``traceback`` the text ``--debug`` shows.
+    internal: bool = False
+    traceback: str | None = None
 
     @property
     def failing(self) -> bool:
@@ -281,32 +331,96 @@ def check_file(
         # A bad configuration is this file's error, like a bad level.
         settings = resolver(options.config, options.no_config).resolve(path, options.cli)
         loaded = prepare(path, settings, options.trajectory, options.margin)
-        level, problem = loaded.level, loaded.problem
-        spawn = options.spawn or level.spawn
-        goal: Region | None = loaded.goal
-        if options.goal is not None:
-            goal = point(options.goal, level.width, level.height)
-        target = goal.cell if goal is not None and goal.cell is not None else goal
-        engine = make_engine(options.engine, problem, [target] if target is not None else [], options.max_states)
-        report = check_level(
-            problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
-            max_expansions=options.max_states, progress=progress,
-        )
-        report = with_fail_on(report, settings.fail_on)
-        if options.verify:
-            from .sim.verify import verify_paths
-
-            # The paths behind the verdicts, replayed under the real profile (--margin only
-            # shrinks the search's).
-            real = with_physics(problem, settings.physics)
-            report = replace(report, verify=verify_paths(real, report, engine.path))
-        if image is not None:
-            from .reporting.image import render_check, write_png_atomic
-
-            write_png_atomic(render_check(level, report), image)
-        return FileResult(str(path), report, None, level.warnings, settings.fail_on)
+        report = check_loaded(loaded, options, image, progress)
+        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on)
     except PaastarError as exc:
         return FileResult(str(path), None, str(exc))
+    except MemoryError:  # past --max-memory's address-space cap: this file only, never a kill
+        return FileResult(str(path), None, out_of_memory(path))
+    except Exception as exc:  # noqa: BLE001 - a bug in one file never stops the others
+        import traceback
+
+        return FileResult(
+            str(path), None, internal_error_line(exc, f"checking {path}"), internal=True,
+            traceback="".join(traceback.format_exception(exc)),
+        )
+
+
+def check_loaded(
+    loaded: Loaded,
+    options: CheckOptions,
+    image: Path | None = None,
+    progress: Progress | None = None,
+) -> CheckReport:
+    """The check of a prepared level (:func:`prepare` / :func:`prepare_level`): engine,
+    findings under the settings' ``fail_on``, ``--verify`` replays, the picture. Raises
+    :class:`PaastarError` on bad input; :func:`check_file` and the Python API call it."""
+    level, problem, settings = loaded.level, loaded.problem, loaded.settings
+    spawn = options.spawn or level.spawn
+    goal: Region | None = loaded.goal
+    if options.goal is not None:
+        goal = point(options.goal, level.width, level.height)
+    target = goal.cell if goal is not None and goal.cell is not None else goal
+    if options.engine == "fast":
+        check_graph_memory(Path(level.source), problem)
+    engine = make_engine(options.engine, problem, [target] if target is not None else [], options.max_states)
+    report = check_level(
+        problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
+        max_expansions=options.max_states, progress=progress,
+    )
+    report = with_fail_on(report, settings.fail_on)
+    if options.suggest or options.suggest_unreachable:
+        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options))
+    if options.verify:
+        from .sim.verify import verify_paths
+
+        # The paths behind the verdicts, replayed under the real profile (--margin only
+        # shrinks the search's).
+        real = with_physics(problem, settings.physics)
+        report = replace(report, verify=verify_paths(real, report, engine.path))
+    if image is not None:
+        from .reporting.image import render_check, write_png_atomic
+
+        write_png_atomic(render_check(level, report, physics=problem.physics, agent=problem.agent), image)
+    return report
+
+
+def repair_names(path: Path, loaded: Loaded):
+    """How edits are named: a text level's own characters, else tile class names."""
+    from .repair import ClassNames, TextNames
+
+    if loaded.png or "#" in str(path) or path.suffix.lower() in (".tmx", ".tmj", ".ldtk", ".ldtkl", ".tscn", ".json"):
+        return ClassNames()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return ClassNames()
+    return TextNames(text, loaded.settings.text_legend().tiles)
+
+
+def repair_categories(settings_fail_on: Sequence[str], unreachable: bool) -> tuple[str, ...]:
+    """The finding categories a repair is searched for: those that fail the run, plus
+    ``unreachable`` with ``--suggest-unreachable``."""
+    cats = tuple(c for c in settings_fail_on if c != "none")
+    return (*cats, "unreachable") if unreachable and "unreachable" not in cats else cats
+
+
+def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: CheckOptions) -> tuple:
+    """``--suggest``: one repair search per finding that fails the run (and per unreachable
+    platform with ``--suggest-unreachable``), None for the others, in finding order. The
+    re-checks use the fast engine and this file's settings; the replays the real profile."""
+    from .repair import Repairer, repairable
+
+    settings, problem = loaded.settings, loaded.problem
+    replay = None
+    if options.margin:
+        def replay(level: Level) -> Problem:
+            edited = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains)
+            return with_physics(edited, settings.physics)
+
+    repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay)
+    wanted = repairable(report, repair_categories(settings.fail_on, options.suggest_unreachable))
+    return tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
 
 
 # path -------------------------------------------------------------------------------------
@@ -359,18 +473,26 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
         goal = (found.steps[-1].x, found.steps[-1].y) if found.found else loaded.goal.anchor(start)
     if goal is None:
         raise UsageError(f"{path}: no goal{marker_label(path, settings, 'goal')} in the level; give --to X,Y")
+    return RouteResult(str(path), route_loaded(loaded, start, goal, options, image), level.warnings)
+
+
+def route_loaded(
+    loaded: Loaded, start: Cell, goal: Cell, options: RouteOptions, image: Path | None = None
+) -> RouteReport:
+    """The route question on a prepared level, from ``start`` to ``goal``; :func:`route_file`
+    and the Python API call it."""
     report = analyse_route(loaded.problem, start, goal, options.max_states)
     if options.verify:
         from .sim.verify import verify_route
 
         # Replay and judge margins under the real profile: --margin only shrinks the search's.
-        real = with_physics(loaded.problem, settings.physics)
+        real = with_physics(loaded.problem, loaded.settings.physics)
         report = replace(report, verify=verify_route(real, report.paastar, trajectory=image is not None))
     if image is not None:
         from .reporting.image import render_route, write_png_atomic
 
-        write_png_atomic(render_route(level, report), image)
-    return RouteResult(str(path), report, level.warnings)
+        write_png_atomic(render_route(loaded.level, report), image)
+    return report
 
 
 # diff -------------------------------------------------------------------------------------
@@ -439,6 +561,10 @@ class Summary:
     exit_code: int
     fail_on: tuple[str, ...] = ()
     order: dict[str, int] = field(default_factory=dict)
+    # False under --no-timings: reporters leave out every measured duration (the only part
+    # of an output that differs between runs and --jobs values), so the output is
+    # byte-identical for the same inputs.
+    timings: bool = True
 
     def position(self, path: str) -> int:
         """Where ``path`` came in the user's arguments (0 when unknown)."""
@@ -446,7 +572,10 @@ class Summary:
 
 
 def exit_code(results: Sequence[Any]) -> int:
-    """2 when some file could not be checked, else 1 when some result fails the run, else 0."""
+    """3 when paastar failed on some file (a bug), else 2 when some file could not be
+    checked, else 1 when some result fails the run, else 0."""
+    if any(getattr(r, "internal", False) for r in results):
+        return EXIT_INTERNAL
     if any(getattr(r, "error", None) is not None for r in results):
         return EXIT_ERROR
     return EXIT_FAIL if any(r.failing for r in results) else EXIT_OK
@@ -464,3 +593,121 @@ def summary_fail_on(results: Sequence[FileResult], given: tuple[str, ...] | None
     for cats in per_file:
         out.extend(c for c in cats if c != "none" and c not in out)
     return tuple(out) if out else ("none",)
+
+
+# fix --------------------------------------------------------------------------------------
+
+FIX_ROUNDS = 8  # findings repaired one after another, at most
+
+
+@dataclass(frozen=True)
+class FixResult:
+    """``paastar fix``: the edits applied (in order, each with the finding it was for),
+    the check of the edited level, and the findings left without a repair."""
+
+    path: str
+    applied: tuple[tuple[str, Any], ...]  # (finding message, Suggestion)
+    report: CheckReport
+    unfixed: tuple[tuple[str, str], ...]  # (finding message, why: "no edit of <= 3 tiles found")
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def edits(self) -> tuple:
+        """Every tile edit, in the order applied."""
+        return tuple(e for _, s in self.applied for e in s.edits)
+
+    @property
+    def failing(self) -> bool:
+        """The edited level still fails the run."""
+        return self.report.failing
+
+
+def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None]:
+    """Repair ``path`` greedily: check, apply the first suggestion of the first finding
+    that fails the run (and, with ``options.suggest_unreachable``, of each unreachable
+    platform), check again, up to :data:`FIX_ROUNDS` times. Returns the result and the
+    edited file's bytes (None when nothing was edited). Text levels keep every other
+    character and line ending; PNG levels keep every other pixel and have each edited
+    tile repainted in its new class's first legend colour. Raises PaastarError."""
+    from .repair import Repairer, TextNames, apply_edits, repairable
+
+    if path.suffix.lower() in (".tmx", ".tmj"):
+        raise UsageError(f"{path}: paastar fix writes text and PNG levels; Tiled maps are not written yet")
+    settings = resolver(options.config, options.no_config).resolve(path, options.cli)
+    loaded = prepare(path, settings, options.trajectory, options.margin)
+    level, problem = loaded.level, loaded.problem
+    spawn, goal = options.spawn or level.spawn, options.goal or level.goal
+    cats = repair_categories(settings.fail_on, options.suggest_unreachable)
+    raw = path.read_bytes()
+    text = None if loaded.png else raw.decode("utf-8")
+    applied: list[tuple[str, Any]] = []
+    unfixed: list[tuple[str, str]] = []
+    skipped: set[tuple] = set()
+    report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+    for _ in range(FIX_ROUNDS):
+        todo = [f for f in repairable(report, cats) if (f.rule.id, f.cell) not in skipped]
+        if not todo:
+            break
+        names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles) if text is not None else None
+        repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names)
+        f = todo[0]
+        res = repairer.suggest(f)
+        if not res.suggestions:
+            unfixed.append((f.message, res.message))
+            skipped.add((f.rule.id, f.cell))
+            continue
+        best = res.suggestions[0]
+        applied.append((f.message, best))
+        level = apply_edits(level, best.edits)
+        problem = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains)
+        report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+    for f in repairable(report, cats):
+        if (f.rule.id, f.cell) not in skipped:
+            unfixed.append((f.message, f"not repaired within {FIX_ROUNDS} rounds"))
+    edits = [e for _, s in applied for e in s.edits]
+    data = None
+    if edits:
+        data = _text_after(text, edits).encode("utf-8") if text is not None else _png_after(path, settings, edits)
+    return FixResult(str(path), tuple(applied), report, tuple(unfixed), loaded.level.warnings), data
+
+
+def _text_after(text: str, edits) -> str:
+    """``text`` with each edit's character replaced in place (line endings kept; a short
+    row is padded with "." up to the edited column)."""
+    lines = text.splitlines(keepends=True)
+    for e in edits:
+        line = lines[e.y]
+        body = line.rstrip("\r\n")
+        end = line[len(body):]
+        if len(body) <= e.x:
+            body = body + "." * (e.x + 1 - len(body))
+        lines[e.y] = body[: e.x] + e.to + body[e.x + 1 :] + end
+    return "".join(lines)
+
+
+def _png_after(path: Path, settings: Settings, edits) -> bytes:
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    from .levels.model import Tile
+
+    legend = settings.png_legend()
+    colours: dict[int, tuple[int, int, int]] = {int(Tile.SOLID): (0, 0, 0), int(Tile.EMPTY): (255, 255, 255)}
+    firsts: dict[int, tuple[int, int, int]] = {}
+    for rgb, tile in legend.tiles.items():
+        firsts.setdefault(int(tile), rgb)
+    colours.update(firsts)
+    with Image.open(path) as img:
+        alpha = "A" in img.getbands()
+        pixels = np.array(img.convert("RGBA"))
+    n = settings.tile_size
+    for e in edits:
+        if int(e.tile) not in colours:
+            raise UsageError(f"{path}: the PNG legend has no colour for {e.to} tiles; cannot write the fix")
+        pixels[e.y * n : (e.y + 1) * n, e.x * n : (e.x + 1) * n, :3] = colours[int(e.tile)]
+        pixels[e.y * n : (e.y + 1) * n, e.x * n : (e.x + 1) * n, 3] = 255
+    out = io.BytesIO()
+    Image.fromarray(pixels if alpha else np.ascontiguousarray(pixels[..., :3])).save(out, format="PNG")
+    return out.getvalue()

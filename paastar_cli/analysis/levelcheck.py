@@ -55,10 +55,14 @@ class CheckReport:
 
     @property
     def goal_label(self) -> str:
-        """The goal as the user wrote it: ``12,3``, ``column:200``, ``edge:top; 3,4``."""
-        if self.goal_region is not None:
+        """The goal for messages: its cell ``12,3`` when it is one (a marker, a placement, a
+        cell), else the region as written: ``column:200``, ``edge:top; 3,4``."""
+        if self.goal_region is not None and self.goal_region.cell is None:
             return self.goal_region.label
         return "" if self.goal is None else f"{self.goal[0]},{self.goal[1]}"
+    # --suggest: one :class:`~paastar_cli.repair.RepairResult` (or None: not searched) per
+    # finding, in the order of ``findings``; empty without --suggest.
+    repairs: tuple = ()
 
     @property
     def ledges(self) -> list[Cell]:
@@ -68,6 +72,10 @@ class CheckReport:
     def count(self, rule_id: str) -> int:
         """How many findings of rule ``rule_id``."""
         return sum(1 for f in self.findings if f.rule.id == rule_id)
+
+    def repair_of(self, index: int):
+        """The repair search of ``findings[index]``, or None (not asked, or not searched)."""
+        return self.repairs[index] if index < len(self.repairs) else None
 
     @property
     def unknown(self) -> bool:
@@ -155,7 +163,8 @@ def check_level(
             goal_status = _goal_status(goal_reachable)
 
     engine_ms = (time.perf_counter() - t0) * 1e3
-    findings = goal_findings(goal, spawn, goal_status, region.label if region is not None else None)
+    label = region.label if region is not None and region.cell is None else None
+    findings = goal_findings(goal, spawn, goal_status, label)
     findings += platform_findings(problem, statuses, mode, spawn, goal, explain)
     stats = {
         "engine_ms": engine_ms,

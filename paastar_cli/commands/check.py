@@ -5,15 +5,12 @@ from __future__ import annotations
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import TYPE_CHECKING, Annotated, Optional
 
 import typer
 
-from ..config import parse_fail_on
-from ..errors import PaastarError, UsageError
-from ..pipeline import CheckOptions, FileResult, Summary, check_file, exit_code, summary_fail_on
-from ..search.filters import DEFAULT_TRAJECTORY
-from ..search.problem import DEFAULT_MAX_EXPANSIONS
+from ..defaults import DEFAULT_MAX_EXPANSIONS, DEFAULT_TRAJECTORY
+from ..errors import PaastarError, UsageError, debug_enabled
 from .common import (
     Agent,
     Bottom,
@@ -46,12 +43,17 @@ from .common import (
 )
 from .inputs import expand, run_all
 
+if TYPE_CHECKING:  # the pipeline (and the search under it) loads when a check runs, not for --help
+    from ..pipeline import CheckOptions, FileResult
+
 
 def fail_on_categories(values: list[str] | None) -> tuple[str, ...] | None:
     """The --fail-on flags as categories; ``None`` when none was given (the configuration,
     else the default, decides)."""
     if not values:
         return None
+    from ..config import parse_fail_on
+
     try:
         return parse_fail_on(values)
     except ValueError as exc:
@@ -68,6 +70,8 @@ class _Job:
 
 
 def _check_one(job: _Job, progress=None) -> FileResult:
+    from ..pipeline import check_file
+
     return check_file(job.path, job.options, job.image, progress)
 
 
@@ -83,13 +87,17 @@ def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) 
         return {}
     if not image_dir.is_dir():
         raise UsageError(f"{image_dir}: --image-dir must be an existing directory")
+    from ..levels import split_level_name
+
     out: dict[Path, Path] = {}
     used: set[str] = set()
     for f in files:
-        name = f"{f.stem}.png"
+        world, level = split_level_name(f)  # world.ldtk#Level_0 -> world-Level_0.png
+        stem = f"{world.stem}-{level}" if level else f.stem
+        name = f"{stem}.png"
         i = 2
         while name in used:  # the same stem in two folders: keep both pictures
-            name = f"{f.stem}-{i}.png"
+            name = f"{stem}-{i}.png"
             i += 1
         used.add(name)
         out[f] = image_dir / name
@@ -151,10 +159,30 @@ def check(
     trajectory: Trajectory = DEFAULT_TRAJECTORY,
     margin: Margin = 0.0,
     verify: Verify = False,
+    suggest: Annotated[
+        bool,
+        typer.Option(
+            "--suggest",
+            help="For each finding that fails the run, up to three ranked repairs: the fewest tile "
+            "edits that remove it and make no new finding, re-checked and replayed in the simulator.",
+        ),
+    ] = False,
+    suggest_unreachable: Annotated[
+        bool,
+        typer.Option("--suggest-unreachable", help="--suggest, also for every unreachable platform."),
+    ] = False,
     jobs: Annotated[
         int,
         typer.Option("--jobs", "-j", min=1, help="Check files in N worker processes (output order stays the input order)."),
     ] = 1,
+    no_timings: Annotated[
+        bool,
+        typer.Option(
+            "--no-timings",
+            help="Leave measured durations out of the output: the same inputs then give "
+            "byte-identical output on every run and for every --jobs.",
+        ),
+    ] = False,
 ) -> None:
     """Validate whole levels: goal reachability, unreachable platforms, soft-locks, and the
     exact jump that physics forbids.
@@ -164,10 +192,11 @@ def check(
 
     Exit code 0 when nothing fails the run, 1 when a finding does (see --fail-on), 2 for
     usage errors or when a file could not be loaded or configured (the other files are
-    still checked). A LEVEL may be a file, a directory (its level files, recursively) or a
+    still checked), 3 when paastar itself failed on a file (a bug: please report it). A LEVEL may be a file, a directory (its level files, recursively) or a
     quoted glob such as 'levels/**/*.txt'.
     """
     from ..analysis.engines import ENGINES
+    from ..pipeline import CheckOptions, Summary, exit_code, summary_fail_on
 
     try:
         reporter = get_reporter(fmt)
@@ -186,6 +215,7 @@ def check(
     options = CheckOptions(
         cli=cli, config=config, no_config=no_config, all_pairs=all_pairs,
         engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
+        suggest=suggest, suggest_unreachable=suggest_unreachable,
     )
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []
@@ -201,7 +231,11 @@ def check(
             outcomes = (_check_one(job, progress(str(job.path))) for job in work)
         for outcome in outcomes:
             echo_warnings(outcome.warnings)
-            if outcome.error is not None:
+            if outcome.internal:
+                if debug_enabled() and outcome.traceback:
+                    typer.echo(outcome.traceback.rstrip(), err=True)
+                typer.echo(outcome.error, err=True)
+            elif outcome.error is not None:
                 typer.echo(f"error: {outcome.error}", err=True)
             results.append(outcome)
     summary = Summary(
@@ -209,6 +243,7 @@ def check(
         exit_code=exit_code(results),
         fail_on=summary_fail_on(results, categories),
         order={str(f): i for i, f in enumerate(level_files)},
+        timings=not no_timings,
     )
     reporter.write(results, summary, sys.stdout)
     raise typer.Exit(summary.exit_code)

@@ -13,6 +13,7 @@ from ..errors import ConfigError
 from ..levels.image import PngLegend, format_rgb
 from ..levels.model import Tile
 from ..levels.text import DEFAULT_LEGEND, TextLegend
+from .names import legend_names as legend_names  # re-exported
 from .schema import DEFAULT_LEGEND_NAME, MARKERS, TILE_CLASSES, Sourced
 
 if TYPE_CHECKING:
@@ -133,11 +134,6 @@ def marker_chars(value: Any, colour: bool = False) -> tuple[Any, ...]:
             return parse_spec(list(value) if isinstance(value, tuple) else value, "spawn").markers
         except GoalError:
             return ()
-
-
-def legend_names() -> list[str]:
-    """The legend names ``legend =`` and ``--legend`` take: ``default`` and the presets."""
-    return [DEFAULT_LEGEND_NAME, *presets.LEGENDS]
 
 
 def _char(marker: Any) -> str:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
@@ -22,6 +23,8 @@ from .legends import legend_names, marker_chars
 from .schema import (
     DEFAULT_LEGEND_NAME,
     DEFAULT_PROFILE,
+    EDITOR_FORMATS,
+    EDITOR_KEYS,
     MARKERS,
     OVERRIDE_KEYS,
     PAIRS,
@@ -32,6 +35,7 @@ from .schema import (
     Sourced,
     _marker,
     _members,
+    check_editor_value,
     check_physics_value,
     check_spec,
     parse_fail_on,
@@ -64,6 +68,7 @@ class Override:
     legend: LegendTable | None = None
     spawn: Sourced | None = None  # a spawn spec (paastar_cli/goals.py)
     goal: Sourced | None = None  # a goal spec
+    editors: Mapping[str, Mapping[str, Sourced]] = field(default_factory=dict)  # [ldtk] ...
 
     def matches(self, relative: str | None, name: str) -> bool:
         for p in self.patterns:
@@ -85,6 +90,7 @@ class ConfigFile:
     physics: PhysicsTable = field(default_factory=PhysicsTable)
     profiles: Mapping[str, PhysicsTable] = field(default_factory=dict)
     legend: LegendTable | None = None
+    editors: Mapping[str, Mapping[str, Sourced]] = field(default_factory=dict)  # format -> key
     overrides: tuple[Override, ...] = ()
     spawn: Sourced | None = None  # a spawn spec for every level (over the legend's)
     goal: Sourced | None = None  # a goal spec for every level
@@ -154,6 +160,8 @@ class _Reader:
                 kw["overrides"] = self.overrides(v, k, top)
             elif c in ("spawn", "goal"):
                 kw[c] = self.sourced(self.spec(v, c, self.key(k)), "", k)
+            elif c in EDITOR_FORMATS:
+                kw.setdefault("editors", {})[c] = self.editor_table(v, k)
             else:
                 hint = " — physics settings go in [physics]" if c in PHYSICS_KEYS else ""
                 raise self.unknown("", k, TOP_KEYS, hint)
@@ -233,6 +241,18 @@ class _Reader:
                     self.key(table, name), f"must be a table of physics settings, got {body!r}"
                 )
             out[name] = self.physics_table(body, f"{table}.{name}")
+        return out
+
+    def editor_table(self, value: Any, table: str, source: str | None = None) -> dict[str, Sourced]:
+        """``[ldtk]``, ``[godot]`` or ``[ogmo]``: layer, values, spawn, goal."""
+        out: dict[str, Sourced] = {}
+        for c, (k, v) in self.entries(value, table).items():
+            if c not in EDITOR_KEYS:
+                raise self.unknown(table, k, EDITOR_KEYS)
+            try:
+                out[c] = self.sourced(check_editor_value(c, v), table, k, source)
+            except ValueError as exc:
+                raise self.error(self.key(table, k), str(exc)) from None
         return out
 
     def legend(self, value: Any, table: str, source: str | None = None) -> LegendTable:
@@ -359,6 +379,8 @@ class _Reader:
                     kw["legend"] = self.legend(v, f"{path}.{k}", source=label)
                 elif c in ("spawn", "goal"):
                     kw[c] = self.sourced(self.spec(v, c, self.key(path, k)), path, k, label)
+                elif c in EDITOR_FORMATS:
+                    kw.setdefault("editors", {})[c] = self.editor_table(v, f"{path}.{k}", label)
                 elif c in PHYSICS_KEYS:
                     physics[c] = (k, v)
                 else:
@@ -382,8 +404,17 @@ def _display(path: Path, cwd: Path | None = None) -> str:
     return str(path)
 
 
+MAX_CONFIG_BYTES = 4 * 1024 * 1024  # a configuration (or pyproject.toml) larger than this is refused
+
+
 def _parse_toml(path: Path, display: str) -> dict[str, Any]:
     try:
+        st = os.stat(path)
+        if stat.S_ISREG(st.st_mode) and st.st_size > MAX_CONFIG_BYTES:
+            raise ConfigError(f"{display}: {st.st_size:,} bytes; paastar reads at most {MAX_CONFIG_BYTES:,}")
+        if not stat.S_ISREG(st.st_mode) and not stat.S_ISDIR(st.st_mode):
+            # a FIFO would block the read forever; a device could be endless
+            raise ConfigError(f"{display}: not a regular file")
         raw = path.read_bytes()
     except FileNotFoundError:
         raise ConfigError(f"{display}: no such file") from None
@@ -397,6 +428,10 @@ def _parse_toml(path: Path, display: str) -> dict[str, Any]:
         raise ConfigError(f"{display}: not UTF-8 text") from None
     try:
         return tomllib.loads(text)
+    except RecursionError:
+        # tomllib parses nested arrays and inline tables recursively: `a = [[[...]]]` 500 deep
+        # overflows the stack (issue 17). No real configuration nests beyond a few levels.
+        raise ConfigError(f"{display}: invalid TOML: values nested too deeply") from None
     except tomllib.TOMLDecodeError as exc:
         msg = " ".join(str(exc).split())
         m = re.match(r"^(.*) \(at line (\d+), column (\d+)\)$", msg)

@@ -90,7 +90,19 @@ def _platform(ps) -> dict[str, Any]:
     }
 
 
-def _finding(f) -> dict[str, Any]:
+def repair_dict(res) -> dict[str, Any]:
+    """A finding's repair search: the outcome line and how far it went."""
+    return {
+        "message": res.message,
+        "screened": res.screened,
+        "rechecked": res.rechecked,
+        "max_edits": res.max_edits,
+        "exhausted": res.exhausted,
+        "time_ms": round(res.elapsed_ms, 3),
+    }
+
+
+def _finding(f, repair=None) -> dict[str, Any]:
     out: dict[str, Any] = {
         "rule": f.rule.id,
         "name": f.rule.name,
@@ -108,11 +120,20 @@ def _finding(f) -> dict[str, Any]:
             "route": [_cell(c) for c in e.route],
             "impossible_jumps": [impossible_jump(j) for j in e.impossible_jumps],
         }
+    if repair is not None:
+        out["suggestions"] = [s.to_json() for s in repair.suggestions]
+        out["repair"] = repair_dict(repair)
     return out
 
 
-def check_file_dict(r) -> dict[str, Any]:
-    """One file's ``check`` result (see :class:`paastar_cli.analysis.levelcheck.CheckReport`)."""
+def is_timing(key: str) -> bool:
+    """A stats key that is a measured duration (``engine_ms``, ``graph_ms``, ...)."""
+    return key.endswith("_ms") or key.endswith("_s")
+
+
+def check_file_dict(r, timings: bool = True) -> dict[str, Any]:
+    """One file's ``check`` result (see :class:`paastar_cli.analysis.levelcheck.CheckReport`);
+    without the measured durations when ``timings`` is false (``--no-timings``)."""
     seen: set[tuple] = set()
     jumps = []
     for f in r.findings:
@@ -142,8 +163,12 @@ def check_file_dict(r) -> dict[str, Any]:
         "softlocks": [_platform(ps) for ps in r.platforms if ps.softlock],
         "platforms": [_platform(ps) for ps in r.platforms],
         "impossible_jumps": jumps,
-        "findings": [_finding(f) for f in r.findings],
-        "stats": {k: (round(v, 3) if isinstance(v, float) else v) for k, v in r.stats.items()},
+        "findings": [_finding(f, r.repair_of(i)) for i, f in enumerate(r.findings)],
+        "stats": {
+            k: (round(v, 3) if isinstance(v, float) else v)
+            for k, v in r.stats.items()
+            if timings or not is_timing(k)
+        },
     }
     if r.verify is not None:
         out["verify"] = r.verify.to_json()
@@ -155,7 +180,9 @@ def check_file_dict(r) -> dict[str, Any]:
 def check_dict(results, summary) -> dict[str, Any]:
     """The ``check`` document: one object per file in the user's order, and the summary."""
     files = [
-        check_file_dict(r.report) if r.report is not None else {"path": r.path, "ok": False, "error": r.error}
+        check_file_dict(r.report, getattr(summary, "timings", True))
+        if r.report is not None
+        else {"path": r.path, "ok": False, "error": r.error}
         for r in results
     ]
     reports = [r.report for r in results if r.report is not None]

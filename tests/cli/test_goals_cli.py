@@ -145,15 +145,26 @@ def test_move_flags_have_no_pairs_over_the_configuration(cli, tmp_path: Path) ->
 
 
 def test_the_check_picture_shows_a_goal_region(cli, tmp_path: Path) -> None:
-    level = write(tmp_path, PIT)
+    level_path = write(tmp_path, PIT)
     out = tmp_path / "check.png"
-    r = cli("check", level, "--goal", "column:9", "--bottom", "pit", "--image", out)
+    r = cli("check", level_path, "--goal", "column:9", "--bottom", "pit", "--image", out)
     assert r.exit_code == EXIT_OK, r.output
-    image = Image.open(out).convert("RGB")
-    from paastar_cli.reporting.canvas import GOAL_EDGE_RGB, choose_scale
+    assert Image.open(out).size[0] > 0
+    # The same picture through the canvas, whose cell boxes say where each cell is drawn.
+    from paastar_cli.config import CommandLine, resolve
+    from paastar_cli.pipeline import CheckOptions, check_loaded, prepare
+    from paastar_cli.reporting.canvas import GOAL_EDGE_RGB
+    from paastar_cli.reporting.check_picture import check_canvas
 
-    s = choose_scale(10, 5)
-    # The region's outline runs down the whole of column 9, rows 0 to 4.
-    column = [image.getpixel((9 * s + 1, y * s + s // 2)) for y in range(5)]
-    assert all(px == GOAL_EDGE_RGB for px in column), column
-    assert image.getpixel((5 * s + 1, 1 * s + s // 2)) != GOAL_EDGE_RGB
+    cli_flags = CommandLine.from_flags(goal="column:9", bottom="pit")
+    settings = resolve(level_path, None, cli_flags)
+    loaded = prepare(level_path, settings)
+    report = check_loaded(loaded, CheckOptions(cli=cli_flags))
+    canvas = check_canvas(loaded.level, report)
+    image = canvas.image.convert("RGB")
+    # The region's outline runs down the whole of column 9, rows 0 to 4; not column 5.
+    for y in range(5):
+        left, top, right, bottom = canvas.box((9, y))
+        assert image.getpixel((left + 1, (top + bottom) // 2)) == GOAL_EDGE_RGB, y
+    left, top, right, bottom = canvas.box((5, 1))
+    assert image.getpixel((left + 1, (top + bottom) // 2)) != GOAL_EDGE_RGB
