@@ -10,13 +10,13 @@ read. A cell's class comes from the tile layers:
   tileset tile has the bool property ``solid`` = true, in any tile layer. A name passed
   explicitly must exist.
 * **Tile properties** (bool custom properties of the tileset's tile, names matched
-  case-insensitively): ``hazard`` = true makes the cell HAZARD and ``one_way`` (or
-  ``one-way``) = true makes it ONE_WAY, in whichever tile layer the tile is placed; in the
-  collision layer they override the layer's plain solidity, and so does ``solid`` = false.
-  On one tile, hazard beats one-way beats solid. A property with one of these names that is
-  not a bool is ignored with a warning.
-* **Several layers on one cell**: the strongest class wins, HAZARD > SOLID > ONE_WAY >
-  EMPTY. Layer visibility is ignored (collision layers are often hidden in the editor), and
+  case-insensitively): ``hazard`` = true makes the cell HAZARD, ``ladder`` = true makes it
+  LADDER and ``one_way`` (or ``one-way``) = true makes it ONE_WAY, in whichever tile layer
+  the tile is placed; in the collision layer they override the layer's plain solidity, and
+  so does ``solid`` = false. On one tile, hazard beats ladder beats one-way beats solid. A
+  property with one of these names that is not a bool is ignored with a warning.
+* **Several layers on one cell**: the strongest class wins, HAZARD > SOLID > LADDER >
+  ONE_WAY > EMPTY. Layer visibility is ignored (collision layers are often hidden in the editor), and
   so are tile-layer offsets (with a warning).
 
 Spawn and goal are the objects named ``spawn`` and ``goal`` (case-insensitive) in any
@@ -69,8 +69,8 @@ SUFFIXES = (".tmx", ".tmj")
 _GID_MASK = 0x0FFFFFFF
 
 # Ranks for combining layers: the strongest class on a cell wins.
-_EMPTY, _ONE_WAY, _SOLID, _HAZARD = 0, 1, 2, 3
-_RANK_TILE = np.array([Tile.EMPTY, Tile.ONE_WAY, Tile.SOLID, Tile.HAZARD], dtype=np.uint8)
+_EMPTY, _ONE_WAY, _LADDER, _SOLID, _HAZARD = 0, 1, 2, 3, 4
+_RANK_TILE = np.array([Tile.EMPTY, Tile.ONE_WAY, Tile.LADDER, Tile.SOLID, Tile.HAZARD], dtype=np.uint8)
 
 # What a map may make us read (issue 17, "decompression before trust"): the map file and each
 # file it names (tilesets, object templates) at most these many bytes, and the tile data of
@@ -82,7 +82,10 @@ MAX_LAYER_TILES = 4 * MAX_CELLS
 # Pseudo-file systems whose entries may look like regular files (/proc/self/environ does).
 _PSEUDO_ROOTS = ("/proc", "/sys", "/dev")
 
-_PROPERTY_NAMES = {"solid": "solid", "one_way": "one_way", "one-way": "one_way", "hazard": "hazard"}
+_PROPERTY_NAMES = {
+    "solid": "solid", "one_way": "one_way", "one-way": "one_way", "hazard": "hazard",
+    "ladder": "ladder",
+}
 _EPS = 1e-9  # in tiles: absorbs float noise in object coordinates at tile edges
 
 
@@ -475,12 +478,15 @@ class _Flags:
     solid: bool | None = None
     one_way: bool = False
     hazard: bool = False
+    ladder: bool = False
 
     def rank(self, role: str) -> int:
         """``role``: 'collision' (the collision layer), 'props' (no collision layer: any
         layer), 'overlay' (another layer beside a collision layer: only one-way/hazard)."""
         if self.hazard:
             return _HAZARD
+        if self.ladder:
+            return _LADDER
         if self.one_way:
             return _ONE_WAY
         if role == "collision":
@@ -546,6 +552,7 @@ class _Tiles:
             solid=values.get("solid"),
             one_way=values.get("one_way", False),
             hazard=values.get("hazard", False),
+            ladder=values.get("ladder", False),
         )
 
 

@@ -470,3 +470,25 @@ def test_the_same_xml_named_txt_is_read_as_text(tmp_path):
     path.write_bytes((EXAMPLE / "level.tmx").read_bytes())
     with pytest.raises(LevelError, match="unknown character"):
         load_level(path)
+
+
+def test_a_ladder_property_makes_ladder_cells(tmp_path):
+    # The embedded-tileset map above, with tile 2 a ladder instead of a one-way platform.
+    tmj = json.loads((EXAMPLE / "level.tmj").read_text())
+    tmj["tilesets"] = [
+        {
+            "columns": 2, "firstgid": 1, "image": "x.png", "imageheight": 16, "imagewidth": 32,
+            "margin": 0, "name": "inline", "spacing": 0, "tilecount": 2, "tileheight": 16,
+            "tilewidth": 16,
+            "tiles": [{"id": 1, "properties": [{"name": "Ladder", "type": "bool", "value": True}]}],
+        }
+    ]
+    tmj["layers"][0]["data"] = [min(g, 2) for g in tmj["layers"][0]["data"]]
+    tmj["layers"][1]["data"] = [0] * (30 * 12)
+    path = tmp_path / "ladder.tmj"
+    path.write_text(json.dumps(tmj))
+    level = load_tiled(path)
+    example = load_tiled(EXAMPLE / "level.tmj")
+    was = (example.tiles == Tile.ONE_WAY) | (example.tiles == Tile.HAZARD)
+    assert was.any() and (level.tiles[was] == Tile.LADDER).all()
+    assert (level.tiles[~was] == example.tiles[~was]).all()
