@@ -96,9 +96,11 @@ class BodyGrid:
     # the body holds it up like a one-way top (the top of a ladder is a floor).
     climb: np.ndarray = None  # type: ignore[assignment]
     hang: np.ndarray = None  # type: ignore[assignment]
+    # Springs (filter ``spring``): clear positions whose only support is a spring cell.
+    spring_below: np.ndarray = None  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
-        for name in ("hazard", "one_way_below", "hazard_cells", "one_way_cells", "climb", "hang"):
+        for name in ("hazard", "one_way_below", "hazard_cells", "one_way_cells", "climb", "hang", "spring_below"):
             if getattr(self, name) is None:
                 object.__setattr__(self, name, np.zeros_like(self.valid, dtype=bool))
         if self.clear is None:
@@ -150,8 +152,12 @@ class BodyGrid:
         else:
             one_way_below = np.zeros_like(valid)
         # Support: the row under the body, y + 1, columns x .. x+w-1.
+        # A spring is solid (it blocks the body) but holds nothing up: a body whose only
+        # support is springs bounces (``spring_below``, filter ``spring``).
+        springs = level.spring
+        holds = solid & ~springs if springs.any() else solid
         support_row = np.zeros_like(solid)
-        support_row[:-1] = solid[1:]
+        support_row[:-1] = holds[1:]
         support_row[-1] = bottom == BottomEdge.FLOOR
         support = (_box_sum(support_row, w, 1) > 0) | one_way_below
         clear = valid & ~hazard
@@ -169,13 +175,20 @@ class BodyGrid:
         ground = clear & support
         hang = climb & ~ground
         ground = ground | climb
-        for a in (valid, ground, hazard, one_way_below, clear, hazard_cells, one_way, climb, hang):
+        if springs.any():
+            spring_row = np.zeros_like(springs)
+            spring_row[:-1] = springs[1:]
+            spring_below = clear & ~ground & (_box_sum(spring_row, w, 1) > 0)
+        else:
+            spring_below = np.zeros_like(valid)
+        for a in (valid, ground, hazard, one_way_below, clear, hazard_cells, one_way, climb, hang, spring_below):
             a.setflags(write=False)
         build_ms = (time.perf_counter() - start) * 1000.0
         return cls(
             width=w, height=h, valid=valid, ground=ground, bottom=bottom, build_ms=build_ms,
             hazard=hazard, one_way_below=one_way_below, clear=clear,
             hazard_cells=hazard_cells, one_way_cells=one_way, climb=climb, hang=hang,
+            spring_below=spring_below,
         )
 
     @property

@@ -34,6 +34,7 @@ from .common import (
     TileSize,
     Trajectory,
     Verify,
+    SpringHeight,
     Wrap,
     check_output,
     echo_warnings,
@@ -145,6 +146,7 @@ def check(
     climb_speed: ClimbSpeed = None,
     drop_through: DropThrough = None,
     wrap: Wrap = None,
+    spring_height: SpringHeight = None,
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[

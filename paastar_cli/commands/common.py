@@ -114,6 +114,14 @@ DropThrough = Annotated[
         help="Down + jump falls through a one-way platform [default: no].",
     ),
 ]
+SpringHeight = Annotated[
+    Optional[float],
+    typer.Option(
+        "--spring-height",
+        show_default=False,
+        help="Cells a spring tile throws the agent up [default: 7].",
+    ),
+]
 Wrap = Annotated[
     Optional[str],
     typer.Option(
@@ -242,7 +250,7 @@ SHARED_OPTIONS = (
     "jump_speed", "factor", "bottom", "tile_size",
 )
 # The moves' settings (search/moves.py): commands without them pass None (not given).
-MOVE_OPTIONS = ("climb_speed", "drop_through", "wrap")
+MOVE_OPTIONS = ("climb_speed", "drop_through", "wrap", "spring_height")
 
 
 def shared_options(params: dict[str, Any], **extra: Any) -> CommandLine:
@@ -275,7 +283,7 @@ def command_line(
                 check_spec(value, role)
             except ValueError as exc:
                 raise UsageError(f"--{role}: {exc}") from None
-    for key in ("climb_speed", "wrap"):
+    for key in ("climb_speed", "wrap", "spring_height"):
         if physics.get(key) is not None:
             try:
                 check_physics_value(key, physics[key])

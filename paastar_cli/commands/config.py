@@ -36,6 +36,7 @@ from .common import (
     Profile,
     RunSpeed,
     TileSize,
+    SpringHeight,
     Wrap,
     fail,
     resolver,
@@ -162,6 +163,7 @@ def config(
     climb_speed: ClimbSpeed = None,
     drop_through: DropThrough = None,
     wrap: Wrap = None,
+    spring_height: SpringHeight = None,
     fmt: Annotated[
         str, typer.Option("--format", "-f", help=f"Output format: {', '.join(FORMATS)}.")
     ] = "table",

@@ -33,6 +33,7 @@ from .common import (
     TileSize,
     Trajectory,
     Verify,
+    SpringHeight,
     Wrap,
     check_output,
     echo_warnings,
@@ -67,6 +68,7 @@ def path(
     climb_speed: ClimbSpeed = None,
     drop_through: DropThrough = None,
     wrap: Wrap = None,
+    spring_height: SpringHeight = None,
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[

@@ -166,6 +166,7 @@ class Settings:
         return Moves(
             drop_through=bool(self.physics_value("drop_through")),
             wrap=str(self.physics_value("wrap")),
+            spring_height=float(self.physics_value("spring_height")),
         )
 
     def png_legend(self) -> PngLegend:

@@ -27,6 +27,7 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     tile_size = 1                     # PNG pixels per cell
     climb_speed = 4.0                 # cells/s up and down a ladder (the simulator's clock)
     drop_through = false              # down + jump falls through a one-way platform
+    spring_height = 7.0               # cells a spring tile throws the agent up
     wrap = "none"                     # none | horizontal | vertical | both (leave one side,
                                       # enter the opposite one)
 
@@ -96,11 +97,12 @@ CONFIG_FILE = "paastar.toml"
 PYPROJECT = "pyproject.toml"
 
 # The moves of issue 11 (paastar_cli/search/moves.py), set like the physics keys.
-MOVE_KEYS = ("climb_speed", "drop_through", "wrap")
+MOVE_KEYS = ("climb_speed", "drop_through", "wrap", "spring_height")
 MOVE_DEFAULTS: dict[str, Any] = {
     "climb_speed": 4.0,  # cells/s; only the simulator's clock reads it
     "drop_through": False,
     "wrap": "none",
+    "spring_height": 7.0,  # cells a spring throws the agent up: twice the default jump
 }
 BOOLEAN_KEYS = ("drop_through",)  # --X / --no-X on the command line
 
@@ -226,6 +228,8 @@ def check_physics_value(key: str, value: Any) -> Any:
         return value
     if key == "climb_speed":
         return _positive(value, "cells/s")
+    if key == "spring_height":
+        return _positive(value, "cells")
     if key in BOOLEAN_KEYS:
         if not isinstance(value, bool):
             raise ValueError(f"must be true or false, got {value!r}")

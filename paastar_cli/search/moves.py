@@ -7,7 +7,9 @@
   (``filters/drop_through.py``: ``one-way-drop-through`` replaces ``one-way-platform`` in
   the grounded chain, ``drop-through`` starts the fall below the platform's top);
 * ``wrap`` (``none`` by default): leaving one side enters the opposite side
-  (``filters/wrap.py``, a post-filter, and :class:`~paastar_cli.search.wrap.WrappedProblem`).
+  (``filters/wrap.py``, a post-filter, and :class:`~paastar_cli.search.wrap.WrappedProblem`);
+* springs (tile class ``spring``; ``spring_height``, cells): arriving on one bounces the agent
+  (``filters/spring.py``, a post-filter, added only on a level that has a spring).
 
 :func:`with_moves` adds them to any chain set (paper or exact), so every trajectory mode
 and both engines see the same moves; :func:`make_problem` builds the problem the settings
@@ -22,6 +24,7 @@ from ..levels.model import BottomEdge, Level, TopEdge
 from ..physics import PhysicsProfile
 from .chains import ChainSet
 from .filters import get
+from .filters.spring import DEFAULT_SPRING_HEIGHT, Spring
 from .filters.wrap import WRAPS
 from .problem import Problem
 from .state import GROUNDED
@@ -34,6 +37,8 @@ class Moves:
 
     drop_through: bool = False
     wrap: str = "none"
+    spring_height: float = DEFAULT_SPRING_HEIGHT  # cells
+    springs: bool = False  # the level has springs (make_problem decides)
 
     def __post_init__(self) -> None:
         if self.wrap not in WRAPS:
@@ -72,7 +77,9 @@ def with_moves(base: ChainSet, moves: Moves = Moves()) -> ChainSet:
                 if moves.drop_through:
                     out.append(drop_start)
         chains.append(tuple(out))
-    post = tuple(f for f in base.post if f.id != "wrap")
+    post = tuple(f for f in base.post if f.id not in ("wrap", "spring"))
+    if moves.springs:
+        post = (*post, Spring(moves.spring_height))
     if moves.wrap != "none":
         post = (*post, get("wrap"))
     return ChainSet(chains=tuple(chains), post=post)  # type: ignore[arg-type]
@@ -91,8 +98,12 @@ def make_problem(
     """The search problem for these settings: a :class:`Problem`, or a
     :class:`~paastar_cli.search.wrap.WrappedProblem` when the map wraps; the chains (the
     paper's by default) get the moves' filters."""
+    from dataclasses import replace
+
     from .chains import PAPER
 
+    if bool(level.spring.any()) != moves.springs:
+        moves = replace(moves, springs=bool(level.spring.any()))
     chainset = with_moves(PAPER if chains is None else chains, moves)
     if moves.wrap != "none":
         from .wrap import WrappedProblem

@@ -138,14 +138,17 @@ class CheckVerification:
 
 def unsimulated_move(problem, result) -> str | None:
     """The move of ``result``'s path the simulator does not model yet, or ``None``: a climb
-    (a state on a ladder position), a drop through a one-way platform, or any path on a map
-    that wraps. Replaying such a path would report a failure the model does not have."""
+    (a state on a ladder position), a bounce off a spring, a drop through a one-way platform,
+    or any path on a map that wraps. Replaying such a path would report a failure the model does not have."""
     if getattr(problem.ctx, "wrap", None) is not None:
         return "wrap"
     climb = getattr(problem.body, "climb", None)
     states = result.fine_path
     if climb is not None and climb.any() and any(climb[s[1], s[0]] for s in states):
         return "ladder"
+    springs = getattr(problem.body, "spring_below", None)
+    if springs is not None and springs.any() and any(springs[s[1], s[0]] for s in states):
+        return "spring"
     drop = any(f.id == "drop-through" for chain in problem.chains.chains for f in chain)
     if drop:
         below = problem.body.one_way_below

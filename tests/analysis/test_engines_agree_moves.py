@@ -23,7 +23,7 @@ from paastar_cli.search.moves import Moves, make_problem
 
 def with_moves_tiles(level: Level, seed: int) -> Level:
     """``level`` with a few ladders (down from a floating platform, or standing on the
-    ground) and one-way platforms added where there was air."""
+    ground) and one-way platforms added where there was air, and a few springs."""
     rng = random.Random(seed)
     tiles = level.tiles.copy()
     h, w = tiles.shape
@@ -37,6 +37,11 @@ def with_moves_tiles(level: Level, seed: int) -> Level:
         x, y, n = rng.randrange(w), rng.randrange(2, h - 2), rng.randint(2, 4)
         row = tiles[y, x : x + n]
         row[row == Tile.EMPTY] = Tile.ONE_WAY
+    for _ in range(max(1, w // 14)):  # springs: a solid cell of the top of the ground
+        x = rng.randrange(w)
+        ys = np.flatnonzero(tiles[:, x] == Tile.SOLID)
+        if len(ys):
+            tiles[ys[0], x] = Tile.SPRING
     return Level(tiles=tiles, source=level.source, spawn=level.spawn, goal=level.goal)
 
 

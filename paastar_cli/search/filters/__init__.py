@@ -26,6 +26,7 @@ from .ladder import Ladder
 from .momentum import MomentumPreservation
 from .one_way_platform import OneWayPlatform
 from .transition_to_ground import TransitionToGround
+from .spring import Spring
 from .valid_cell import ValidCell
 from .wrap import Wrap
 
@@ -50,6 +51,7 @@ _FILTERS: dict[str, Filter] = {
         OneWayDropThrough(),
         DropThroughStart(),
         Wrap(),
+        Spring(),
     )
 }
 

@@ -29,6 +29,7 @@ IDS = {
     "one-way-drop-through",
     "drop-through",
     "wrap",
+    "spring",
 }
 
 
@@ -161,7 +162,8 @@ def test_every_filter_declares_its_hooks_on_the_base_class():
     }
     # drop-through starts an air time below its take-off cell, which the arc filters' batch
     # forms (take-off = the origin) cannot express: with it the graph is built scalar.
-    assert all(filters.get(fid).has_batch or filters.get(fid).grid_free for fid in IDS - {"drop-through"})
+    # spring starts a new air time where it bounces: the same, on levels with springs.
+    assert all(filters.get(fid).has_batch or filters.get(fid).grid_free for fid in IDS - {"drop-through", "spring"})
     assert not filters.get("drop-through").has_batch
 
 
