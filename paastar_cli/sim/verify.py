@@ -152,7 +152,7 @@ def unsimulated_move(problem, result) -> str | None:
     drop = any(f.id == "drop-through" for chain in problem.chains.chains for f in chain)
     if drop:
         below = problem.body.one_way_below
-        for a, b in zip(states, states[1:]):
+        for a, b in zip(states, states[1:], strict=False):
             if b[0] == a[0] and b[1] == a[1] + 1 and below[a[1], a[0]] and problem.ctx.is_ground(a[0], a[1]):
                 return "drop-through"
     return None
