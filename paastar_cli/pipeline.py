@@ -158,7 +158,10 @@ def with_physics(problem: Problem, physics: PhysicsProfile) -> Problem:
     if wrap is not None:  # a map that wraps keeps its geometry (search/wrap.py)
         from .search.filters.wrap import WrapContext
 
-        ctx = WrapContext(problem.body, ctx.physics, problem.factor, wrap=wrap)
+        ctx = WrapContext(
+            problem.body, ctx.physics, problem.factor, wrap=wrap,
+            take_off_mask=getattr(problem.ctx, "take_off_mask", None),
+        )
     other.ctx = ctx
     return other
 

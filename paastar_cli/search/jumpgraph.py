@@ -67,6 +67,14 @@ class GroundGraph:
         return set(zip(self.src.tolist(), self.dst.tolist()))
 
 
+def take_offs(problem: Problem) -> np.ndarray:
+    """Flat indices of the ground positions the graph starts air times from: every one, or on
+    a map that wraps only those of the middle copy (``WrappedProblem.take_off_mask``: every
+    landing is folded there, so the other copies' nodes could never be reached)."""
+    mask = getattr(problem, "take_off_mask", None)
+    return np.flatnonzero((problem.body.ground if mask is None else mask).ravel())
+
+
 def reach_from(adj: dict[int, list[int]], sources: Iterable[int]) -> set[int]:
     seen = set(sources)
     todo = deque(seen)
@@ -116,7 +124,7 @@ def build_scalar(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     t0 = time.perf_counter()
     ctx = problem.ctx
     w = ctx.width
-    ground = np.flatnonzero(problem.body.ground.ravel())
+    ground = take_offs(problem)
     watch_set = {int(c) for c in watch}
     pairs: set[tuple[int, int]] = set()
     watched: dict[int, set[int]] = {c: set() for c in watch_set}
@@ -234,7 +242,7 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     t0 = time.perf_counter()
     grid = BatchGrid(problem)
     ctx = problem.ctx
-    ground_flat = np.flatnonzero(problem.body.ground.ravel())
+    ground_flat = take_offs(problem)
     watch_flat = sorted(int(c) for c in watch)
     watch_padded = grid.to_padded(np.array(watch_flat, dtype=np.int64)) if watch_flat else None
     watched: dict[int, set[int]] = {c: set() for c in watch_flat}

@@ -101,6 +101,13 @@ class WrappedProblem(Problem):
         )
         self.ctx = WrapContext(self.body, physics.scaled(n), n, caches=self.caches, wrap=geo)
         self.moves = expanded_moves(self.chains, self.ctx)
+        # The jump graph's take-offs: the middle copy's ground positions (search/jumpgraph.py).
+        mask = np.zeros_like(self.body.ground)
+        ys = slice(geo.y0, geo.y0 + geo.period_y) if geo.period_y else slice(None)
+        xs = slice(geo.x0, geo.x0 + geo.period_x) if geo.period_x else slice(None)
+        mask[ys, xs] = self.body.ground[ys, xs]
+        self.take_off_mask = mask
+        self.ctx.take_off_mask = mask
 
     def to_fine(self, cell):
         n = self.factor

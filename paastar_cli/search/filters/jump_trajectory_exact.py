@@ -508,7 +508,9 @@ class JumpTrajectoryExact(Filter):
 def _build_index(t: _Exact, grid, v0y: float):
     """For every ground cell as take-off: relative cell -> padded take-off cells reaching
     it, once for the aligned sets (landings) and once for the overlap sets (air cells)."""
-    ground = np.flatnonzero(np.asarray(t.ctx.body.ground, dtype=bool).ravel())
+    # The graph's take-offs (on a wrapped map only the middle copy's: WrapContext).
+    mask = getattr(t.ctx, "take_off_mask", None)
+    ground = np.flatnonzero(np.asarray(t.ctx.body.ground if mask is None else mask, dtype=bool).ravel())
     padded = grid.to_padded(ground).tolist()
     acc: tuple[dict, dict] = ({}, {})
     for flat, pad in zip(ground.tolist(), padded):

@@ -62,6 +62,9 @@ class WrapContext(FilterContext):
     """A filter context that knows its map wraps around (built by ``WrappedProblem``)."""
 
     wrap: WrapGeometry = field(default_factory=WrapGeometry)
+    # The ground positions of the middle copy: the only take-offs the jump graph starts air
+    # times from (every landing is folded there).
+    take_off_mask: np.ndarray | None = None
 
 
 class Wrap(Filter):
