@@ -164,19 +164,25 @@ def explain(problem: Problem, target: Platform, sources: Sequence[Cell], fallbac
 
 
 def goal_findings(
-    goal: Cell | None, spawn: Cell | None, goal_status: str, explanation: Explanation | None = None
+    goal: Cell | None,
+    spawn: Cell | None,
+    goal_status: str,
+    explanation: Explanation | None = None,
+    label: str | None = None,
 ) -> list[Finding]:
     """PAA001 when the goal is proved unreachable (explained like a platform: the first
-    forbidden jump on the closest route), PAA005 when that is unknown."""
+    forbidden jump on the closest route), PAA005 when that is unknown. ``label`` is the goal
+    as written (``column:200``); ``goal`` the cell the finding points at."""
     if goal is None:
         return []
+    label = label or f"{goal[0]},{goal[1]}"
     if goal_status == "unreachable":
         assert spawn is not None
         because = explanation.because() if explanation is not None else ""
-        return [Finding(RULES["PAA001"], message("goal-unreachable", goal=goal, spawn=spawn, because=because), goal,
+        return [Finding(RULES["PAA001"], message("goal-unreachable", goal=label, spawn=spawn, because=because), goal,
                         explanation=explanation, jump=explanation.impossible_jumps[0] if explanation and explanation.impossible_jumps else None)]
     if goal_status == "unknown":
-        return [Finding(RULES["PAA005"], message("goal-unknown", goal=goal, spawn=spawn), goal, about="goal")]
+        return [Finding(RULES["PAA005"], message("goal-unknown", goal=label, spawn=spawn), goal, about="goal")]
     return []
 
 

@@ -11,6 +11,8 @@ The schema (in ``pyproject.toml`` the same under ``[tool.paastar]``). Keys are t
 line's flag names; ``jump_height`` and ``jump-height`` are the same key::
 
     fail-on = ["goal", "softlock"]    # or "goal,softlock"
+    goal = "edge:right"               # the goal for every level, over the legend's (a goal
+    spawn = "leftmost"                # or spawn spec, as in [legend]); overrides may set them
     profile = "swim"                  # the profile for every level (default: [physics])
     legend = "vglc-smb"               # a built-in legend, or a [legend] table
     scheduler = "tcp://host:8786"     # check --scheduler: a Dask scheduler, or "local"; a
@@ -30,6 +32,11 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     air_control = "steer"             # none | steer | full
     max_fall_speed = "none"           # cells/s, or "none"
     coyote_time = 0.0                 # s a jump may start after walking off a ledge
+    climb_speed = 4.0                 # cells/s up and down a ladder (the simulator's clock)
+    drop_through = false              # down + jump falls through a one-way platform
+    spring_height = 7.0               # cells a spring tile throws the agent up
+    wrap = "none"                     # none | horizontal | vertical | both (leave one side,
+                                      # enter the opposite one)
 
     [profiles.swim]                   # named profiles: [physics], then these keys
     jump_height = 6.0                 # (a profile may have its own preset)
@@ -40,8 +47,13 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     empty = [".", "-", " "]
     one_way = ["="]
     hazard = ["^"]
-    spawn = "S"                       # a character, "none", or leftmost | rightmost | bottom | top
-    goal = "G"
+    ladder = ["|"]
+    spawn = "S"                       # a spawn spec: a character, X,Y, a placement
+                                      # (leftmost | rightmost | bottom | top | columnN-floor),
+                                      # "none", or alternatives: ["M", "column0-floor"]
+    goal = "G"                        # a goal spec (paastar_cli/goals.py): a character, X,Y,
+                                      # column:X, row:Y, edge:SIDE, rect:X0,Y0,X1,Y1, a
+                                      # placement, "A else B", a list (any of them)
 
     [legend.png]                      # PNG colours; unlisted colours: dark solid, light empty
     solid = ["#000000"]
@@ -56,7 +68,7 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
 
     [[overrides]]                     # for the levels matching a glob, later ones win
     files = "levels/water/*.txt"      # or a list; relative to this file's folder
-    profile = "swim"                  # and/or physics keys, legend, fail-on, [ldtk] ...
+    profile = "swim"                  # and/or physics keys, legend, fail-on, goal, spawn, [ldtk] ...
 
 Precedence, lowest first: defaults; ``[physics]`` (after its preset); the selected profile
 (``--profile``, else the last matching override's ``profile``, else the top-level
@@ -98,6 +110,16 @@ from ..physics import (
 CONFIG_FILE = "paastar.toml"
 PYPROJECT = "pyproject.toml"
 
+# The moves of issue 11 (paastar_cli/search/moves.py), set like the physics keys.
+MOVE_KEYS = ("climb_speed", "drop_through", "wrap", "spring_height")
+MOVE_DEFAULTS: dict[str, Any] = {
+    "climb_speed": 4.0,  # cells/s; only the simulator's clock reads it
+    "drop_through": False,
+    "wrap": "none",
+    "spring_height": 7.0,  # cells a spring throws the agent up: twice the default jump
+}
+BOOLEAN_KEYS = ("drop_through",)  # --X / --no-X on the command line
+
 PHYSICS_KEYS = (
     "jump_height",
     "jump_distance",
@@ -114,6 +136,7 @@ PHYSICS_KEYS = (
     "max_fall_speed",
     "coyote_time",
     "top",
+    *MOVE_KEYS,
 )
 PHYSICS_DEFAULTS: dict[str, Any] = {
     "jump_height": DEFAULT_JUMP_HEIGHT,
@@ -134,6 +157,7 @@ PHYSICS_DEFAULTS: dict[str, Any] = {
     # The rows above a level are sky, as in most platformers (Super Mario Bros. among them);
     # a level that wants a ceiling draws it, or says top = "solid" (the paper's reading).
     "top": TopEdge.OPEN,
+    **MOVE_DEFAULTS,
 }
 # Each replaces the other: the higher layer's wins.
 PAIRS = (("jump_height", "jump_speed"), ("jump_distance", "run_speed"))
@@ -144,6 +168,8 @@ TILE_CLASSES: dict[str, Tile] = {
     "empty": Tile.EMPTY,
     "one_way": Tile.ONE_WAY,
     "hazard": Tile.HAZARD,
+    "ladder": Tile.LADDER,
+    "spring": Tile.SPRING,
 }
 MARKERS = ("spawn", "goal")
 # The level editors' tables: how their layers, values and entity names map to paastar's.
@@ -151,8 +177,11 @@ EDITOR_FORMATS = ("ldtk", "godot", "ogmo")
 EDITOR_KEYS = ("layer", "values", "spawn", "goal")
 AUTO_LAYER = "auto"  # the format's own rule: the layer named collision, else its fallback
 EDITOR_DEFAULTS: dict[str, Any] = {"layer": AUTO_LAYER, "values": {}, "spawn": "spawn", "goal": "goal"}
-TOP_KEYS = ("fail_on", "profile", "scheduler", "physics", "profiles", "legend", *EDITOR_FORMATS, "overrides")
-OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on", *EDITOR_FORMATS)
+TOP_KEYS = (
+    "fail_on", "profile", "scheduler", "physics", "profiles", "legend", *EDITOR_FORMATS, "overrides",
+    "spawn", "goal",
+)
+OVERRIDE_KEYS = ("files", "profile", "legend", "fail_on", *EDITOR_FORMATS, "spawn", "goal")
 from .names import DEFAULT_LEGEND_NAME, DEFAULT_PROFILE  # noqa: E402,F401 (re-exported)
 
 
@@ -252,7 +281,43 @@ def check_physics_value(key: str, value: Any) -> Any:
         if value > 0:
             raise ValueError("is not modelled yet: only 0 is accepted")
         return float(value)
+    if key == "climb_speed":
+        return _positive(value, "cells/s")
+    if key == "spring_height":
+        return _positive(value, "cells")
+    if key in BOOLEAN_KEYS:
+        if not isinstance(value, bool):
+            raise ValueError(f"must be true or false, got {value!r}")
+        return value
+    if key == "wrap":
+        from ..search.filters.wrap import WRAPS
+
+        if value not in WRAPS:
+            raise ValueError(f"must be one of {', '.join(WRAPS)}, got {value!r}")
+        return value
     raise KeyError(key)
+
+
+def check_spec(value: Any, role: str) -> Any:
+    """A goal or spawn spec (:mod:`paastar_cli.goals`) as written: a string, or a list of
+    strings (kept as a tuple); ``ValueError`` with the parser's message otherwise.
+
+    >>> check_spec(["M", "column0-floor"], "spawn")
+    ('M', 'column0-floor')
+    >>> check_spec("edge:up", "goal")
+    Traceback (most recent call last):
+    ...
+    ValueError: goal 'edge:up': the side must be one of left, right, top, bottom
+    """
+    from ..goals import GoalError, parse_spec
+
+    if not isinstance(value, (str, list, tuple)):
+        raise ValueError(f"must be a {role} spec (a string or a list of strings), got {value!r}")
+    try:
+        parse_spec(list(value) if isinstance(value, tuple) else value, role)
+    except GoalError as exc:
+        raise ValueError(str(exc)) from None
+    return value if isinstance(value, str) else tuple(value)
 
 
 def check_editor_value(key: str, value: Any) -> Any:
@@ -318,8 +383,9 @@ def parse_fail_on(values: str | Iterable[str]) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _marker(value: Any, colour: bool) -> Any:
-    """A marker setting: a character (or a colour), ``"none"`` or a placement."""
+def _marker(value: Any, colour: bool, role: str = "goal") -> Any:
+    """A marker setting: a character (or a colour), ``"none"`` or a placement; in a text
+    legend also any spawn or goal spec (:func:`check_spec`: ``["M", "column0-floor"]``)."""
     if isinstance(value, str) and (value == presets.NO_MARKER or value in presets.PLACEMENTS):
         return value
     choices = f'"{presets.NO_MARKER}", or one of {", ".join(presets.PLACEMENTS)}'
@@ -330,7 +396,9 @@ def _marker(value: Any, colour: bool) -> Any:
             raise ValueError(f'must be a colour like "#00ff00", {choices}; got {value!r}') from None
     if isinstance(value, str) and len(value) == 1 and value not in "\r\n":
         return value
-    raise ValueError(f"must be one character, {choices}; got {value!r}")
+    if isinstance(value, (str, list)) and value:
+        return check_spec(value, role)
+    raise ValueError(f"must be one character, {choices}, or a {role} spec; got {value!r}")
 
 
 def _members(value: Any, colour: bool) -> tuple[Any, ...]:

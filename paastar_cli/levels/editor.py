@@ -12,9 +12,9 @@ also where LDtk's own ``__grid`` puts an entity with a bottom pivot.
 order is used and a warning names how many others were ignored.
 
 **Class names** are the lower-case names of :class:`~paastar_cli.levels.model.Tile`
-(``empty``, ``solid``, ``one_way``, ``hazard``; ``one-way`` and ``oneway`` too). ``ladder``
-is recognised as a name but paastar has no ladder class yet: ladder cells are read as empty
-(passable) with a warning, until the ladder mechanics land.
+(``empty``, ``solid``, ``one_way``, ``hazard``, ``ladder``, ``spring``; ``one-way`` and
+``oneway`` too). An editor's ``Ladder`` IntGrid value is a ladder (climbed,
+``paastar_cli/search/filters/ladder.py``).
 """
 
 from __future__ import annotations
@@ -34,8 +34,9 @@ from .text import MAX_CELLS
 
 _EPS = 1e-9  # in cells: float noise at cell edges
 
-# Names that are class names but have no class yet: read as EMPTY with a warning.
-_PENDING_CLASSES = {"ladder": "ladder"}
+# Names that are class names but have no class yet: read as EMPTY with a warning (none left:
+# ladders have their class and mechanics now).
+_PENDING_CLASSES: dict[str, str] = {}
 
 
 @dataclass(frozen=True)

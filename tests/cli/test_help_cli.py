@@ -30,6 +30,6 @@ def test_check_help_names_the_coordinates_and_every_level_format(cli) -> None:
     assert "Usage: root check [OPTIONS] LEVEL..." in text or "check [OPTIONS] LEVEL..." in text
     for fmt in ("text (.txt)", "PNG (.png)", "Tiled (.tmx, .tmj)", "LDtk (.ldtk", "Godot 4", "Ogmo (.json)"):
         assert fmt in text, fmt
-    assert "--spawn X,Y" in text and "--engine fast|pairwise" in text and "--image FILE.png" in text
+    assert "--spawn SPEC" in text and "--goal SPEC" in text and "a cell X,Y" in text and "--engine fast|pairwise" in text and "--image FILE.png" in text
     path = " ".join(cli("path", "--help").stdout.split())
     assert "Tiled (.tmx, .tmj)" in path and "--from X,Y" in path and "--jump-height CELLS" in path

@@ -104,11 +104,11 @@ def test_a_value_without_a_definition_is_solid(tmp_path: Path) -> None:
     assert load_ldtk(p).tiles[0, 0] == Tile.SOLID
 
 
-def test_ladder_is_read_as_empty_with_a_warning(tmp_path: Path) -> None:
+def test_ladder_is_a_ladder(tmp_path: Path) -> None:
     p = write(tmp_path, project({"L": ("4.\n##", [])}, values=[(1, "dirt"), (4, "ladder")]))
     level = load_ldtk(p)
-    assert level.tiles[0, 0] == Tile.EMPTY
-    assert any("ladder" in w for w in level.warnings)
+    assert level.tiles[0, 0] == Tile.LADDER
+    assert not any("ladder" in w for w in level.warnings)
 
 
 def test_collision_layer_by_name_else_first_intgrid(tmp_path: Path) -> None:
@@ -301,7 +301,7 @@ needs_corpus = pytest.mark.skipif(not CORPUS.is_dir(), reason="../shared/corpus/
 
 # The configuration the README documents for LDtk's platformer sample: its entities are
 # Player and Door; its IntGrid identifiers dirt and stone are solid by default and ladder is
-# read as empty (no ladder mechanics yet).
+# a ladder.
 SAMPLE_OPTIONS = EditorOptions(spawn="Player", goal="Door")
 
 
