@@ -69,6 +69,8 @@ class BodyGrid:
     * ``one_way_below[y, x]``: a one-way cell is directly under at least one column of the
       body at (x, y) (row y + 1; never on the bottom row);
     * ``clear``: ``valid & ~hazard``, the positions an air path may pass through;
+    * ``climb`` / ``hang``: positions on a ladder (ground positions: the agent holds on),
+      and those of them with nothing to stand on (see the ``ladder`` filter);
     * ``build_ms``: how long building took.
 
     On a level of solid and empty cells ``hazard`` and ``one_way_below`` are all False,
@@ -88,9 +90,17 @@ class BodyGrid:
     clear: np.ndarray = None  # type: ignore[assignment]
     hazard_cells: np.ndarray = None  # type: ignore[assignment]  # the level's tiles, [y, x]
     one_way_cells: np.ndarray = None  # type: ignore[assignment]
+    # Ladders (filter ``ladder``): ``climb`` = clear positions whose body overlaps a ladder
+    # cell (the agent holds on there: they are ground positions too); ``hang`` = the climb
+    # positions with nothing to stand on (no jump from there). A ladder cell directly under
+    # the body holds it up like a one-way top (the top of a ladder is a floor).
+    climb: np.ndarray = None  # type: ignore[assignment]
+    hang: np.ndarray = None  # type: ignore[assignment]
+    # Springs (filter ``spring``): clear positions whose only support is a spring cell.
+    spring_below: np.ndarray = None  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
-        for name in ("hazard", "one_way_below", "hazard_cells", "one_way_cells"):
+        for name in ("hazard", "one_way_below", "hazard_cells", "one_way_cells", "climb", "hang", "spring_below"):
             if getattr(self, name) is None:
                 object.__setattr__(self, name, np.zeros_like(self.valid, dtype=bool))
         if self.clear is None:
@@ -156,19 +166,43 @@ class BodyGrid:
         else:
             one_way_below = np.zeros_like(valid)
         # Support: the row under the body, y + 1, columns x .. x+w-1.
+        # A spring is solid (it blocks the body) but holds nothing up: a body whose only
+        # support is springs bounces (``spring_below``, filter ``spring``).
+        springs = level.spring
+        holds = solid & ~springs if springs.any() else solid
         support_row = np.zeros_like(solid)
-        support_row[:-1] = solid[1:]
+        support_row[:-1] = holds[1:]
         support_row[-1] = bottom == BottomEdge.FLOOR
         support = (_box_sum(support_row, w, 1) > 0) | one_way_below
         clear = valid & ~hazard
+        ladder = level.ladder
+        if ladder.any():
+            ladder_row = np.zeros_like(ladder)
+            ladder_row[:-1] = ladder[1:]
+            on_ladder = _box_sum(ladder, w, h) > 0
+            # The top of a ladder is a floor: a ladder cell under a body that is not itself
+            # on the ladder holds it up.
+            support |= (_box_sum(ladder_row, w, 1) > 0) & ~on_ladder
+            climb = clear & on_ladder
+        else:
+            climb = np.zeros_like(valid)
         ground = clear & support
-        for a in (valid, ground, hazard, one_way_below, clear, hazard_cells, one_way):
+        hang = climb & ~ground
+        ground = ground | climb
+        if springs.any():
+            spring_row = np.zeros_like(springs)
+            spring_row[:-1] = springs[1:]
+            spring_below = clear & ~ground & (_box_sum(spring_row, w, 1) > 0)
+        else:
+            spring_below = np.zeros_like(valid)
+        for a in (valid, ground, hazard, one_way_below, clear, hazard_cells, one_way, climb, hang, spring_below):
             a.setflags(write=False)
         build_ms = (time.perf_counter() - start) * 1000.0
         return cls(
             width=w, height=h, valid=valid, ground=ground, bottom=bottom, build_ms=build_ms,
             hazard=hazard, one_way_below=one_way_below, clear=clear,
-            hazard_cells=hazard_cells, one_way_cells=one_way,
+            hazard_cells=hazard_cells, one_way_cells=one_way, climb=climb, hang=hang,
+            spring_below=spring_below,
         )
 
     @property

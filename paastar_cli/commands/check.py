@@ -17,10 +17,13 @@ from .common import (
     Agent,
     AirControl,
     Bottom,
+    ClimbSpeed,
     ConfigFileOpt,
     CoyoteTime,
+    DropThrough,
     Factor,
     Format,
+    GoalSpec,
     Gravity,
     JumpDistance,
     JumpHeight,
@@ -33,15 +36,17 @@ from .common import (
     NoConfig,
     Profile,
     RunSpeed,
+    SpawnSpec,
+    SpringHeight,
     TileSize,
     Top,
     Trajectory,
     Verify,
+    Wrap,
     check_image_output,
     echo_warnings,
     fail,
     get_reporter,
-    parse_cell,
     shared_options,
 )
 from .inputs import expand, run_all
@@ -109,12 +114,8 @@ def check(
         list[Path],
         typer.Argument(metavar="LEVEL...", help=f"Files, folders or quoted globs of {LEVEL_FORMATS}.", show_default=False),
     ],
-    spawn: Annotated[
-        str | None, typer.Option("--spawn", metavar="X,Y", help="Spawn cell X,Y [default: the level's S].")
-    ] = None,
-    goal: Annotated[
-        str | None, typer.Option("--goal", metavar="X,Y", help="Goal cell X,Y [default: the level's G].")
-    ] = None,
+    spawn: SpawnSpec = None,
+    goal: GoalSpec = None,
     all_pairs: Annotated[
         bool,
         typer.Option(
@@ -151,6 +152,10 @@ def check(
     max_fall_speed: MaxFallSpeed = None,
     coyote_time: CoyoteTime = None,
     tile_size: TileSize = None,
+    climb_speed: ClimbSpeed = None,
+    drop_through: DropThrough = None,
+    wrap: Wrap = None,
+    spring_height: SpringHeight = None,
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[
@@ -228,8 +233,6 @@ def check(
         if engine not in ENGINES:
             raise UsageError(f"--engine must be one of {', '.join(ENGINES)}, got {engine!r}")
         categories = fail_on_categories(fail_on)
-        spawn_cell = parse_cell(spawn, "--spawn")
-        goal_cell = parse_cell(goal, "--goal")
         level_files = expand(level_files)
         if not level_files:
             raise UsageError("no level files to check")
@@ -239,7 +242,7 @@ def check(
 
             check_site_dir(html, level_files)
         # The shared options are checked once, before any file is read.
-        cli = shared_options(locals(), fail_on=categories)
+        cli = shared_options(locals(), fail_on=categories, spawn=spawn, goal=goal)
         if scheduler is not None and jobs > 1:
             raise UsageError("give --jobs or --scheduler, not both")
         # --jobs N on the command line beats a scheduler from the configuration.
@@ -248,13 +251,13 @@ def check(
         raise fail(exc) from None
 
     options = CheckOptions(
-        cli=cli, config=config, no_config=no_config, spawn=spawn_cell, goal=goal_cell, all_pairs=all_pairs,
+        cli=cli, config=config, no_config=no_config, all_pairs=all_pairs,
         engine=engine, max_states=max_states, trajectory=trajectory, margin=margin, verify=verify,
         suggest=suggest, suggest_unreachable=suggest_unreachable, picture=html is not None,
     )
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []
-    with _progress_bar(enabled=all_pairs or spawn_cell is None or len(work) > 1) as progress:
+    with _progress_bar(enabled=all_pairs or spawn is None or len(work) > 1) as progress:
         outcomes: Iterable[FileResult]
         if scheduler is not None:
             from ..cluster import run_on_cluster

@@ -24,8 +24,10 @@ from .common import (
     Agent,
     AirControl,
     Bottom,
+    ClimbSpeed,
     ConfigFileOpt,
     CoyoteTime,
+    DropThrough,
     Factor,
     Gravity,
     JumpDistance,
@@ -37,8 +39,10 @@ from .common import (
     NoConfig,
     Profile,
     RunSpeed,
+    SpringHeight,
     TileSize,
     Top,
+    Wrap,
     fail,
     resolver,
     shared_options,
@@ -93,6 +97,12 @@ def write_table(settings: Settings, out: TextIO) -> None:
     line(f"# configuration: {settings.config or 'none found (built-in defaults and flags)'}")
     setting("profile", "profile")
     setting("fail-on", "fail-on")
+    for role in ("spawn", "goal"):
+        s = settings.values.get(role)
+        if s is not None and s.value is not None:
+            line(f"{role} = {show(s.value)}", s.source)
+        else:
+            line(f"# {role}: the legend's", "default")
     line("")
     line("[physics]")
     for k in PHYSICS_KEYS:
@@ -160,6 +170,10 @@ def config(
     max_fall_speed: MaxFallSpeed = None,
     coyote_time: CoyoteTime = None,
     tile_size: TileSize = None,
+    climb_speed: ClimbSpeed = None,
+    drop_through: DropThrough = None,
+    wrap: Wrap = None,
+    spring_height: SpringHeight = None,
     fmt: Annotated[
         str, typer.Option("--format", "-f", help=f"Output format: {', '.join(FORMATS)}.")
     ] = "table",

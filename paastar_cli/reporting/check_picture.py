@@ -20,10 +20,12 @@ from .canvas import (
     dashed_polyline,
     draw_common_swatch,
     draw_cross,
+    draw_ladders,
     finish_picture,
     level_frame,
     mark_endpoints,
     mark_goal,
+    mark_region,
     tile_legend_entries,
 )
 from .overlays import (
@@ -190,7 +192,7 @@ def _check_legend_entries(level: Level, report: CheckReport, stats: OverlayStats
     if report.spawn is not None:
         entries.append(("start", f"spawn {report.spawn[0]},{report.spawn[1]}"))
     if report.goal is not None:
-        label = f"goal {report.goal[0]},{report.goal[1]}"
+        label = f"goal {report.goal_label}"
         if report.goal_status == "unreachable":
             entries.append(("goal_x", label + " (unreachable)"))
         else:
@@ -249,6 +251,7 @@ def check_canvas(
             continue
         for cell in ps.platform.cells:
             draw.rectangle(_cell_fill_box(canvas, cell), fill=STATUS_RGB[state])
+    draw_ladders(draw, canvas, level)
     for ps in report.platforms:
         for cell, side in _ledge_sides(ps.platform):
             _draw_ledge_tick(draw, _cell_fill_box(canvas, cell), side, s)
@@ -267,6 +270,9 @@ def check_canvas(
     draw_failed_jumps(image, canvas, level, physics, agent, jumps, stats)
     draw_replay_failures(image, canvas, report.verify, stats)
 
+    region = report.goal_region
+    if region is not None and region.cell is None:
+        mark_region(draw, canvas, region)
     draw = ImageDraw.Draw(image)
     # Suggested edits: each tile outlined (the level underneath still shows what it is now).
     for e in suggested_edits(report):

@@ -6,6 +6,7 @@ import os
 from typing import TextIO
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from ..analysis.messages import xy_text
@@ -100,12 +101,16 @@ def pairs_line(pairs, ledges: int, source: str) -> str:
 
 
 def _goal_text(r) -> str:
-    return {
+    text = {
         "reachable": "[green]reachable[/]",
         "unreachable": "[red]UNREACHABLE[/]",
         "unknown": "[yellow]unknown[/]",
         "no-goal": "[dim]no goal[/]",
     }[r.goal_status]
+    region = getattr(r, "goal_region", None)
+    if region is not None and region.cell is None:
+        text += f" ({escape(region.label)})"  # a region goal says which: column:200, edge:top
+    return text
 
 
 def check(results, summary, out: TextIO) -> None:
@@ -159,7 +164,9 @@ def check(results, summary, out: TextIO) -> None:
         ok = v.executed == v.paths
         style = "green" if ok else "red"
         con.print(f"[{style}]{r.source}: the simulator executes {v.executed} of {v.paths} path(s) behind the verdicts[/]"
-                  + (f" ({v.skipped} not replayed)" if v.skipped else ""))
+                  + (f" ({v.skipped} not replayed)" if v.skipped else "")
+                  + "".join(f"; {n} not replayed: they use {m}, which the simulator does not model yet"
+                            for m, n in getattr(v, "unsimulated", ())))
         for f in v.failed[:10]:
             why = f.divergence.reason if f.divergence is not None else f.reason
             con.print(f"  {f.start[0]},{f.start[1]} -> {f.goal[0]},{f.goal[1]}: {why}")
