@@ -117,7 +117,8 @@ def _explanations(report: CheckReport) -> list:
 
 
 def check_summary(report: CheckReport) -> str:
-    """``goal reachable; 1 unreachable platform; 0 soft-locks`` (and unknowns, if any)."""
+    """``goal reachable; 1 unreachable platform; 0 soft-locks`` (and unknowns and failed
+    ``--verify`` replays, if any)."""
     goal = {
         "reachable": "goal reachable",
         "unreachable": "goal unreachable",
@@ -135,6 +136,10 @@ def check_summary(report: CheckReport) -> str:
     ]
     if n_unknown:
         parts.append(f"{n_unknown} unknown")
+    # A verdict the simulator contradicts (--verify) is named in the header, not only drawn.
+    n_replay = sum(1 for f in report.findings if f.rule.id == "PAA006")
+    if n_replay:
+        parts.append(f"{n_replay} replay{'' if n_replay == 1 else 's'} failed (PAA006)")
     return "; ".join(parts)
 
 

@@ -436,3 +436,19 @@ def test_failed_replay_is_marked_and_in_the_legend():
     assert colour_mask(canvas.image, REPLAY_RGB, legend).any()
     plain = flown(level, report, SCALE)
     assert not colour_mask(plain.image, REPLAY_RGB).any()
+
+
+def test_the_header_names_failed_replays() -> None:
+    """Issue 12: a --verify replay failure (PAA006) is in the picture's header line, not only
+    drawn. Under --trajectory paper the Tiled example's arcs clip 15,8, so a replay fails;
+    under the default mode it flies and the header says nothing of replays."""
+    from paastar_cli import pipeline
+
+    tiled = Path(__file__).resolve().parents[2] / "examples" / "tiled" / "level.tmx"
+    failed = pipeline.check_file(tiled, pipeline.CheckOptions(no_config=True, verify=True, trajectory="paper"))
+    assert failed.report is not None
+    n = sum(1 for f in failed.report.findings if f.rule.id == "PAA006")
+    assert n >= 1
+    assert check_summary(failed.report).endswith(f"{n} replay{'' if n == 1 else 's'} failed (PAA006)")
+    flown = pipeline.check_file(tiled, pipeline.CheckOptions(no_config=True, verify=True))
+    assert flown.report is not None and "replay" not in check_summary(flown.report)
