@@ -12,8 +12,8 @@ medians.
 
 How each number is measured:
 
-* **time** — ``time.perf_counter()`` around one call, with ``tracemalloc`` off and after a
-  ``gc.collect()``; with ``repeats`` > 1 the query's median is kept. The two algorithms are
+* **time** — ``time.perf_counter()`` around one call, with ``tracemalloc`` off, after
+  collecting the young generations and with the collector paused during the call; with ``repeats`` > 1 the query's median is kept. The two algorithms are
   interleaved per query and which one goes first alternates, so machine noise hits both.
 * **memory** — the ``tracemalloc`` peak above the traced baseline during one call, in MB
   (10^6 bytes), in a separate run (tracing slows Python down several times, so it never
@@ -144,17 +144,24 @@ def cold(problem: Problem) -> None:
 
 
 def timed(fn: Callable[..., T], *args: Any) -> tuple[float, T]:
-    """Seconds one call takes (tracemalloc must be off), and its result."""
-    gc.collect()
-    t0 = time.perf_counter()
-    out = fn(*args)
-    return time.perf_counter() - t0, out
+    """Seconds one call takes (tracemalloc must be off), and its result. The young
+    generations are collected first and the collector is paused during the call, so no
+    collection lands inside a measurement; a full ``gc.collect()`` per query cost more than
+    the query itself in a long-lived process with a large heap (a test run: minutes)."""
+    gc.collect(1)
+    gc.disable()
+    try:
+        t0 = time.perf_counter()
+        out = fn(*args)
+        return time.perf_counter() - t0, out
+    finally:
+        gc.enable()
 
 
 def traced_peak(fn: Callable[..., T], *args: Any) -> tuple[float, T]:
     """The tracemalloc peak of one call above the baseline before it, in MB, and its result.
     Works whether or not tracemalloc was already tracing (it is left as it was)."""
-    gc.collect()
+    gc.collect(1)
     was_tracing = tracemalloc.is_tracing()
     if not was_tracing:
         tracemalloc.start()
