@@ -584,6 +584,17 @@ def _flat(problem: Problem, cell: Cell) -> int:
     return y * problem.ctx.width + x
 
 
+def _build_graph(problem: Problem) -> tuple[jumpgraph.GroundGraph, dict[int, list[int]]]:
+    """The ground graph and its adjacency: what the crossover's build time covers."""
+    graph = jumpgraph.build(problem)
+    return graph, graph.adjacency()
+
+
+def _graph_reaches(adj: dict[int, list[int]], sources: tuple[int, ...], dst: int) -> bool:
+    """One query answered from the ground graph: a BFS from ``sources``."""
+    return dst in jumpgraph.reach_from(adj, sources)
+
+
 def crossover(problem: Problem, queries: Sequence[Query], build_repeats: int = 3, seed: int = 0) -> Crossover:
     """Build the ground graph ``build_repeats`` times (cold; the median is kept), then answer
     every query of ``queries`` by a BFS from its source, timed one by one."""
@@ -593,21 +604,17 @@ def crossover(problem: Problem, queries: Sequence[Query], build_repeats: int = 3
     for _ in range(build_repeats):
         graph = adj = None  # free the previous build before timing the next
         cold(problem)
-        gc.collect()
-        t0 = time.perf_counter()
-        graph = jumpgraph.build(problem)
-        adj = graph.adjacency()
-        runs.append(time.perf_counter() - t0)
+        dt, built = timed(_build_graph, problem)
+        graph, adj = built
+        runs.append(dt)
     assert graph is not None and adj is not None
     nodes = set(graph.nodes.tolist())
     graph_times: list[float] = []
     agree = compared = 0
     for q in queries:
         src, dst = _flat(problem, q.start), _flat(problem, q.goal)
-        gc.collect()
-        t0 = time.perf_counter()
-        reached = dst in jumpgraph.reach_from(adj, (src,) if src in nodes else ())
-        graph_times.append(time.perf_counter() - t0)
+        dt, reached = timed(_graph_reaches, adj, (src,) if src in nodes else (), dst)
+        graph_times.append(dt)
         if q.paastar_status != "unknown":
             compared += 1
             agree += reached == (q.paastar_status == "found")
