@@ -409,7 +409,7 @@ def test_axes_carry_the_cell_numbers():
 
 def test_long_file_names_wrap_inside_the_picture():
     font = load_font(14)
-    name = "/work/shared/corpus/vglc/kid_icarus/levels/kidicarus_5_with_a_long_name.txt"
+    name = "levels/vglc/kid_icarus/levels/kidicarus_5_with_a_rather_long_file_name.txt"
     lines = wrap_text(name, font, 200)
     assert len(lines) > 1 and "".join(lines) == name
     assert all(text_size(font, line)[0] <= 200 for line in lines)
