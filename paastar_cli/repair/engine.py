@@ -33,8 +33,10 @@ from ..analysis.platforms import Platform
 from ..errors import PaastarError
 from ..levels.model import Cell, Level, Tile
 from ..search import astar as core
+from ..search.jumpgraph import GroundGraph
 from ..search.problem import PathResult, Problem
 from .candidates import Candidate, Focus, combine, extend, lower_landing, single_edits, staircase
+from .incremental import BaseGraph
 from .records import ClassNames, RepairResult, Suggestion, TextNames, TileEdit, apply_edits
 
 # Findings a repair can answer: PAA004 notes ride with their PAA003 finding, and a PAA005
@@ -112,6 +114,8 @@ class Repairer:
         names=None,
         budget: Budget = Budget(),
         replay: Callable[[Level], Problem] | None = None,
+        graph: GroundGraph | None = None,
+        incremental: bool = True,
     ) -> None:
         self.problem = problem
         self.level = problem.level
@@ -133,6 +137,12 @@ class Repairer:
         for c in list(self.protected):
             self.protected |= {(c[0] + i, c[1] - j) for i in range(aw) for j in range(ah)}
         self.reach0 = self._reach_map(report)
+        # Re-checks rebuild only the take-offs an edit can affect (.incremental); ``graph``:
+        # the original check's ground graph when the caller has it (else built on the first
+        # re-check). ``incremental=False`` re-checks every edited level whole.
+        watch = [self.goal] if self.goal is not None else []
+        self.base = BaseGraph(problem, watch, graph) if incremental else None
+        self.incremental_checks = 0
 
     # Building -----------------------------------------------------------------------------
 
@@ -141,7 +151,13 @@ class Repairer:
         return Problem(level, p.physics, p.agent, p.factor, p.bottom, chains=p.chains, top=p.top)
 
     def _check(self, problem: Problem) -> CheckReport:
-        return check_level(problem, self.spawn, self.goal, all_pairs=self.all_pairs, engine="fast")
+        """The whole-level check of an edited level with the fast engine: on the merged
+        ground graph when the edit allows it (the same answer as a fresh one, see
+        :mod:`.incremental`), else on a fresh graph."""
+        engine = self.base.engine(problem) if self.base is not None else None
+        if engine is not None:
+            self.incremental_checks += 1
+        return check_level(problem, self.spawn, self.goal, all_pairs=self.all_pairs, engine=engine or "fast")
 
     @staticmethod
     def _reach_map(report: CheckReport) -> dict[Cell, tuple[bool | None, bool | None]]:

@@ -50,6 +50,12 @@ class GroundGraph:
     build_ms: float = 0.0
     builder: str = ""
     relative_states: int = 0  # batch builder: relative air states visited
+    # Batch builder: the box ``(x_min, x_max, y_min, y_max)`` (search cells, relative to
+    # take-off) holding every relative air state visited and every landing. A take-off's
+    # air times read the grid only within it grown by one move: the repair's incremental
+    # re-check (paastar_cli/repair/incremental.py) rebuilds only the take-offs whose box
+    # meets an edit.
+    extent: tuple[int, int, int, int] | None = None
 
     def adjacency(self) -> dict[int, list[int]]:
         """Node -> the nodes its edges lead to."""
@@ -269,10 +275,13 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     heap: list[tuple[int, int, int, State]] = [(-1, 0, 0, root)]
     tie = 0
     visited = 0
+    x_min = x_max = y_min = y_max = 0
     while heap:
         _, _, _, rel = heapq.heappop(heap)
         origins = np.unique(np.concatenate(pending.pop(rel)))
         visited += 1
+        x_min, x_max = min(x_min, rel.x), max(x_max, rel.x)
+        y_min, y_max = min(y_min, rel.y), max(y_max, rel.y)
         if watch_padded is not None and rel.mode != GROUNDED:
             hits = np.isin(origins + (rel.y * pw + rel.x), watch_padded)
             if hits.any():
@@ -286,6 +295,8 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
                 if nxt.mode == GROUNDED:
                     src_parts.append(org)
                     dst_parts.append(org + (nxt.y * pw + nxt.x))
+                    x_min, x_max = min(x_min, nxt.x), max(x_max, nxt.x)
+                    y_min, y_max = min(y_min, nxt.y), max(y_max, nxt.y)
                     continue
                 if nxt in pending:
                     pending[nxt].append(org)
@@ -304,7 +315,7 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     return GroundGraph(
         width=ctx.width, height=ctx.height, nodes=ground_flat, src=src, dst=dst,
         watched=watched, build_ms=(time.perf_counter() - t0) * 1e3, builder="batch",
-        relative_states=visited,
+        relative_states=visited, extent=(x_min, x_max, y_min, y_max),
     )
 
 
