@@ -29,6 +29,10 @@ machine the second is the fairer measure of the search's own cost; both are prin
 
     python benchmarks/bench_repair.py
     python benchmarks/bench_repair.py --seeds 20 --json repair.json
+    python benchmarks/bench_repair.py --whole   # every re-check whole, as before issue 16's speed work
+
+Re-checks are incremental by default (``paastar_cli/repair/incremental.py``): only the
+take-offs an edit can affect are rebuilt, starting from the check's own ground graph.
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ import json
 import random
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -48,6 +53,7 @@ from _common import EXAMPLES, ROOT, fmt, machine_info, median, print_machine_inf
 from rich.console import Console
 from rich.table import Table
 
+from paastar_cli.analysis.engines import make_engine
 from paastar_cli.analysis.levelcheck import check_level
 from paastar_cli.config import CommandLine
 from paastar_cli.levels import Level, Tile
@@ -65,16 +71,23 @@ FAILING = ("goal", "softlock")
 ALL = ("goal", "softlock", "unreachable")
 
 
+# --whole: re-check every edited level whole (the search before incremental re-checks).
+INCREMENTAL = True
+
+
 def checked(problem: Problem, level: Level):
     gc.collect()
     t0 = time.perf_counter()
-    report = check_level(problem, level.spawn, level.goal)
-    return report, time.perf_counter() - t0
+    engine = make_engine("fast", problem, [level.goal] if level.goal is not None else [])
+    report = check_level(problem, level.spawn, level.goal, engine=engine)
+    # The check's ground graph rides with the report: the repair's incremental re-checks
+    # start from it, as `check --suggest` does (its build is in check s, not repair s).
+    return replace(report, stats={**report.stats, "graph": engine.graph}), time.perf_counter() - t0
 
 
 def repair_level(name: str, problem: Problem, report, check_s: float, categories, names=None, only=None) -> dict:
     """Repair every finding of ``report`` in ``categories`` (or the findings ``only``); one row."""
-    repairer = Repairer(problem, report, names=names)
+    repairer = Repairer(problem, report, names=names, graph=report.stats.get("graph"), incremental=INCREMENTAL)
     findings = repairable(report, categories) if only is None else only
     rows = []
     total = total_cpu = 0.0
@@ -242,7 +255,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--vglc-factor", type=int, default=None, help="VGLC at this --factor [default: the preset's 2]")
     ap.add_argument("--skip", nargs="*", default=(), choices=("examples", "vglc", "generated"))
     ap.add_argument("--json", type=Path)
+    ap.add_argument("--whole", action="store_true",
+                    help="re-check every edited level whole (no incremental re-check), for a before/after comparison")
     args = ap.parse_args(argv)
+    global INCREMENTAL
+    INCREMENTAL = not args.whole
     console = Console(width=200)
     info = machine_info()
     print_machine_info(console, info)

@@ -508,7 +508,8 @@ def check_loaded(
         report = replace(report, verify=verification, findings=[*report.findings, *found])
     report = with_fail_on(report, settings.fail_on)
     if options.suggest or options.suggest_unreachable:
-        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options))
+        graph = getattr(engine, "graph", None)  # the fast engine's: re-checks start from it
+        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options, graph))
     if image is not None:
         from .reporting.image import render_check
 
@@ -548,20 +549,20 @@ def repair_categories(settings_fail_on: Sequence[str], unreachable: bool) -> tup
     return (*cats, "unreachable") if unreachable and "unreachable" not in cats else cats
 
 
-def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: CheckOptions) -> tuple:
+def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: CheckOptions, graph=None) -> tuple:
     """``--suggest``: one repair search per finding that fails the run (and per unreachable
     platform with ``--suggest-unreachable``), None for the others, in finding order. The
-    re-checks use the fast engine and this file's settings; the replays the real profile."""
-    from .repair import Repairer, repairable
+    re-checks use the fast engine and this file's settings (incrementally from ``graph``,
+    the check's ground graph, when given); the replays the real profile."""
+    from .repair import Repairer, edited_problem, repairable
 
     settings, problem = loaded.settings, loaded.problem
     replay = None
     if options.margin:
         def replay(level: Level) -> Problem:
-            edited = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains, top=problem.top)
-            return with_physics(edited, settings.physics)
+            return with_physics(edited_problem(problem, level), settings.physics)
 
-    repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay)
+    repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay, graph=graph)
     wanted = repairable(report, repair_categories(settings.fail_on, options.suggest_unreachable))
     return tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
 
@@ -800,7 +801,7 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     edited file's bytes (None when nothing was edited). Text levels keep every other
     character and line ending; PNG levels keep every other pixel and have each edited
     tile repainted in its new class's first legend colour. Raises PaastarError."""
-    from .repair import Repairer, TextNames, apply_edits, repairable
+    from .repair import Repairer, TextNames, apply_edits, edited_problem, repairable
 
     if path.suffix.lower() in (".tmx", ".tmj"):
         raise UsageError(f"{path}: paastar fix writes text and PNG levels; Tiled maps are not written yet")
@@ -816,13 +817,20 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     applied: list[tuple[str, Any]] = []
     unfixed: list[tuple[str, str]] = []
     skipped: set[tuple] = set()
-    report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+    def checked(problem: Problem) -> tuple[CheckReport, Any]:
+        # The fast engine kept, so the repair's re-checks start from its ground graph.
+        target = goal.cell if isinstance(goal, Region) and goal.cell is not None else goal
+        engine = make_engine("fast", problem, [target] if target is not None else [])
+        got = check_level(problem, spawn, goal, all_pairs=options.all_pairs, engine=engine)
+        return with_fail_on(got, settings.fail_on), getattr(engine, "graph", None)
+
+    report, graph = checked(problem)
     for _ in range(FIX_ROUNDS):
         todo = [f for f in repairable(report, cats) if (f.rule.id, f.cell) not in skipped]
         if not todo:
             break
         names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles) if text is not None else None
-        repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names)
+        repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names, graph=graph)
         f = todo[0]
         res = repairer.suggest(f)
         if not res.suggestions:
@@ -832,8 +840,8 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
         best = res.suggestions[0]
         applied.append((f.message, best))
         level = apply_edits(level, best.edits)
-        problem = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains, top=problem.top)
-        report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+        problem = edited_problem(problem, level)
+        report, graph = checked(problem)
     for f in repairable(report, cats):
         if (f.rule.id, f.cell) not in skipped:
             unfixed.append((f.message, f"not repaired within {FIX_ROUNDS} rounds"))

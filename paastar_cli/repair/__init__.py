@@ -6,7 +6,7 @@ simulator; the commands and reporters consume its records (:class:`Suggestion`,
 :class:`TileEdit`, :class:`RepairResult`).
 """
 
-from .engine import REPAIRABLE, Budget, Repairer, repairable, same_finding, suggest
+from .engine import REPAIRABLE, Budget, Repairer, edited_problem, repairable, same_finding, suggest
 from .records import ClassNames, RepairResult, Suggestion, TextNames, TileEdit, apply_edits
 
 __all__ = [
@@ -19,6 +19,7 @@ __all__ = [
     "TextNames",
     "TileEdit",
     "apply_edits",
+    "edited_problem",
     "repairable",
     "same_finding",
     "suggest",

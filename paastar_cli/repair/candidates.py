@@ -108,14 +108,20 @@ def single_edits(
                 stand = y - 1
                 rise_in, rise_out = ty - stand, stand - ly
                 fits = rise_in <= jump_height and rise_out <= jump_height
+                # A rise of the whole jump height is at the edge of what the arc clears
+                # (the body, the discretisation): a step both of whose jumps keep a cell
+                # to spare comes first.
+                spare = rise_in <= jump_height - 1 and rise_out <= jump_height - 1
                 # A step must leave room for the body above it.
                 if stand - ah + 1 < 0:
                     continue
-                score = min(_dist((x, y), (tx, ty + 1)), _dist((x, y), (lx, ly + 1))) + (0.0 if fits else 6.0)
+                score = min(_dist((x, y), (tx, ty + 1)), _dist((x, y), (lx, ly + 1))) + (0.0 if spare else 2.0 if fits else 6.0)
                 if focus.enclosed:
                     score += 4.0  # with no route at all, opening one comes first
                 out.append(Candidate(((x, y, Tile.SOLID),), "step", score))
-                out.append(Candidate(((x, y, Tile.ONE_WAY),), "step", score + 0.5))
+                # The same step as a one-way tile: tried after the solid steps near it (it
+                # only helps where a solid step would block the way up).
+                out.append(Candidate(((x, y, Tile.ONE_WAY),), "step", score + 1.5))
             elif t == Tile.SOLID:
                 if y == h - 1 and not focus.enclosed:
                     continue  # the bottom row is the floor of everything; opening it is a pit

@@ -44,6 +44,18 @@ from .records import ClassNames, RepairResult, Suggestion, TextNames, TileEdit, 
 REPAIRABLE = ("PAA001", "PAA002", "PAA003")
 
 
+def edited_problem(problem: Problem, level: Level) -> Problem:
+    """The problem of ``level`` (an edited copy of ``problem.level``) under the same
+    settings: physics, agent, factor, edges, chains and, on a map that wraps, the wrap."""
+    p = problem
+    wrap = getattr(p, "wrap", None)
+    if wrap is not None:
+        from ..search.wrap import WrappedProblem
+
+        return WrappedProblem(level, p.physics, p.agent, p.factor, p.bottom, p.chains, p.top, wrap)
+    return Problem(level, p.physics, p.agent, p.factor, p.bottom, chains=p.chains, top=p.top)
+
+
 @dataclass(frozen=True)
 class Budget:
     """How far one finding's search may go (all counts per finding).
@@ -147,8 +159,7 @@ class Repairer:
     # Building -----------------------------------------------------------------------------
 
     def _problem(self, level: Level) -> Problem:
-        p = self.problem
-        return Problem(level, p.physics, p.agent, p.factor, p.bottom, chains=p.chains, top=p.top)
+        return edited_problem(self.problem, level)
 
     def _check(self, problem: Problem) -> CheckReport:
         """The whole-level check of an edited level with the fast engine: on the merged
