@@ -11,6 +11,9 @@ text states the built-in default.
 
 from __future__ import annotations
 
+import functools
+import inspect
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -291,6 +294,42 @@ SHARED_OPTIONS = (
 )
 # The moves' settings (search/moves.py): commands without them pass None (not given).
 MOVE_OPTIONS = ("climb_speed", "drop_through", "wrap", "spring_height")
+
+
+# The options that say what model a level is checked under (profile, physics, moves, legend,
+# settings files, arcs, markers): a command that checks levels the way ``check`` does takes
+# them from ``check``'s own signature with :func:`options_of`, so they cannot drift apart.
+MODEL_OPTIONS = (
+    *SHARED_OPTIONS, *MOVE_OPTIONS, "spawn", "goal", "all_pairs", "config", "no_config", "trajectory", "margin",
+)
+
+
+def options_of(source: Callable[..., Any], names: Sequence[str]) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Give the decorated command the parameters ``names`` of the command ``source``: the
+    same option, type, default and help. The decorated function takes them as keyword
+    arguments (``**model``); Typer reads the combined signature. A name ``source`` lacks,
+    or that the decorated function declares itself, is an error when the module loads."""
+    borrowed = inspect.signature(source, eval_str=True).parameters
+
+    def decorate(fn: Callable[..., Any]) -> Callable[..., Any]:
+        own = inspect.signature(fn, eval_str=True)
+        params = [p for p in own.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
+        have = {p.name for p in params}
+        missing = [n for n in names if n not in borrowed or n in have]
+        if missing:
+            raise TypeError(f"options_of({source.__name__}): cannot borrow {', '.join(missing)}")
+        extra = [borrowed[n].replace(kind=inspect.Parameter.KEYWORD_ONLY) for n in names]
+        params = [p.replace(kind=inspect.Parameter.KEYWORD_ONLY) if p.default is not p.empty else p for p in params]
+
+        @functools.wraps(fn)
+        def command(*args: Any, **kwargs: Any) -> Any:
+            return fn(*args, **kwargs)
+
+        command.__signature__ = own.replace(parameters=[*params, *extra])  # type: ignore[attr-defined]
+        command.__annotations__ = {p.name: p.annotation for p in [*params, *extra]} | {"return": own.return_annotation}
+        return command
+
+    return decorate
 
 
 def shared_options(params: dict[str, Any], **extra: Any) -> CommandLine:

@@ -3,42 +3,18 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
 from ..errors import PaastarError, UsageError
 from ..exitcodes import EXIT_FAIL, EXIT_OK
 from ..pipeline import CheckOptions, fix_file
-from ..search.filters import DEFAULT_TRAJECTORY
-from .check import fail_on_categories
-from .common import (
-    Agent,
-    AirControl,
-    Bottom,
-    ConfigFileOpt,
-    CoyoteTime,
-    Factor,
-    Gravity,
-    JumpDistance,
-    JumpHeight,
-    JumpHeightMin,
-    JumpSpeed,
-    LegendName,
-    Margin,
-    MaxFallSpeed,
-    NoConfig,
-    Profile,
-    RunSpeed,
-    TileSize,
-    Top,
-    Trajectory,
-    echo_warnings,
-    fail,
-    shared_options,
-)
+from .check import check, fail_on_categories
+from .common import MODEL_OPTIONS, echo_warnings, fail, options_of, shared_options
 
 
+@options_of(check, MODEL_OPTIONS)
 def fix(
     level_file: Annotated[Path, typer.Argument(metavar="LEVEL", help="A text or PNG level.", show_default=False)],
     write: Annotated[
@@ -52,26 +28,7 @@ def fix(
         list[str] | None,
         typer.Option("--fail-on", help="Findings to repair: goal, softlock, unreachable [default: the configuration's, else goal,softlock]."),
     ] = None,
-    profile: Profile = None,
-    legend: LegendName = None,
-    agent: Agent = None,
-    jump_height: JumpHeight = None,
-    jump_distance: JumpDistance = None,
-    gravity: Gravity = None,
-    run_speed: RunSpeed = None,
-    jump_speed: JumpSpeed = None,
-    factor: Factor = None,
-    bottom: Bottom = None,
-    top: Top = None,
-    jump_height_min: JumpHeightMin = None,
-    air_control: AirControl = None,
-    max_fall_speed: MaxFallSpeed = None,
-    coyote_time: CoyoteTime = None,
-    tile_size: TileSize = None,
-    config: ConfigFileOpt = None,
-    no_config: NoConfig = False,
-    trajectory: Trajectory = DEFAULT_TRAJECTORY,
-    margin: Margin = 0.0,
+    **model: Any,
 ) -> None:
     """Repair a level: apply, one finding after another, the first suggestion of `check
     --suggest` (the fewest tile edits that remove the finding and make no new one), and
@@ -94,9 +51,13 @@ def fix(
             raise UsageError(f"{out}: refusing to overwrite the input level (give --in-place to do that)")
         if not out.parent.is_dir():  # before the search, not after it
             raise UsageError(f"{out}: cannot write the repaired level: directory {out.parent} does not exist")
-        cli = shared_options(locals(), fail_on=fail_on_categories(fail_on))
-        options = CheckOptions(cli=cli, config=config, no_config=no_config, trajectory=trajectory, margin=margin,
-                               suggest=True, suggest_unreachable=unreachable)
+        # The model options are check's own (options_of): profile, physics, moves (ladders'
+        # climb speed, drop-through, wrap, springs), legend, markers, settings files, arcs.
+        cli = shared_options(model, fail_on=fail_on_categories(fail_on), spawn=model["spawn"], goal=model["goal"])
+        options = CheckOptions(
+            cli=cli, config=model["config"], no_config=model["no_config"], all_pairs=model["all_pairs"],
+            trajectory=model["trajectory"], margin=model["margin"], suggest=True, suggest_unreachable=unreachable,
+        )
         result, data = fix_file(level_file, options)
         echo_warnings(result.warnings)
         for message, sug in result.applied:

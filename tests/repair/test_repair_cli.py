@@ -164,3 +164,42 @@ def test_fix_bad_input_is_one_error_line(cli, tmp_path) -> None:
     assert "Traceback" not in r.output and not (tmp_path / "out.txt").exists()
     r = cli.expect(2, "fix", EXAMPLES / "too_high.txt", "--write", tmp_path / "no" / "such" / "dir.txt")
     assert "does not exist" in r.output
+
+
+def test_fix_takes_checks_model_options_from_check_itself() -> None:
+    """fix's physics, move, marker and settings options are check's own parameters
+    (commands/common.py options_of): same flags, same help, so they cannot drift apart."""
+    import typer.main
+
+    from paastar_cli.commands.check import check
+    from paastar_cli.commands.common import MODEL_OPTIONS, MOVE_OPTIONS
+    from paastar_cli.commands.fix import fix
+
+    def options(fn) -> dict:
+        app = typer.Typer()
+        app.command()(fn)
+        return {p.name: (tuple(p.opts), tuple(p.secondary_opts), getattr(p, "help", None)) for p in typer.main.get_command(app).params}
+
+    mine, theirs = options(fix), options(check)
+    assert set(MOVE_OPTIONS) <= set(MODEL_OPTIONS)
+    for name in MODEL_OPTIONS:
+        assert mine[name] == theirs[name], name
+    assert {"write", "in_place", "unreachable", "fail_on"} <= set(mine)
+
+
+def test_fix_honours_the_move_flags(cli, tmp_path) -> None:
+    # Only dropping through the one-way ledge reaches G (tests/cli/test_goals_cli.py's level).
+    level = tmp_path / "drop.txt"
+    level.write_text("######\nS..#..\n===#..\n......\n...G..\n######\n")
+    out = tmp_path / "out.txt"
+    r = cli.expect(0, "fix", level, "--write", out, "--drop-through")
+    assert "nothing to repair" in r.stdout and not out.exists()
+    r = cli.expect(0, "fix", level, "--write", out)  # without the move: a wall comes down
+    assert "fixes PAA001" in r.stdout and out.read_text() != level.read_text()
+    cli.expect(0, "check", out)
+    # wrap: walled off inside the map, reached round the edge.
+    around = tmp_path / "around.txt"
+    around.write_text("..........\nS..#..#..G\n##########\n")
+    r = cli.expect(0, "fix", around, "--write", tmp_path / "a.txt", "--jump-height", "0.5", "--wrap", "horizontal")
+    assert "nothing to repair" in r.stdout
+    cli.expect(0, "fix", around, "--write", tmp_path / "a.txt", "--jump-height", "0.5")
