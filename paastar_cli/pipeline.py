@@ -564,7 +564,31 @@ def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: Ch
 
     repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay, graph=graph)
     wanted = repairable(report, repair_categories(settings.fail_on, options.suggest_unreachable))
-    return tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
+    repairs = tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
+    return tuple(_with_png_files(path, settings, r) for r in repairs) if loaded.png else repairs
+
+
+# A PNG level's suggestions carry the repaired file (SARIF's byte-replacement fix) up to
+# this size; a larger picture's fixes stay tile edits only (JSON, SARIF properties).
+PNG_FIX_MAX_BYTES = 1 << 20
+
+
+def _with_png_files(path: Path, settings: Settings, repair):
+    """``repair`` with each suggestion's repaired PNG attached (``Suggestion.file_change``):
+    a pixel edit re-encodes the whole compressed file, so SARIF's only exact change is the
+    whole artifact's bytes."""
+    if repair is None or not repair.suggestions:
+        return repair
+    size = path.stat().st_size
+    out = []
+    for sug in repair.suggestions:
+        try:
+            data = _png_after(path, settings, sug.edits)
+        except UsageError:  # the legend has no colour for the new tile class: edits only
+            out.append(sug)
+            continue
+        out.append(replace(sug, file_change=(size, data)) if len(data) <= PNG_FIX_MAX_BYTES else sug)
+    return replace(repair, suggestions=tuple(out))
 
 
 # path -------------------------------------------------------------------------------------

@@ -10,7 +10,7 @@ tile class itself, so applying an edit never depends on how it is named.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -63,6 +63,11 @@ class Suggestion:
     # Text levels: each edited row as it reads with the edits applied, (row, text), so a
     # reporter can show the suggested change as lines of the file.
     rows: tuple[tuple[int, str], ...] = ()
+    # Levels with no text to replace (PNG): the whole file with the edits applied, and the
+    # length of the file it replaces, so SARIF can carry the fix as a byte replacement of
+    # the whole artifact (reporting/sarif_format.py). None when not made (other formats,
+    # or a file over the size the pipeline embeds).
+    file_change: tuple[int, bytes] | None = field(default=None, repr=False)
 
     def describe(self) -> str:
         return ", ".join(e.describe() for e in self.edits)

@@ -163,19 +163,28 @@ def route(report: RouteReport, exit_code: int) -> dict[str, Any]:
 
 
 def fixes(source: str, repair) -> list[dict[str, Any]]:
-    """``--suggest`` on a text level: each suggestion as a SARIF ``fix`` whose
-    ``artifactChanges`` replace the edited characters (1-based row and column, one
-    character each), so code-scanning tools can offer it. Other levels have no text to
-    replace: their suggestions are in the result's ``properties`` only."""
-    if repair is None or not repair.in_characters:
+    """``--suggest``: each suggestion as a SARIF ``fix``, so code-scanning tools can offer it.
+
+    * A text level: ``artifactChanges`` replace the edited characters (1-based row and
+      column, one character each).
+    * A PNG level: SARIF has no pixel replacement, and a pixel edit re-encodes the whole
+      compressed file, so the fix is one byte replacement of the whole artifact
+      (``deletedRegion`` byte 0 to its length, ``insertedContent.binary`` the repaired PNG,
+      base64), exactly the file ``paastar fix`` writes. Its description names the tile
+      edits. PNG files over ``pipeline.PNG_FIX_MAX_BYTES`` (1 MiB) get no fix.
+    * Other formats (Tiled, the editors'): no fix; the tile edits are in the result's
+      ``properties.suggestions`` and ``paastar fix`` writes them back.
+    """
+    if repair is None:
         return []
+    if not repair.in_characters:
+        return [_binary_fix(source, sug) for sug in repair.suggestions if sug.file_change is not None]
     out = []
     for sug in repair.suggestions:
         if any(len(e.from_) != 1 for e in sug.edits):
             continue  # a cell past the end of a short row: no character to replace
         out.append({
-            "description": {"text": f"{sug.describe()} (fixes {', '.join(sug.fixes)}; "
-                                    f"{'verified in the simulator' if sug.verified else 'not verified'})"},
+            "description": _describe_fix(sug),
             "artifactChanges": [{
                 "artifactLocation": {"uri": artifact_uri(source)},
                 "replacements": [
@@ -188,6 +197,27 @@ def fixes(source: str, repair) -> list[dict[str, Any]]:
             }],
         })
     return out
+
+
+def _describe_fix(sug) -> dict[str, str]:
+    return {"text": f"{sug.describe()} (fixes {', '.join(sug.fixes)}; "
+                    f"{'verified in the simulator' if sug.verified else 'not verified'})"}
+
+
+def _binary_fix(source: str, sug) -> dict[str, Any]:
+    import base64
+
+    size, data = sug.file_change
+    return {
+        "description": _describe_fix(sug),
+        "artifactChanges": [{
+            "artifactLocation": {"uri": artifact_uri(source)},
+            "replacements": [{
+                "deletedRegion": {"byteOffset": 0, "byteLength": size},
+                "insertedContent": {"binary": base64.b64encode(data).decode("ascii")},
+            }],
+        }],
+    }
 
 
 def _check_result(r, i: int, f) -> dict[str, Any]:

@@ -3,6 +3,7 @@ the suggestions, and the written level really passes."""
 
 from __future__ import annotations
 
+import base64
 import json
 import os
 import shutil
@@ -46,7 +47,7 @@ def test_table_lists_the_edits_and_the_route(cli) -> None:
     assert "'.' -> '#'" in r.stdout and " -> 11,6" in r.stdout
 
 
-def test_sarif_fixes_replace_the_character_and_validate(cli, monkeypatch) -> None:
+def test_sarif_fixes_replace_the_character_and_validate(cli, monkeypatch, tmp_path) -> None:
     monkeypatch.chdir(EXAMPLES)
     doc = json.loads(cli.expect(1, "check", "softlock_pit.txt", "too_high.png", "--suggest", "-f", "sarif").stdout)
     results = doc["runs"][0]["results"]
@@ -62,10 +63,27 @@ def test_sarif_fixes_replace_the_character_and_validate(cli, monkeypatch) -> Non
     lines[region["startLine"] - 1] = row[: region["startColumn"] - 1] + rep["insertedContent"]["text"] + row[region["startColumn"]:]
     fixed = parse_text("\n".join(lines) + "\n")
     assert fixed.tiles[region["startLine"] - 1, region["startColumn"] - 1] == 1
-    # A PNG has no characters to replace: the suggestions are properties only.
+    # A PNG has no characters to replace: each fix replaces the whole file's bytes with the
+    # repaired PNG, which differs from the level in exactly the suggestion's tiles.
     png = [r for r in results if r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"] == "too_high.png"]
-    assert png and all("fixes" not in r for r in png)
-    assert any(r.get("properties", {}).get("suggestions") for r in png)
+    with_fixes = [r for r in png if r.get("fixes")]
+    assert with_fixes and all(r.get("properties", {}).get("suggestions") for r in with_fixes)
+    size = (EXAMPLES / "too_high.png").stat().st_size
+    original = load_level(EXAMPLES / "too_high.png").tiles
+    for r in with_fixes:
+        suggestions = r["properties"]["suggestions"]
+        # The PNG legend has colours for solid and empty only: a one-way edit has no file.
+        paintable = [s for s in suggestions if all(e["to"] in ("solid", "empty") for e in s["edits"])]
+        assert len(r["fixes"]) == len(paintable) >= 1
+        for fix, sug in zip(r["fixes"], paintable, strict=True):
+            [change] = fix["artifactChanges"]
+            [rep] = change["replacements"]
+            assert rep["deletedRegion"] == {"byteOffset": 0, "byteLength": size}
+            repaired = tmp_path / "repaired.png"
+            repaired.write_bytes(base64.b64decode(rep["insertedContent"]["binary"]))
+            tiles = load_level(repaired).tiles
+            changed = sorted((int(x), int(y)) for y, x in np.argwhere(tiles != original))
+            assert changed == sorted((e["x"], e["y"]) for e in sug["edits"])
     if SCHEMA.is_file():
         schema = json.loads(SCHEMA.read_text(encoding="utf-8"))
         cls = jsonschema.validators.validator_for(schema)
