@@ -822,13 +822,13 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     """Repair ``path`` greedily: check, apply the first suggestion of the first finding
     that fails the run (and, with ``options.suggest_unreachable``, of each unreachable
     platform), check again, up to :data:`FIX_ROUNDS` times. Returns the result and the
-    edited file's bytes (None when nothing was edited). Text levels keep every other
-    character and line ending; PNG levels keep every other pixel and have each edited
-    tile repainted in its new class's first legend colour. Raises PaastarError."""
-    from .repair import Repairer, TextNames, apply_edits, edited_problem, repairable
+    edited file's bytes (None when nothing was edited), written by the level's own
+    format (:mod:`paastar_cli.levels.writeback`): text levels keep every other character
+    and line ending; PNG levels every other pixel (an edited tile repainted in its new
+    class's first legend colour); Tiled maps every other tile. Raises PaastarError (a
+    format or map that cannot be written back: before any search)."""
+    from .repair import Repairer, TextNames, WritableNames, apply_edits, edited_problem, repairable
 
-    if path.suffix.lower() in (".tmx", ".tmj"):
-        raise UsageError(f"{path}: paastar fix writes text and PNG levels; Tiled maps are not written yet")
     settings = resolver(options.config, options.no_config).resolve(path, options.cli)
     loaded = prepare(path, settings, options.trajectory, options.margin)
     level, problem = loaded.level, loaded.problem
@@ -836,8 +836,9 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     # the goal spec's region (issue 11), or the --goal cell the caller gave
     goal = point(options.goal, level.width, level.height) if options.goal is not None else loaded.goal
     cats = repair_categories(settings.fail_on, options.suggest_unreachable)
-    raw = path.read_bytes()
-    text = None if loaded.png else raw.decode("utf-8")
+    # The writer first: a format (or a map) whose tile mapping cannot be inverted is one
+    # error line before any search, and the search proposes only classes it can write.
+    writer, text = _writer_for(path, loaded, settings)
     applied: list[tuple[str, Any]] = []
     unfixed: list[tuple[str, str]] = []
     skipped: set[tuple] = set()
@@ -853,7 +854,11 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
         todo = [f for f in repairable(report, cats) if (f.rule.id, f.cell) not in skipped]
         if not todo:
             break
-        names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles) if text is not None else None
+        names: TextNames | WritableNames
+        if text is not None:
+            names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles)
+        else:
+            names = WritableNames(writer.can_write)
         repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names, graph=graph)
         f = todo[0]
         res = repairer.suggest(f)
@@ -872,8 +877,26 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     edits = [e for _, s in applied for e in s.edits]
     data = None
     if edits:
-        data = _text_after(text, edits).encode("utf-8") if text is not None else _png_after(path, settings, edits)
+        data = writer.write(edits)
     return FixResult(str(path), tuple(applied), report, tuple(unfixed), loaded.level.warnings), data
+
+
+def _writer_for(path: Path, loaded: Loaded, settings: Settings):
+    """The writer of ``path`` (:mod:`paastar_cli.levels.writeback`) and, for a text
+    level, its text."""
+    from .levels import EDITOR_SUFFIXES, split_level_name
+    from .levels.model import Tile
+    from .levels.writeback import CallbackWriter, editor_writer
+
+    base, ident = split_level_name(path)
+    if ident is not None or base.suffix.lower() in (".tmx", ".tmj", *EDITOR_SUFFIXES):
+        return editor_writer(path), None
+    if loaded.png:
+        classes = {int(Tile.SOLID), int(Tile.EMPTY), *(int(t) for t in settings.png_legend().tiles.values())}
+        return CallbackWriter(classes, lambda edits: _png_after(path, settings, edits)), None
+    text = path.read_bytes().decode("utf-8")
+    chars = {int(t) for t in settings.text_legend().tiles.values()}
+    return CallbackWriter(chars, lambda edits: _text_after(text, edits).encode("utf-8")), text
 
 
 def _text_after(text: str, edits) -> str:

@@ -7,7 +7,15 @@ simulator; the commands and reporters consume its records (:class:`Suggestion`,
 """
 
 from .engine import REPAIRABLE, Budget, Repairer, edited_problem, repairable, same_finding, suggest
-from .records import ClassNames, RepairResult, Suggestion, TextNames, TileEdit, apply_edits
+from .records import (
+    ClassNames,
+    RepairResult,
+    Suggestion,
+    TextNames,
+    TileEdit,
+    WritableNames,
+    apply_edits,
+)
 
 __all__ = [
     "REPAIRABLE",
@@ -18,6 +26,7 @@ __all__ = [
     "Suggestion",
     "TextNames",
     "TileEdit",
+    "WritableNames",
     "apply_edits",
     "edited_problem",
     "repairable",

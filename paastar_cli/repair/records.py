@@ -125,6 +125,17 @@ class ClassNames:
         return CLASS_NAMES[Tile(tile)]
 
 
+class WritableNames(ClassNames):
+    """Class names, for a level whose writer (``paastar fix``) writes only some classes:
+    ``can_write`` keeps the repair search to those."""
+
+    def __init__(self, can_write) -> None:
+        self._can_write = can_write
+
+    def can_write(self, tile: Tile) -> bool:
+        return bool(self._can_write(tile))
+
+
 class TextNames:
     """Edits named in a text level's own characters: ``from_`` is the character in the
     file, ``to`` the legend's first character for the new class (what ``to_text`` writes).

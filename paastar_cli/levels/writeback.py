@@ -1,0 +1,290 @@
+"""Writing tile edits back into a level file in its own format (``paastar fix``).
+
+A :class:`Writer` is made for one level file before any repair is searched: it says which
+tile classes it can write (:meth:`Writer.can_write`; the repair search proposes only those)
+and turns a list of :class:`~paastar_cli.repair.TileEdit` into the new file's bytes, changing
+only the edited tiles. Where the file's tile mapping cannot be inverted — the format is not
+written, or a class has no tile to write — :func:`writer_for` (or :meth:`Writer.write` for a
+single cell another layer decides) raises :class:`NotWritable`: one line saying why.
+
+* **Text**: the edited characters replaced in place (every other byte kept).
+* **PNG**: the edited tiles repainted in their class's first legend colour (pixels kept).
+* **Tiled** (``.tmx``, ``.tmj``, Tiled ``.json``), finite orthogonal maps with a tile layer
+  named ``collision`` (the loader's rule: that layer alone decides solidity). An edit sets
+  that layer's tile: ``empty`` clears it (GID 0); another class gets the GID the layer
+  already uses most for that class, else the first tileset tile that reads as it (a tile
+  with no properties is solid; ``one_way``, ``hazard``, ``ladder`` bool properties). TMX
+  keeps every other byte: CSV and ``<tile>`` data are edited number by number, base64 data
+  (uncompressed, zlib or gzip) re-encoded in place. TMJ is written back as JSON with the
+  same keys in the same order and only the edited entries of the layer's ``data`` changed
+  (semantically identical; whitespace may differ from Tiled's). Not written: maps without a
+  ``collision`` layer (solidity from tile properties in any layer: which layer an edit
+  belongs to is ambiguous), infinite maps (chunks), zstd data, and a cell where another
+  layer's hazard, ladder or one-way tile outranks the class asked for.
+* **LDtk, Godot 4, Ogmo**: not written back yet (:class:`NotWritable`).
+"""
+
+from __future__ import annotations
+
+import base64
+import gzip
+import json
+import re
+import zlib
+from collections import Counter
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from ..errors import LevelError
+from .model import Tile
+
+CLASS_NAMES = {Tile.EMPTY: "empty", Tile.SOLID: "solid", Tile.ONE_WAY: "one-way", Tile.HAZARD: "hazard",
+               Tile.LADDER: "ladder", Tile.SPRING: "spring"}
+
+
+class NotWritable(LevelError):
+    """The level's format, or one edit, cannot be written back (one line: why)."""
+
+
+class Edit(Protocol):
+    """What a writer needs of an edit (:class:`~paastar_cli.repair.TileEdit` has it)."""
+
+    x: int
+    y: int
+    to: str
+    tile: Tile
+
+
+class Writer(Protocol):
+    """Writes edits back into one level file."""
+
+    def can_write(self, tile: Tile) -> bool:
+        """Whether an edit to ``tile`` can be written (the repair proposes only those)."""
+        ...
+
+    def write(self, edits: Sequence[Edit]) -> bytes:
+        """The file's new bytes with ``edits`` applied; raises :class:`NotWritable`."""
+        ...
+
+
+# Tiled ------------------------------------------------------------------------------------
+
+
+class TiledWriter:
+    """Edits of a finite Tiled map's ``collision`` tile layer (see the module docstring)."""
+
+    def __init__(self, path: Path) -> None:
+        from . import tiled as T
+
+        self.path = path
+        source = str(path)
+        header, names_files = T._precheck(path)
+        if header.infinite:
+            raise NotWritable(f"{source}: paastar fix does not write infinite Tiled maps (their tiles are in chunks)")
+        self.width, self.height = header.width, header.height
+        self.text = path.read_bytes().decode("utf-8")
+        self.is_xml = T._looks_xml(self.text) if path.suffix.lower() not in (".tmx", ".tmj") else path.suffix.lower() == ".tmx"
+        tiled_map = T._parse_map(path, names_files)
+        from pytiled_parser import TileLayer
+
+        layers = [(layer, name) for layer, _, _, name in T._walk(tiled_map.layers) if isinstance(layer, TileLayer)]
+        wanted = T.DEFAULT_COLLISION_LAYER
+        matches = [i for i, (layer, _) in enumerate(layers) if str(layer.name).strip().lower() == wanted]
+        if len(matches) != 1:
+            raise NotWritable(
+                f"{source}: paastar fix writes Tiled maps with one tile layer named {wanted!r}; this map takes "
+                "solidity from tile properties in every layer, so which layer an edit belongs to is ambiguous"
+            )
+        self.index = matches[0]  # among the tile layers, in file order (groups walked)
+        grids, _, _ = T._layer_grids(source, tiled_map, header, layers)
+        self.tiles = T._Tiles(source, tiled_map.tilesets or {})
+        self.grids = grids
+        self.collision = grids[self.index]
+        # Per cell, the strongest class the other layers give (they only add one-way,
+        # hazard and ladder beside a collision layer).
+        other = np.zeros((self.height, self.width), dtype=np.uint8)
+        for i, ((_, name), gids) in enumerate(zip(layers, grids, strict=True)):
+            if i != self.index:
+                np.maximum(other, T._classify(source, gids, "overlay", self.tiles, name), out=other)
+        self.other_rank = other
+        self._rank_of_tile = {int(t): r for r, t in enumerate(T._RANK_TILE.tolist())}
+        self.gid_for = self._gids(tiled_map)
+
+    def _gids(self, tiled_map: Any) -> dict[int, int]:
+        """Tile class -> the GID an edit to it writes in the collision layer."""
+        from . import tiled as T
+
+        out: dict[int, int] = {int(Tile.EMPTY): 0}
+        used = Counter(int(g) for g in self.collision.ravel().tolist() if g)
+        for gid, _ in sorted(used.items(), key=lambda kv: (-kv[1], kv[0])):
+            flags = self.tiles.flags(gid)
+            if flags is None:
+                continue
+            tile = int(T._RANK_TILE[flags.rank("collision")])
+            out.setdefault(tile, gid)
+        for firstgid in sorted(tiled_map.tilesets or {}):
+            ts = tiled_map.tilesets[firstgid]
+            for local in range(int(getattr(ts, "tile_count", 0) or 0)):
+                flags = self.tiles.flags(firstgid + local)
+                if flags is not None:
+                    out.setdefault(int(T._RANK_TILE[flags.rank("collision")]), firstgid + local)
+        return out
+
+    def can_write(self, tile: Tile) -> bool:
+        """Whether some tile of the map's tilesets reads as ``tile`` in the collision layer."""
+        return int(tile) in self.gid_for
+
+    def write(self, edits: Sequence[Edit]) -> bytes:
+        """The map's text with the collision layer's tiles at the edited cells replaced."""
+        source = str(self.path)
+        new = self.collision.copy()
+        for e in edits:
+            if not self.can_write(e.tile):
+                raise NotWritable(f"{source}: no tile of the map's tilesets reads as {CLASS_NAMES[Tile(e.tile)]} in the collision layer")
+            want = self._rank_of_tile[int(e.tile)]
+            if int(self.other_rank[e.y, e.x]) > want:
+                raise NotWritable(
+                    f"{source}: cell {e.x},{e.y}: another tile layer puts a stronger tile there; "
+                    f"the collision layer alone cannot make it {CLASS_NAMES[Tile(e.tile)]}"
+                )
+            new[e.y, e.x] = self.gid_for[int(e.tile)]
+        changed = {(int(y), int(x)): int(new[y, x]) for y, x in np.argwhere(new != self.collision)}
+        if self.is_xml:
+            return _tmx_with(self.text, self.index, changed, self.width, source).encode("utf-8")
+        return _tmj_with(self.text, self.index, changed, self.width, source).encode("utf-8")
+
+
+_LAYER = re.compile(r"<layer\b[^>]*?(/?)>", re.S)
+_DATA = re.compile(r"<data\b([^>]*)>(.*?)</data>", re.S)
+_NUMBER = re.compile(r"\d+")
+_TILE = re.compile(r"<tile\b([^>]*?)/>")
+
+
+def _attrs(tag_body: str) -> dict[str, str]:
+    import xml.etree.ElementTree as ET
+
+    return dict(ET.fromstring(f"<x {tag_body}/>").attrib)
+
+
+def _tmx_with(text: str, index: int, changed: dict[tuple[int, int], int], width: int, source: str) -> str:
+    """The TMX text with the ``index``-th tile layer's tiles at ``changed`` (row, col) set."""
+    layers = list(_LAYER.finditer(text))
+    if index >= len(layers) or layers[index].group(1):
+        raise NotWritable(f"{source}: the collision layer has no <data> to edit")
+    data = _DATA.search(text, layers[index].end())
+    nxt = layers[index + 1].start() if index + 1 < len(layers) else len(text)
+    if data is None or data.start() > nxt:
+        raise NotWritable(f"{source}: the collision layer has no <data> to edit")
+    attrs = _attrs(data.group(1))
+    body_start, body = data.start(2), data.group(2)
+    enc, comp = attrs.get("encoding", "").strip(), attrs.get("compression", "").strip()
+    flat = {r * width + c: gid for (r, c), gid in changed.items()}
+    if enc == "csv":
+        pieces, last = [], 0
+        for i, m in enumerate(_NUMBER.finditer(body)):
+            if i in flat:
+                pieces += [body[last:m.start()], str(flat[i])]
+                last = m.end()
+        new_body = "".join(pieces) + body[last:]
+    elif enc == "base64":
+        new_body = _base64_with(body, comp, flat, source)
+    elif enc == "":
+        pieces, last = [], 0
+        for i, m in enumerate(_TILE.finditer(body)):
+            if i in flat:
+                tag = f'<tile gid="{flat[i]}"/>' if flat[i] else "<tile/>"
+                pieces += [body[last:m.start()], tag]
+                last = m.end()
+        new_body = "".join(pieces) + body[last:]
+    else:
+        raise NotWritable(f"{source}: the collision layer's data encoding {enc!r} is not written")
+    return text[:body_start] + new_body + text[body_start + len(body):]
+
+
+def _base64_with(body: str, comp: str, flat: dict[int, int], source: str) -> str:
+    """Base64 layer data (``comp``: '', zlib or gzip) with tiles ``flat`` set, the text's
+    leading and trailing whitespace kept."""
+    raw = base64.b64decode("".join(body.split()))
+    if comp == "zlib":
+        raw = zlib.decompress(raw)
+    elif comp == "gzip":
+        raw = gzip.decompress(raw)
+    elif comp:
+        raise NotWritable(f"{source}: the collision layer's {comp} data is not written (only uncompressed, zlib, gzip)")
+    gids = np.frombuffer(raw, dtype="<u4").copy()
+    for i, gid in flat.items():
+        gids[i] = gid
+    out = gids.astype("<u4").tobytes()
+    if comp == "zlib":
+        out = zlib.compress(out)
+    elif comp == "gzip":
+        out = gzip.compress(out, mtime=0)
+    lead = body[: len(body) - len(body.lstrip())]
+    trail = body[len(body.rstrip()):]
+    return lead + base64.b64encode(out).decode("ascii") + trail
+
+
+def _tmj_with(text: str, index: int, changed: dict[tuple[int, int], int], width: int, source: str) -> str:
+    doc = json.loads(text)
+    found: list[dict] = []
+
+    def walk(layers: Any) -> None:
+        for layer in layers if isinstance(layers, list) else []:
+            if isinstance(layer, dict):
+                if layer.get("type") == "group":
+                    walk(layer.get("layers"))
+                elif layer.get("type") == "tilelayer":
+                    found.append(layer)
+
+    walk(doc.get("layers"))
+    layer = found[index]
+    flat = {r * width + c: gid for (r, c), gid in changed.items()}
+    data = layer.get("data")
+    if isinstance(data, list):
+        for i, gid in flat.items():
+            data[i] = gid
+    elif isinstance(data, str) and layer.get("encoding") == "base64":
+        layer["data"] = _base64_with(data, str(layer.get("compression", "") or ""), flat, source)
+    else:
+        raise NotWritable(f"{source}: the collision layer has no tile data to edit")
+    indent = 1 if "\n " in text[:200] else None
+    out = json.dumps(doc, indent=indent, ensure_ascii=False)
+    return out + ("\n" if text.endswith("\n") else "")
+
+
+# Choosing a writer --------------------------------------------------------------------------
+
+
+class CallbackWriter:
+    """A writer from two functions (text and PNG levels: :mod:`paastar_cli.pipeline`)."""
+
+    def __init__(self, classes: Iterable[int], write) -> None:
+        self.classes = {int(c) for c in classes}
+        self._write = write
+
+    def can_write(self, tile: Tile) -> bool:
+        """Whether ``tile`` is one of the classes the level's legend can write."""
+        return int(tile) in self.classes
+
+    def write(self, edits: Sequence[Edit]) -> bytes:
+        """The new file's bytes, from the writing function."""
+        return self._write(edits)
+
+
+def editor_writer(path: Path) -> Writer:
+    """The writer of a Tiled map or an editor's level file, or :class:`NotWritable`."""
+    from . import EDITOR_SUFFIXES, _json_kind, split_level_name
+
+    base, _ = split_level_name(path)
+    suffix = base.suffix.lower()
+    if suffix in (".tmx", ".tmj") or (suffix == ".json" and _json_kind(base) == "tiled"):
+        return TiledWriter(base)
+    fmt = EDITOR_SUFFIXES.get(suffix)
+    names = {"ldtk": "LDtk", "godot": "Godot 4", "ogmo": "Ogmo"}
+    if fmt is not None:
+        raise NotWritable(f"{path}: paastar fix does not write {names[fmt]} levels yet; apply the suggested edits "
+                          "(check --suggest) in the editor")
+    raise NotWritable(f"{path}: paastar fix cannot write this kind of level")

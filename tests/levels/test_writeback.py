@@ -1,0 +1,175 @@
+"""``paastar fix`` writes Tiled maps back in their own format (paastar_cli/levels/writeback.py):
+the written map loads with exactly the suggested edits, and everything else is kept (TMX
+byte for byte outside the edited numbers; TMJ as the same JSON). Formats whose tile mapping
+is not inverted are one error line, exit 2, and nothing is written."""
+
+from __future__ import annotations
+
+import base64
+import gzip
+import json
+import re
+import shutil
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from paastar_cli.levels import load_level
+from paastar_cli.levels.model import Tile
+from paastar_cli.levels.writeback import NotWritable, TiledWriter
+
+ROOT = Path(__file__).resolve().parents[2]
+TILED = ROOT / "examples" / "tiled"
+EDITORS = ROOT.parent / "shared" / "corpus" / "editors"
+
+# The example map's one-way platform (row 8, columns 16..21) taken away: the block on the
+# right is then 6 cells above the floor, too high for the default 4-cell jump.
+PLATFORM_ROW = "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,2,2,2,2,2,2,1,1,1,1,1,1,1,1,"
+BROKEN_ROW = "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0,0,1,1,1,1,1,1,1,1,"
+
+
+def _copy(tmp_path: Path) -> Path:
+    for f in TILED.iterdir():
+        shutil.copy(f, tmp_path / f.name)
+    return tmp_path
+
+
+def _broken_tmx(tmp_path: Path) -> Path:
+    d = _copy(tmp_path)
+    text = (d / "level.tmx").read_text()
+    assert PLATFORM_ROW in text
+    (d / "broken.tmx").write_text(text.replace(PLATFORM_ROW, BROKEN_ROW, 1))
+    return d / "broken.tmx"
+
+
+def _encoded(tmx: Path, compression: str) -> Path:
+    """``tmx`` with the collision layer's CSV re-encoded as base64 (``compression``: '',
+    zlib, gzip)."""
+    text = tmx.read_text()
+    m = re.search(r'(<layer id="1" name="collision"[^>]*>\s*)<data encoding="csv">(.*?)</data>', text, re.S)
+    assert m
+    gids = np.array([int(n) for n in re.findall(r"\d+", m.group(2))], dtype="<u4").tobytes()
+    if compression == "zlib":
+        gids = zlib.compress(gids)
+    elif compression == "gzip":
+        gids = gzip.compress(gids, mtime=0)
+    attr = f' compression="{compression}"' if compression else ""
+    data = f'<data encoding="base64"{attr}>\n   {base64.b64encode(gids).decode()}\n  </data>'
+    out = tmx.with_name(f"b64{compression}.tmx")
+    out.write_text(text[: m.start()] + m.group(1) + data + text[m.end():])
+    return out
+
+
+def _fixed(cli, level: Path, out: Path) -> list[tuple[int, int]]:
+    r = cli.expect(0, "fix", level, "--write", out)
+    assert "the repaired level passes" in r.stdout, r.stdout
+    before, after = load_level(level).tiles, load_level(out).tiles
+    changed = sorted((int(x), int(y)) for y, x in np.argwhere(before != after))
+    assert 1 <= len(changed) <= 3
+    cli.expect(0, "check", out)
+    return changed
+
+
+def _edits_in(stdout: str) -> list[tuple[int, int]]:
+    return sorted((int(x), int(y)) for x, y in re.findall(r"(\d+),(\d+) '[a-z-]+' -> '[a-z-]+'", stdout))
+
+
+def test_tmx_csv_only_the_edited_numbers_change(cli, tmp_path: Path) -> None:
+    broken = _broken_tmx(tmp_path)
+    original = broken.read_bytes()
+    cli.expect(1, "check", broken)
+    out = tmp_path / "fixed.tmx"
+    r = cli("fix", broken, "--write", out)
+    changed = _fixed(cli, broken, out)
+    assert changed == _edits_in(r.stdout)
+    a, b = broken.read_text(), out.read_text()
+    # Byte for byte the same but for one digit per edited cell (GIDs 0 -> 1 here).
+    assert len(a) == len(b)
+    diff = [i for i, (p, q) in enumerate(zip(a, b, strict=True)) if p != q]
+    assert len(diff) == len(changed)
+    lines = a[: diff[0]].count("\n")
+    assert "<data encoding=\"csv\">" in "".join(a.splitlines(keepends=True)[lines - 12 : lines])
+    assert broken.read_bytes() == original  # the input is untouched
+
+
+@pytest.mark.parametrize("compression", ["", "zlib", "gzip"])
+def test_tmx_base64_data_is_re_encoded_in_place(cli, tmp_path: Path, compression: str) -> None:
+    level = _encoded(_broken_tmx(tmp_path), compression)
+    out = tmp_path / "fixed.tmx"
+    _fixed(cli, level, out)
+    a, b = level.read_text(), out.read_text()
+    data = re.compile(r"<data[^>]*>.*?</data>", re.S)
+    assert data.split(a, maxsplit=1) == data.split(b, maxsplit=1)  # all but the collision data byte-identical
+    assert re.search(r"<data[^>]*>", a).group(0) == re.search(r"<data[^>]*>", b).group(0)
+
+
+def test_tmj_is_the_same_json_but_the_edited_tiles(cli, tmp_path: Path) -> None:
+    d = _copy(tmp_path)
+    doc = json.loads((d / "level.tmj").read_text())
+    data = doc["layers"][0]["data"]
+    for x in range(16, 22):
+        data[8 * 30 + x] = 0
+    broken = d / "broken.tmj"
+    broken.write_text(json.dumps(doc, indent=1))
+    out = tmp_path / "fixed.tmj"
+    changed = _fixed(cli, broken, out)
+    new = json.loads(out.read_text())
+    got = new["layers"][0].pop("data")
+    want = doc["layers"][0].pop("data")
+    assert new == doc  # every other key and value, in the same order
+    assert list(new) == list(doc)
+    diff = sorted((i % 30, i // 30) for i, (p, q) in enumerate(zip(want, got, strict=True)) if p != q)
+    assert diff == changed and all(got[y * 30 + x] == 1 for x, y in changed)  # the layer's solid GID
+
+
+def test_writer_picks_a_gid_of_the_class_and_refuses_the_others(tmp_path: Path) -> None:
+    w = TiledWriter(_broken_tmx(tmp_path))
+    # tiles.tsx: 1 solid (no properties), 2 one-way, 3 hazard, 4 decoration (solid false).
+    assert w.gid_for[int(Tile.SOLID)] == 1 and w.gid_for[int(Tile.ONE_WAY)] == 2 and w.gid_for[int(Tile.HAZARD)] == 3
+    assert w.gid_for[int(Tile.EMPTY)] == 0
+    assert not w.can_write(Tile.LADDER) and not w.can_write(Tile.SPRING)
+
+
+def test_a_map_without_a_collision_layer_is_not_written(cli, tmp_path: Path) -> None:
+    broken = _broken_tmx(tmp_path)
+    renamed = broken.with_name("props.tmx")
+    renamed.write_text(broken.read_text().replace('name="collision"', 'name="ground"'))
+    out = tmp_path / "out.tmx"
+    r = cli.expect(2, "fix", renamed, "--write", out)
+    [line] = [ln for ln in r.output.splitlines() if ln.strip()]
+    assert line.startswith(f"error: {renamed}: paastar fix writes Tiled maps with one tile layer named 'collision'")
+    assert not out.exists()
+    with pytest.raises(NotWritable):
+        TiledWriter(renamed)
+
+
+def test_editor_formats_are_refused_in_one_line(cli, tmp_path: Path) -> None:
+    ogmo = next(p for p in sorted((ROOT / "examples" / "ogmo" / "levels").glob("*.json")))
+    for level, name in ((_first_level(ROOT / "examples" / "ldtk" / "world.ldtk"), "LDtk"), (ogmo, "Ogmo")):
+        out = tmp_path / "out.json"
+        r = cli.expect(2, "fix", level, "--write", out)
+        lines = [ln for ln in r.output.splitlines() if ln.strip()]
+        assert len(lines) == 1 and f"does not write {name} levels yet" in lines[0], r.output
+        assert "Traceback" not in r.output and not out.exists()
+
+
+def _first_level(project: Path) -> str:
+    from paastar_cli.levels import world_members
+
+    return world_members(project)[0]
+
+
+@pytest.mark.skipif(not EDITORS.is_dir(), reason="no ../shared/corpus/editors")
+def test_editor_saved_files_are_refused_in_one_line(cli, tmp_path: Path) -> None:
+    levels = [
+        (_first_level(EDITORS / "ldtk" / "Typical_2D_platformer_example.ldtk"), "LDtk"),
+        (EDITORS / "godot-platformer" / "level" / "level.tscn", "Godot 4"),
+        (EDITORS / "ogmo" / "uno.json", "Ogmo"),
+    ]
+    for level, name in levels:
+        out = tmp_path / "out.json"
+        r = cli("fix", level, "--write", out)
+        assert r.exit_code == 2 and f"does not write {name} levels yet" in r.output, r.output
+        assert not out.exists()
