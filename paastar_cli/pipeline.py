@@ -890,7 +890,7 @@ def _writer_for(path: Path, loaded: Loaded, settings: Settings):
 
     base, ident = split_level_name(path)
     if ident is not None or base.suffix.lower() in (".tmx", ".tmj", *EDITOR_SUFFIXES):
-        return editor_writer(path), None
+        return editor_writer(path, settings.editor_options()), None
     if loaded.png:
         classes = {int(Tile.SOLID), int(Tile.EMPTY), *(int(t) for t in settings.png_legend().tiles.values())}
         return CallbackWriter(classes, lambda edits: _png_after(path, settings, edits)), None

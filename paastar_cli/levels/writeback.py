@@ -21,7 +21,9 @@ single cell another layer decides) raises :class:`NotWritable`: one line saying 
   ``collision`` layer (solidity from tile properties in any layer: which layer an edit
   belongs to is ambiguous), infinite maps (chunks), zstd data, and a cell where another
   layer's hazard, ladder or one-way tile outranks the class asked for.
-* **LDtk, Godot 4, Ogmo**: not written back yet (:class:`NotWritable`).
+* **Ogmo Editor 3**: the collision layer's values at the edited cells (:class:`OgmoWriter`);
+  the level is written back as the same JSON, keys in the same order, indented as it was.
+* **LDtk, Godot 4**: not written back yet (:class:`NotWritable`).
 """
 
 from __future__ import annotations
@@ -255,6 +257,106 @@ def _tmj_with(text: str, index: int, changed: dict[tuple[int, int], int], width:
     return out + ("\n" if text.endswith("\n") else "")
 
 
+# Ogmo -------------------------------------------------------------------------------------
+
+
+class OgmoWriter:
+    """Edits of an Ogmo Editor 3 level's collision layer (the loader's choice: the layer
+    named by the configuration or ``collision``, else the first grid layer, else the first
+    tile layer). ``empty`` writes the layer's empty value (``"0"``, ``-1``, ``[-1]``);
+    another class the value the layer already uses most for it, else a value the project's
+    legend or the configuration's ``values`` gives that class (an unmapped non-empty value
+    is solid). The level is written back as the same JSON (keys in the same order), only the
+    edited cells' values changed."""
+
+    def __init__(self, path: Path, options: Any) -> None:
+        from . import ogmo as O
+        from .editor import as_dict, read_json, resolve_class
+
+        self.path, self.options = path, options
+        label = str(path)
+        self.doc = read_json(path, label)
+        self.text = path.read_bytes().decode("utf-8")
+        layers = self.doc["layers"]
+        kinds = [(ly, O._kind(ly)) for ly in layers]
+        wanted = (options.layer or O.DEFAULT_LAYER).strip().lower()
+        named = [ly for ly, k in kinds if k in ("grid", "tile") and str(ly.get("name", "")).strip().lower() == wanted]
+        fallback = [ly for ly, k in kinds if k == "grid"] or [ly for ly, k in kinds if k == "tile"]
+        self.layer = (named or fallback)[0]
+        self.kind = O._kind(self.layer) or "grid"
+        self.w, self.h = int(self.layer["gridCellsX"]), int(self.layer["gridCellsY"])
+        self.key = next(k for k in ("grid", "data", "dataCoords", "grid2D", "data2D", "dataCoords2D") if k in self.layer)
+        cells = O._cells_1d(label, "layer", self.layer, self.w, self.h, [])
+        empty = {"grid": "0", "grid2D": "0", "data": -1, "data2D": -1, "dataCoords": [-1], "dataCoords2D": [-1]}[self.key]
+
+        def key_of(v: Any) -> str | None:
+            if v == empty:
+                return None
+            return f"{v[0]},{v[1]}" if isinstance(v, list) else str(v)
+
+        def class_of(k: str) -> int:
+            chosen = options.value_class(k)
+            return int(resolve_class(chosen, f"{label}: values")[0]) if chosen else int(Tile.SOLID)
+
+        self.value_for: dict[int, Any] = {int(Tile.EMPTY): empty}
+        used = Counter(json.dumps(v) for v in cells if key_of(v) is not None)
+        for raw, _ in sorted(used.items(), key=lambda kv: (-kv[1], kv[0])):
+            seen = json.loads(raw)
+            self.value_for.setdefault(class_of(key_of(seen) or ""), seen)
+        # Values the level does not use yet: the project's legend, then the configuration.
+        candidates: list[str] = []
+        project = O._find_project(path)
+        if project is not None and self.kind == "grid":
+            pdata = read_json(project, f"{label}: project {project}")
+            defs = {str(d.get("name")): d for d in (pdata.get("layers") or []) if isinstance(d, dict)}
+            legend = as_dict(defs.get(str(self.layer.get("name")))).get("legend")
+            candidates += [k for k in (legend or {}) if k != "0"]
+        candidates += list(options.values)
+        for k in candidates:
+            if self.kind == "grid":
+                v: Any = k
+            elif self.key.startswith("dataCoords"):
+                try:
+                    v = [int(p) for p in k.split(",")]
+                except ValueError:
+                    continue
+            else:
+                try:
+                    v = int(k)
+                except ValueError:
+                    continue
+            self.value_for.setdefault(class_of(k), v)
+
+    def can_write(self, tile: Tile) -> bool:
+        """Whether some value of the layer reads as ``tile``."""
+        return int(tile) in self.value_for
+
+    def write(self, edits: Sequence[Edit]) -> bytes:
+        """The level's JSON with the collision layer's edited cells set."""
+        for e in edits:
+            if not self.can_write(e.tile):
+                raise NotWritable(f"{self.path}: no value of the collision layer reads as {CLASS_NAMES[Tile(e.tile)]}")
+            value = self.value_for[int(e.tile)]
+            data = self.layer[self.key]
+            if self.key.endswith("2D"):
+                row = data[e.y]
+                pad = self.value_for[int(Tile.EMPTY)]
+                while len(row) <= e.x:  # a short row (a level resized smaller) padded empty
+                    row.append(pad)
+                row[e.x] = value
+            else:
+                data[e.y * self.w + e.x] = value
+        return _json_like(self.text, self.doc).encode("utf-8")
+
+
+def _json_like(text: str, doc: Any) -> str:
+    """``doc`` as JSON indented the way ``text`` is (tabs, N spaces, or one line)."""
+    m = re.search(r"\n([ \t]+)\S", text)
+    indent: str | int | None = None if m is None else m.group(1)
+    out = json.dumps(doc, indent=indent, ensure_ascii=False)
+    return out + ("\n" if text.endswith("\n") else "")
+
+
 # Choosing a writer --------------------------------------------------------------------------
 
 
@@ -274,8 +376,9 @@ class CallbackWriter:
         return self._write(edits)
 
 
-def editor_writer(path: Path) -> Writer:
-    """The writer of a Tiled map or an editor's level file, or :class:`NotWritable`."""
+def editor_writer(path: Path, editors: Any = None) -> Writer:
+    """The writer of a Tiled map or an editor's level file, or :class:`NotWritable`
+    (``editors``: format name -> :class:`~paastar_cli.levels.editor.EditorOptions`)."""
     from . import EDITOR_SUFFIXES, _json_kind, split_level_name
 
     base, _ = split_level_name(path)
@@ -283,7 +386,11 @@ def editor_writer(path: Path) -> Writer:
     if suffix in (".tmx", ".tmj") or (suffix == ".json" and _json_kind(base) == "tiled"):
         return TiledWriter(base)
     fmt = EDITOR_SUFFIXES.get(suffix)
-    names = {"ldtk": "LDtk", "godot": "Godot 4", "ogmo": "Ogmo"}
+    if fmt == "ogmo":
+        from .editor import DEFAULT_OPTIONS
+
+        return OgmoWriter(base, (editors or {}).get("ogmo", DEFAULT_OPTIONS))
+    names = {"ldtk": "LDtk", "godot": "Godot 4"}
     if fmt is not None:
         raise NotWritable(f"{path}: paastar fix does not write {names[fmt]} levels yet; apply the suggested edits "
                           "(check --suggest) in the editor")

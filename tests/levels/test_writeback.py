@@ -146,8 +146,7 @@ def test_a_map_without_a_collision_layer_is_not_written(cli, tmp_path: Path) -> 
 
 
 def test_editor_formats_are_refused_in_one_line(cli, tmp_path: Path) -> None:
-    ogmo = next(p for p in sorted((ROOT / "examples" / "ogmo" / "levels").glob("*.json")))
-    for level, name in ((_first_level(ROOT / "examples" / "ldtk" / "world.ldtk"), "LDtk"), (ogmo, "Ogmo")):
+    for level, name in ((_first_level(ROOT / "examples" / "ldtk" / "world.ldtk"), "LDtk"),):
         out = tmp_path / "out.json"
         r = cli.expect(2, "fix", level, "--write", out)
         lines = [ln for ln in r.output.splitlines() if ln.strip()]
@@ -166,10 +165,60 @@ def test_editor_saved_files_are_refused_in_one_line(cli, tmp_path: Path) -> None
     levels = [
         (_first_level(EDITORS / "ldtk" / "Typical_2D_platformer_example.ldtk"), "LDtk"),
         (EDITORS / "godot-platformer" / "level" / "level.tscn", "Godot 4"),
-        (EDITORS / "ogmo" / "uno.json", "Ogmo"),
     ]
     for level, name in levels:
         out = tmp_path / "out.json"
         r = cli("fix", level, "--write", out)
         assert r.exit_code == 2 and f"does not write {name} levels yet" in r.output, r.output
         assert not out.exists()
+
+
+def _broken_ogmo(tmp_path: Path) -> Path:
+    d = tmp_path / "ogmo"
+    shutil.copytree(ROOT / "examples" / "ogmo", d)
+    level = d / "levels" / "level.json"
+    doc = json.loads(level.read_text())
+    [layer] = [ly for ly in doc["layers"] if ly["name"] == "collision"]
+    for x, y in [(7, 5), (8, 5), (9, 5), (7, 6), (7, 7)]:  # the stepping block: G is 5 rows up
+        layer["grid"][y * layer["gridCellsX"] + x] = "0"
+    broken = d / "levels" / "broken.json"
+    broken.write_text(json.dumps(doc, indent=2) + "\n")
+    return broken
+
+
+def test_ogmo_grid_layer_is_the_same_json_but_the_edited_cells(cli, tmp_path: Path) -> None:
+    broken = _broken_ogmo(tmp_path)
+    cli.expect(1, "check", broken)
+    out = broken.with_name("fixed.json")
+    changed = _fixed(cli, broken, out)
+    doc, new = json.loads(broken.read_text()), json.loads(out.read_text())
+    layer = next(ly for ly in new["layers"] if ly["name"] == "collision")
+    old = next(ly for ly in doc["layers"] if ly["name"] == "collision")
+    w = old["gridCellsX"]
+    diff = sorted((i % w, i // w) for i, (p, q) in enumerate(zip(old["grid"], layer["grid"], strict=True)) if p != q)
+    assert diff == changed and all(layer["grid"][y * w + x] == "1" for x, y in changed)
+    layer["grid"], old["grid"] = [], []
+    assert new == doc and list(new) == list(doc)
+    assert out.read_text().startswith('{\n  "ogmoVersion"')  # indented as the input was
+
+
+@pytest.mark.skipif(not EDITORS.is_dir(), reason="no ../shared/corpus/editors")
+def test_ogmo_editor_saved_level_round_trips(tmp_path: Path) -> None:
+    """Ogmo's own uno.json (with its project): one edit written back changes that cell only."""
+    from paastar_cli.levels.editor import DEFAULT_OPTIONS
+    from paastar_cli.levels.writeback import OgmoWriter
+    from paastar_cli.repair import TileEdit
+
+    d = tmp_path / "ogmo"
+    shutil.copytree(EDITORS / "ogmo", d)
+    level = d / "uno.json"
+    before = load_level(level)
+    ys, xs = np.nonzero(before.tiles == Tile.EMPTY)
+    x, y = int(xs[len(xs) // 2]), int(ys[len(ys) // 2])
+    w = OgmoWriter(level, DEFAULT_OPTIONS)
+    assert w.can_write(Tile.SOLID) and w.can_write(Tile.EMPTY)
+    out = d / "edited.json"
+    out.write_bytes(w.write([TileEdit(x, y, "empty", "solid", Tile.SOLID)]))
+    after = load_level(out)
+    assert sorted((int(c), int(r)) for r, c in np.argwhere(after.tiles != before.tiles)) == [(x, y)]
+    assert after.tiles[y, x] == Tile.SOLID and (after.spawn, after.goal) == (before.spawn, before.goal)
