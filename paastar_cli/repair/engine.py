@@ -27,6 +27,7 @@ import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
+from ..analysis.engines import Engine, make_engine
 from ..analysis.findings import Finding
 from ..analysis.levelcheck import CheckReport, check_level
 from ..analysis.platforms import Platform
@@ -106,6 +107,8 @@ class _Outcome:
     report: CheckReport | None
     # A near miss: the questions of the findings it made (what a second edit must answer).
     questions: list[_Question] = field(default_factory=list)
+    engine: Engine | None = None  # the re-check's engine (its ground graph), for _explained
+    explained: bool = False  # the report has its explanations
 
 
 class Repairer:
@@ -161,14 +164,32 @@ class Repairer:
     def _problem(self, level: Level) -> Problem:
         return edited_problem(self.problem, level)
 
-    def _check(self, problem: Problem) -> CheckReport:
+    def _check(self, problem: Problem, explain: bool = True) -> tuple[CheckReport, Engine]:
         """The whole-level check of an edited level with the fast engine: on the merged
         ground graph when the edit allows it (the same answer as a fresh one, see
-        :mod:`.incremental`), else on a fresh graph."""
-        engine = self.base.engine(problem) if self.base is not None else None
-        if engine is not None:
+        :mod:`.incremental`), else on a fresh graph. ``explain=False`` leaves out the
+        explanations (the closest routes and their impossible jumps): the same findings,
+        verdicts and subjects, without the PAA004 notes; :meth:`_explained` adds them when
+        a near miss needs them."""
+        merged = self.base.engine(problem) if self.base is not None else None
+        engine: Engine
+        if merged is not None:
             self.incremental_checks += 1
-        return check_level(problem, self.spawn, self.goal, all_pairs=self.all_pairs, engine=engine or "fast")
+            engine = merged
+        else:
+            engine = make_engine("fast", problem, [self.goal] if self.goal is not None else [])
+        report = check_level(problem, self.spawn, self.goal, all_pairs=self.all_pairs, engine=engine, explain=explain)
+        return report, engine
+
+    def _explained(self, outcome: _Outcome) -> CheckReport:
+        """The re-check of ``outcome`` with its explanations (its graph reused)."""
+        if not outcome.explained:
+            assert outcome.engine is not None and outcome.report is not None
+            problem = outcome.engine.problem  # type: ignore[attr-defined]
+            outcome.report = check_level(problem, self.spawn, self.goal, all_pairs=self.all_pairs, engine=outcome.engine)
+            outcome.explained = True
+        assert outcome.report is not None
+        return outcome.report
 
     @staticmethod
     def _reach_map(report: CheckReport) -> dict[Cell, tuple[bool | None, bool | None]]:
@@ -341,11 +362,11 @@ class Repairer:
                 return None
             stats["rechecked"] += 1
             try:
-                report = self._check(problem)
+                report, engine = self._check(problem, explain=False)
             except PaastarError:  # an edit that makes the spawn or goal unusable
                 self._memo[key] = _Outcome(None, [], None)
                 return self._memo[key]
-            cached = _Outcome(None, [], report)
+            cached = _Outcome(None, [], report, engine=engine)
             self._memo[key] = cached
         if cached.report is None:
             return cached
@@ -357,6 +378,13 @@ class Repairer:
             if g.rule.id != "PAA004" and not any(same_finding(f, g) for f in self.report.findings)
         ]
         if new:
+            # A near miss: what a second edit must answer comes from the new findings'
+            # explanations, made now (most re-checks never need them).
+            report = self._explained(cached)
+            new = [
+                g for g in report.findings
+                if g.rule.id != "PAA004" and not any(same_finding(f, g) for f in self.report.findings)
+            ]
             questions = [gq for g in new[:2] if (gq := self._question(g, report, problem)) is not None and gq.focus is not None]
             return _Outcome(None, new, report, questions)
         fixed = [
