@@ -24,7 +24,7 @@ from typing import Any
 
 from . import presets
 from .analysis.diff import LevelDiff, diff_reports
-from .analysis.engines import make_engine
+from .analysis.engines import STEPPED, make_engine
 from .analysis.levelcheck import CheckReport, check_level, with_fail_on
 from .analysis.route import RouteReport, analyse_route
 from .analysis.rules import DEFAULT_FAIL_ON
@@ -118,6 +118,7 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
         chains = chains_for(trajectory)
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
+    check_stepped(settings)
     check_physics_fits(level, settings)
     check_memory(level, settings.factor)
     from .search.moves import make_problem
@@ -129,6 +130,31 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
         )
     except ValueError as exc:
         raise LevelError(f"{level.source}: {exc}") from None
+
+
+# The settings a stepped profile's own rules decide: a value for one of them from anywhere
+# but the profile (a flag, an override, a legend's wrap) would be silently ignored, so it is
+# an error instead.
+STEPPED_FIXED = (
+    "jump_height", "jump_distance", "gravity", "run_speed", "jump_speed", "jump_height_min",
+    "air_control", "max_fall_speed", "coyote_time", "agent", "factor", "bottom", "top",
+    "wrap", "drop_through", "spring_height", "climb_speed",
+)
+
+
+def check_stepped(settings: Settings) -> None:
+    """Refuse a physics value a stepped profile cannot take (see :data:`STEPPED_FIXED`)."""
+    if settings.stepped is None:
+        return
+    name = settings["profile"]
+    for key in STEPPED_FIXED:
+        s = settings.values.get(f"physics.{key}")
+        if s is None or s.source == "default" or s.source.startswith("preset:") or s.value is None:
+            continue
+        raise UsageError(
+            f"{key} = {show(s.value)} ({s.source}): profile {name!r} is stepped like the game, "
+            f"its own per-tick rules fix {key}; drop the setting, or choose a closed-form profile"
+        )
 
 
 def check_physics_fits(level: Level, settings: Settings) -> None:
@@ -489,14 +515,20 @@ def check_loaded(
     if options.goal is not None:
         goal = point(options.goal, level.width, level.height)
     target = goal.cell if goal is not None and goal.cell is not None else goal
-    if options.engine == "fast":
-        check_graph_memory(Path(level.source), problem)
-    engine = make_engine(options.engine, problem, [target] if target is not None else [], options.max_states)
+    engine = engine_for(loaded, options.engine, [target] if target is not None else [], options.max_states)
     report = check_level(
         problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
-        max_expansions=options.max_states, progress=progress,
+        max_expansions=options.max_states, progress=progress, explain=engine.name != STEPPED,
     )
-    if options.verify:
+    if options.verify and engine.name == STEPPED:
+        from .analysis.findings import replay_findings
+        from .sim.stepped_route import verify_check
+
+        # The routes behind the verdicts, played as input programs and replayed alone.
+        verification = verify_check(engine, report)
+        found = replay_findings(report.platforms, report.goal, verification.replays)
+        report = replace(report, verify=verification, findings=[*report.findings, *found])
+    elif options.verify:
         from .analysis.findings import replay_findings
         from .sim.verify import verify_paths
 
@@ -514,6 +546,25 @@ def check_loaded(
 
         write_image(render_check(level, report, physics=problem.physics, agent=problem.agent), image)
     return report
+
+
+def engine_for(loaded: Loaded, name: str, watch: Sequence[Any], max_states: int | None = DEFAULT_MAX_EXPANSIONS):
+    """The engine for one level: the stepped engine when the profile is stepped like the
+    game (whatever ``--engine`` says, except ``pairwise``, which is refused: it searches the
+    closed-form model the stepped profile replaces), else ``--engine``'s."""
+    rules = loaded.settings.stepped
+    if rules is not None:
+        if name == "pairwise":
+            raise UsageError(
+                f"--engine pairwise: profile {loaded.settings['profile']!r} is stepped like the game; "
+                "its verdicts come from the stepped engine (drop --engine)"
+            )
+        from .analysis.engines import SteppedEngine
+
+        return SteppedEngine(loaded.problem, rules, watch)
+    if name == "fast":
+        check_graph_memory(Path(loaded.level.source), loaded.problem)
+    return make_engine(name, loaded.problem, watch, max_states)
 
 
 def check_picture_png(loaded: Loaded, report: CheckReport) -> bytes:
@@ -612,6 +663,8 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
     goal = options.goal or level.goal
     if start is None:
         raise UsageError(f"{path}: no spawn{marker_label(path, settings, 'spawn')} in the level; give --from X,Y")
+    if settings.stepped is not None:
+        return route_stepped(loaded, start, options, image)
     if goal is None and loaded.goal is not None:
         # A goal region: the route goes to the first of its cells PAA* reaches (or, when
         # none is reachable, to the region's cell nearest the start, for the explanation).
@@ -632,6 +685,52 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
             real = with_physics(loaded.problem, loaded.settings.physics)
             script = synthesize(real, report.paastar, controls=route_controls(loaded)).script
     return RouteResult(str(path), report, level.warnings, script)
+
+
+def route_stepped(loaded: Loaded, start: Cell, options: RouteOptions, image: Path | None = None) -> RouteResult:
+    """``path`` under a stepped profile: the stepped route (cells of its flights), plain
+    A*'s route for comparison, ``--verify``'s replay of the route's input script, and the
+    script for ``--inputs`` (the same one the replay judged)."""
+    from .analysis.engines import SteppedEngine
+    from .sim.stepped_route import replay, route, script
+
+    level, problem, rules = loaded.level, loaded.problem, loaded.settings.stepped
+    target: Cell | Region
+    if options.goal is not None:
+        target = options.goal
+    elif loaded.goal is not None:
+        target = loaded.goal.cell if loaded.goal.cell is not None else loaded.goal
+    else:
+        raise UsageError(f"{level.source}: no goal{marker_label(Path(level.source), loaded.settings, 'goal')} in the level; give --to X,Y")
+    problem.check_cell(start, "start")
+    if not isinstance(target, Region):
+        problem.check_cell(target, "goal")
+    engine = SteppedEngine(problem, rules, [target])
+    rt = route(engine, start, target)
+    if rt.path.found:
+        goal = (rt.path.steps[-1].x, rt.path.steps[-1].y) if isinstance(target, Region) else target
+    else:
+        goal = target.anchor(start) if isinstance(target, Region) else target
+    plain = problem.plain_astar(start, goal, options.max_states)
+    report = RouteReport(
+        source=level.source, start=start, goal=goal, paastar=rt.path, astar=plain,
+        precompute_ms=problem.precompute_ms, factor=problem.factor, agent=problem.agent,
+        physics={}, stepped=rules.name, stepped_reason=rt.reason,
+    )
+    sc = script(rt, rules, start, goal, level.source) if rt.path.found else None
+    if options.verify:
+        from .sim.verify import PathVerification
+
+        verification: Any = (
+            replay(engine, rt, start, target, sc, trajectory=image is not None) if sc is not None
+            else PathVerification(None, reason=f"no route to replay ({rt.reason})")
+        )
+        report = replace(report, verify=verification)
+    if image is not None:
+        from .reporting.image import render_route
+
+        write_image(render_route(level, report), image)
+    return RouteResult(str(level.source), report, level.warnings, sc if options.inputs else None)
 
 
 def route_controls(loaded: Loaded):
@@ -709,7 +808,12 @@ def diff_files(
             continue
         loaded = prepare(p, settings, options.trajectory, options.margin)
         warnings.extend(loaded.level.warnings)
-        report = check_level(loaded.problem, loaded.level.spawn, loaded.goal, max_expansions=options.max_states)
+        target = loaded.goal.cell if loaded.goal is not None and loaded.goal.cell is not None else loaded.goal
+        engine = engine_for(loaded, options.engine, [target] if target is not None else [], options.max_states)
+        report = check_level(
+            loaded.problem, loaded.level.spawn, loaded.goal, engine=engine, max_expansions=options.max_states,
+            explain=engine.name != STEPPED,
+        )
         # Each version's own verdict ("ok" in JSON) under the categories the diff judges by.
         reports.append(with_fail_on(report, fail_on))
     old, new = reports
@@ -805,6 +909,13 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     if path.suffix.lower() in (".tmx", ".tmj"):
         raise UsageError(f"{path}: paastar fix writes text and PNG levels; Tiled maps are not written yet")
     settings = resolver(options.config, options.no_config).resolve(path, options.cli)
+    if settings.stepped is not None:
+        # The repair search screens edits on the closed-form graph and replays them in the
+        # closed-form simulator; neither is the stepped profile's game.
+        raise UsageError(
+            f"{path}: paastar fix does not repair under a stepped profile ({settings['profile']}) yet; "
+            "check it with paastar check, and edit by hand"
+        )
     loaded = prepare(path, settings, options.trajectory, options.margin)
     level, problem = loaded.level, loaded.problem
     spawn = options.spawn or level.spawn

@@ -35,6 +35,19 @@ speed), so the preset fits that model to the game's *full running jump*:
   each tile split 2 x 2 it can overhang by half a tile. The VGLC corpus shows the difference:
   at factor 1, 3-1's goal is unreachable (see ``tests/corpus/test_vglc.py``).
 
+``mario-ai-small`` — small Mario of the Mario AI Framework (framework 0.8.0, commit
+b0f01f22), *stepped like the game*: not a parabola but the framework's own per-tick rules
+(:data:`paastar_cli.stepped.MARIO_AI_SMALL`, restated in
+../shared/specs/mario-ai-framework-physics.md): 1000/30 = 33.3 ticks/s; gravity 3 px/tick²
+with drag 0.85 per tick on the vertical speed (terminal 1.25 tiles/tick); a jump of 13.3
+px/tick sustained up to 8 ticks while JUMP is held (4.16 tiles high); 1.2 px/tick² of
+acceleration with drag 0.89 on the ground and in the air (top speed 0.682 tiles/tick, 22.7
+tiles/s; full air control); an 8 x 12 px box (0.5 x 0.75 tiles); open sky above the map, a
+pit below (death 2 tiles under the bottom row). Its verdicts come from the stepped engine
+(:class:`paastar_cli.analysis.engines.SteppedEngine`), which proves reachability by playing
+input programs and never proves unreachability (see there). The closed-form values below are
+the spec's parabola fit; they only place markers and draw pictures.
+
 Legends
 -------
 
@@ -117,6 +130,10 @@ class ProfilePreset:
     name: str
     values: Mapping[str, object]
     summary: str
+    # A profile stepped like the game: the name of its per-tick rules in
+    # :data:`paastar_cli.stepped.RULES`. Its verdicts then come from the stepped engine, and
+    # ``values`` only give the closed-form problem that places markers and draws pictures.
+    stepped: str | None = None
 
 
 @dataclass(frozen=True)
@@ -150,6 +167,32 @@ PROFILES: dict[str, ProfilePreset] = {
             },
             "small Mario's full running jump in Super Mario Bros., in 16-px tiles (approximate; "
             "sources in paastar_cli/presets.py)",
+        ),
+        ProfilePreset(
+            "mario-ai-small",
+            {
+                # The parabola the spec fits to the stepped jump (apex 4.16 tiles, range
+                # 10.75, g 148 tiles/s²): used only to place markers and draw; every verdict
+                # comes from the per-tick rules. The other keys are pinned to what the rules
+                # say (open sky, a pit below, one tile a cell), so a [physics] table of the
+                # configuration does not leak into a profile it cannot change.
+                "jump_height": 4.16,
+                "jump_distance": 10.75,
+                "gravity": 148.0,
+                "jump_height_min": 1.63,
+                "air_control": "full",
+                "max_fall_speed": 41.7,
+                "coyote_time": 0.0,
+                "agent": "1x1",
+                "factor": 1,
+                "bottom": "pit",
+                "top": "open",
+                "wrap": "none",
+                "drop_through": False,
+            },
+            "small Mario of the Mario AI Framework, stepped tick by tick from its own rules "
+            "(33.3 ticks/s, 0.5 x 0.75-tile box; paastar_cli/stepped.py)",
+            stepped="mario-ai-small",
         ),
     )
 }

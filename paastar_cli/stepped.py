@@ -352,13 +352,36 @@ def platforms(level: Level) -> list[Platform]:
     return out
 
 
+@dataclass(frozen=True)
+class Program:
+    """An input program that the graph played: from Mario at rest with his feet's centre at
+    ``start_x`` px on the row ``row`` (or, for a fall-in, at the spawn), the ``(move, jump)``
+    of every tick (``move`` in {-1, 0, 1} with the run button held) up to the tick it lands
+    (or reaches the goal). ``was_jump`` of a tick is the previous tick's ``jump``."""
+
+    start_x: float
+    row: int
+    ticks: tuple[tuple[int, bool], ...]
+
+
+PROGRAMS_PER_EDGE = 4  # programs kept per platform pair, for routes (paths need only one)
+
+
 @dataclass
 class SteppedGraph:
     """The ground graph of a stepped profile, built lazily: a platform's out-edges are
-    computed the first time a search leaves it."""
+    computed the first time a search leaves it.
+
+    ``goal`` (optional, a boolean ``[y, x]`` grid of file cells): the flights and walks
+    from a platform that pass through it are recorded (:attr:`hits`); the point tested is
+    the game's own reference point, the feet's centre, in the cell ``(int(x / 16),
+    int(y / 16))``, with a point above the map in row 0 and beyond a side in the edge
+    column (so ``column:X`` is the framework's win: passing the left edge of column X at
+    any height)."""
 
     level: Level
     rules: TickRules
+    goal: np.ndarray | None = None
     platforms: list[Platform] = field(init=False)
     edges: dict[int, set[int]] = field(init=False, default_factory=dict)
     ticks: int = 0  # ticks simulated
@@ -369,6 +392,53 @@ class SteppedGraph:
         self.by_cell = {
             (x, p.y): p.index for p in self.platforms for x in range(p.x0, p.x1 + 1)
         }
+        # (p, q) -> programs from p that land on q; p -> a program from p reaching the goal
+        self.programs: dict[tuple[int, int], list[Program]] = {}
+        self.hits: dict[int, Program] = {}
+        self._goal_rows = None if self.goal is None else cast("list[list[bool]]", self.goal.tolist())
+        self._from: Platform | None = None
+        self._origin: tuple[float, int, int] = (0.0, 0, 0)
+
+    def in_goal(self, x: float, y: float) -> bool:
+        """Whether the feet's centre at ``(x, y)`` px is in the goal region."""
+        g = self._goal_rows
+        if g is None:
+            return False
+        px = self.rules.tile_px
+        cy = int(y / px) if y > 0 else 0
+        cx = int(x / px) if x > 0 else 0
+        if cy >= len(g):
+            return False
+        row = g[cy]
+        return row[cx if cx < len(row) else len(row) - 1]
+
+    def platform_in_goal(self, p: Platform) -> bool:
+        """Some cell Mario stands in on ``p`` is in the goal region."""
+        if self._goal_rows is None:
+            return False
+        row = self._goal_rows[max(p.y, 0)]
+        return any(row[x] for x in range(p.x0, p.x1 + 1))
+
+    def fall_in(self, cell: tuple[int, int]) -> tuple[set[int], Program | None, dict[int, Program]]:
+        """Where Mario placed in mid-air at ``cell`` (a spawn above the floor, or in row -1:
+        falling in from above the map) lands, steering left, right or not at all: the
+        platforms, a program reaching the goal on the way (or None), and one program per
+        platform landed on."""
+        px = self.rules.tile_px
+        x0, y0 = cell[0] * px + px / 2.0, cell[1] * px + px - 1.0
+        landed: set[int] = set()
+        before = dict(self.hits)
+        saved = dict(self.programs)
+        self._from = Platform(-1, cell[1], cell[0], cell[0])
+        self._origin = (x0, 0, 0)
+        for d in (1, -1):
+            for moves in [[0] * FLIGHT, *_air_inputs(d)]:
+                self._fly(TickState(x0, y0), moves, 0, landed, walked=True)
+        got = {q: progs[0] for (p, q), progs in self.programs.items() if p == -1}
+        hit = self.hits.get(-1)
+        self.hits, self.programs = before, saved
+        self._from = None
+        return landed, hit, got
 
     def platform_of(self, cell: tuple[int, int]) -> Platform | None:
         i = self.by_cell.get((cell[0], cell[1]))
@@ -403,6 +473,13 @@ class SteppedGraph:
     # The program family (module docstring) ------------------------------------------------
 
     def _out_edges(self, p: Platform, stop: int | None) -> set[int]:
+        self._from = p
+        try:
+            return self._family(p, stop)
+        finally:
+            self._from = None
+
+    def _family(self, p: Platform, stop: int | None) -> set[int]:
         sim, r = self.sim, self.rules
         px = r.tile_px
         landed: set[int] = set()
@@ -415,15 +492,17 @@ class SteppedGraph:
                 s0 = _standing(sim, c, p.y)
                 # B: from standing on each tile, the whole family, and jumps after a
                 # short run-up (the first ticks of running)
+                self._origin = (s0.x, d, 0)
                 for hold in HOLDS:
                     for moves in _air_inputs(d):
                         self._fly(s0.copy(), moves, hold, landed)
                 s = s0.copy()
-                for _ in range(4):
+                for k in range(4):
                     sim.step(s, d, False)
                     self.ticks += 1
                     if not s.on_ground or not s.alive:
                         break
+                    self._origin = (s0.x, d, k + 1)
                     self._fly(s.copy(), [d] * FLIGHT, full, landed)
                 if stop in landed:
                     return landed
@@ -436,9 +515,11 @@ class SteppedGraph:
                 s.x += offset - px // 2
                 if not _fits(sim, s):
                     continue
+                start_x = s.x
                 t = 0
                 while s.alive and t < 8 * (p.x1 - p.x0 + 2) * px:
                     if s.on_ground and t and (abs(edge - s.x) < near_edge or t % 4 == 0):
+                        self._origin = (start_x, d, t)
                         self._fly(s.copy(), [d] * FLIGHT, full, landed)
                         self._fly(s.copy(), [d] * FLIGHT, 1, landed)
                     prev_x = s.x
@@ -446,6 +527,7 @@ class SteppedGraph:
                     t += 1
                     self.ticks += 1
                     if not s.on_ground:
+                        self._origin = (start_x, d, t)
                         for moves in _air_inputs(d):
                             self._fly(s.copy(), moves, 0, landed, walked=True)
                         break
@@ -461,11 +543,16 @@ class SteppedGraph:
         sim, px = self.sim, self.rules.tile_px
         airborne = walked
         bottom = (self.sim.world.h + 1) * px
+        watch = self._goal_rows is not None and self._from is not None and self._from.index not in self.hits
         for t, move in enumerate(moves):
             sim.step(s, move, t < hold, was_jump=0 < t < hold + 1 and t > 0)
             self.ticks += 1
             if not s.alive or s.y > bottom:
                 return
+            if watch and self.in_goal(s.x, s.y):
+                assert self._from is not None
+                self.hits[self._from.index] = self._program(moves, hold, t)
+                watch = False
             if not s.on_ground:
                 airborne = True
             elif airborne:
@@ -475,10 +562,23 @@ class SteppedGraph:
                     q = self.by_cell.get((sim.world.cell(x), row))
                     if q is not None:
                         landed.add(q)
+                        if self._from is not None:
+                            kept = self.programs.setdefault((self._from.index, q), [])
+                            if len(kept) < PROGRAMS_PER_EDGE:
+                                kept.append(self._program(moves, hold, t))
                         break
                 return
             elif t > 1:
                 return  # the jump never left the ground (a ceiling on the head)
+
+
+    def _program(self, moves: list[int], hold: int, last: int) -> Program:
+        """The program of the current origin's run-up and a flight of ``moves`` (jump
+        held ``hold`` ticks) up to tick ``last`` of the flight."""
+        start_x, d, run = self._origin
+        assert self._from is not None
+        ticks = ((d, False),) * run + tuple((moves[i], i < hold) for i in range(last + 1))
+        return Program(start_x, self._from.y, ticks)
 
 
 FLIGHT = 240  # ticks (7.2 s of game time) before an air time is abandoned
@@ -496,9 +596,10 @@ def _air_inputs(d: int) -> list[list[int]]:
     return out
 
 
-def ground_graph(level: Level, r: TickRules) -> SteppedGraph:
-    """The (lazy) ground graph of ``level`` under the stepped rules ``r``."""
-    return SteppedGraph(level, r)
+def ground_graph(level: Level, r: TickRules, goal: np.ndarray | None = None) -> SteppedGraph:
+    """The (lazy) ground graph of ``level`` under the stepped rules ``r`` (``goal``: a
+    boolean grid of the goal region's file cells, whose crossings are recorded)."""
+    return SteppedGraph(level, r, goal)
 
 
 def _fits(sim: TickSim, s: TickState) -> bool:
@@ -528,6 +629,7 @@ __all__ = [
     "MARIO_AI_SMALL",
     "RULES",
     "Platform",
+    "Program",
     "SteppedGraph",
     "TickRules",
     "TickSim",

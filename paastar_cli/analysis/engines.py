@@ -11,6 +11,14 @@ Both answer the same questions about one :class:`~paastar_cli.search.problem.Pro
   question. A search that hits ``--max-states`` answers "unknown". It keeps every path it
   found, so ``--verify`` replays those instead of searching again.
 
+A third engine, :class:`SteppedEngine`, is chosen by the pipeline (never by ``--engine``)
+when the profile is stepped like the game (``mario-ai-small``): it answers the same
+questions on :func:`paastar_cli.stepped.ground_graph`, a platform graph built by playing a
+family of input programs tick by tick with the game's own rules. Every edge of that graph is
+a trajectory the rules produce, so a "reachable" is shown by a program; the family is not
+every program a player could press, so a place it does not reach is **unknown** (``None``),
+never "unreachable": the standard's "unreachable" is a proof, and this search proves none.
+
 The engine answers questions; :mod:`paastar_cli.analysis.levelcheck` decides which to ask
 and :mod:`paastar_cli.analysis.findings` turns the answers into findings.
 """
@@ -28,6 +36,7 @@ from ..search.regions import fine_flats, paastar_region
 from .platforms import Platform
 
 ENGINES = ("fast", "pairwise")
+STEPPED = "stepped"  # the engine of a stepped profile (chosen by the profile, not --engine)
 
 Progress = Callable[[int, int], None]  # (done, total)
 Pair = tuple[Cell, Cell]
@@ -318,6 +327,193 @@ class PairwiseEngine:
     def stats(self) -> dict:
         """How many searches ran, the nodes they expanded and how many hit the limit."""
         return {"searches": self.searches, "expanded": self.expanded, "limit_hits": self.limit_hits}
+
+
+class SteppedEngine:
+    """The engine of a profile stepped like the game: reachability on the stepped ground
+    graph (:mod:`paastar_cli.stepped`), built lazily from the platforms a question leaves.
+
+    Answers are ``True`` (some input program of the family gets there: the graph holds it)
+    or ``None`` (no program tried does: unknown, not proved unreachable). A cell is reached
+    when the stepped platform standing in it is; a goal region (``column:X`` ...) when some
+    flight or walk passes through it (the feet's centre in one of its cells; above the map
+    counts as row 0, so ``column:X`` is the framework's own win) or Mario stands in it.
+    A place not on a platform (a spawn in mid-air, row -1 falling in from above the map)
+    starts with a fall, steered left, right or not at all."""
+
+    name = STEPPED
+
+    def __init__(self, problem: Problem, rules, watch: Sequence[Target]) -> None:
+        import time
+
+        import numpy as np
+
+        from ..stepped import ground_graph
+
+        self.problem = problem
+        level = problem.level
+        mask = np.zeros((level.height, level.width), dtype=bool)
+        for t in watch:
+            if isinstance(t, Region):
+                mask |= t.mask()
+            else:
+                mask[t[1], t[0]] = True
+        self.watched = [t for t in watch]
+        self.graph = ground_graph(level, rules, mask if watch else None)
+        self._reaches: dict[Cell, tuple[set[int], bool]] = {}
+        self._falls: dict[Cell, tuple[set[int], object, dict]] = {}
+        self._ms = 0.0
+        self._clock = time.perf_counter
+
+    # the graph --------------------------------------------------------------------------
+
+    def index(self, cell: Cell) -> int | None:
+        """The stepped platform standing in ``cell``, or None."""
+        return self.graph.by_cell.get((cell[0], cell[1]))
+
+    def fall(self, cell: Cell):
+        """Where Mario placed in mid-air at ``cell`` lands: (platforms, goal program, programs)."""
+        if cell not in self._falls:
+            t0 = self._clock()
+            self._falls[cell] = self.graph.fall_in(cell)
+            self._ms += (self._clock() - t0) * 1e3
+        return self._falls[cell]
+
+    def out_edges(self, i: int) -> set[int]:
+        """The platforms the family's programs from platform ``i`` land on."""
+        t0 = self._clock()
+        try:
+            return self.graph.out_edges(i)
+        finally:
+            self._ms += (self._clock() - t0) * 1e3
+
+    def _reach(self, cell: Cell) -> tuple[set[int], bool]:
+        """The platforms reached from ``cell``, and whether its first fall passed the goal."""
+        if cell not in self._reaches:
+            i = self.index(cell)
+            if i is not None:
+                srcs, passed = {i}, False
+            else:
+                landed, hit, _ = self.fall(cell)
+                srcs, passed = set(landed), hit is not None
+            seen = set(srcs)
+            todo = list(srcs)
+            while todo:
+                for q in self.out_edges(todo.pop()):
+                    if q not in seen:
+                        seen.add(q)
+                        todo.append(q)
+            self._reaches[cell] = (seen, passed)
+        return self._reaches[cell]
+
+    def _goal_nodes(self, nodes: set[int]) -> set[int]:
+        """The platforms of ``nodes`` that reach the goal themselves (a program from them
+        passes it, or Mario stands in it there)."""
+        g = self.graph
+        return {i for i in nodes if i in g.hits or g.platform_in_goal(g.platforms[i])}
+
+    def _hit(self, reach: set[int], passed: bool, target: Target) -> bool:
+        if isinstance(target, Region) or target in self.watched:
+            if passed or self._goal_nodes(reach):
+                return True
+        if not isinstance(target, Region):
+            i = self.index(target)
+            return i is not None and i in reach
+        return False
+
+    # the protocol -----------------------------------------------------------------------
+
+    def reached_from(self, spawn: Cell) -> Callable[[Target], bool | None]:
+        """A test of what the family's programs reach from ``spawn`` (True, else None)."""
+        reach, passed = self._reach(spawn)
+
+        def reached(target: Target) -> bool | None:
+            if as_cell(target) == spawn:
+                return True
+            return True if self._hit(reach, passed, target) else None
+
+        return reached
+
+    def reaches(self, a: Cell, b: Target) -> bool | None:
+        """Whether a program of the family gets from ``a`` to ``b`` (True), else None."""
+        return self.reached_from(a)(b)
+
+    def softlocks(
+        self, spawn: Cell, goal: Target | None, reachable: Sequence[Platform]
+    ) -> dict[Platform, bool | None]:
+        """For each reachable platform: False when a program leads on from it to the goal,
+        else None (a possible soft-lock: not proved)."""
+        if goal is None:
+            return {}
+        reach, _ = self._reach(spawn)
+        good = self._goal_nodes(reach)
+        radj: dict[int, list[int]] = {}
+        for i in reach:
+            for q in self.out_edges(i):
+                radj.setdefault(q, []).append(i)
+        todo = list(good)
+        while todo:
+            for i in radj.get(todo.pop(), ()):
+                if i not in good:
+                    good.add(i)
+                    todo.append(i)
+        out: dict[Platform, bool | None] = {}
+        for p in reachable:
+            k = self.index((p.x0, p.y))
+            out[p] = False if k is not None and k in good else None
+        return out
+
+    def ledge_pairs(
+        self, ledges: Sequence[Cell], progress: Progress | None
+    ) -> tuple[list[Pair], set[Pair]]:
+        """The ordered ledge pairs a program connects; every other pair is unknown."""
+        pairs: list[Pair] = []
+        unknown: set[Pair] = set()
+        for k, a in enumerate(ledges):
+            reach, _ = self._reach(a)
+            for b in ledges:
+                if b == a:
+                    continue
+                i = self.index(b)
+                if i is not None and i in reach:
+                    pairs.append((a, b))
+                else:
+                    unknown.add((a, b))
+            if progress:
+                progress(k + 1, len(ledges))
+        return pairs, unknown
+
+    def reached_by_others(
+        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+    ) -> dict[Platform, bool | None]:
+        """For each platform: True when a program from another platform lands on it, else None."""
+        reach = {p: self._reach((p.x0, p.y))[0] for p in platforms}
+        out: dict[Platform, bool | None] = {}
+        for p in platforms:
+            i = self.index((p.x0, p.y))
+            hit = i is not None and any(i in reach[q] for q in platforms if q is not p)
+            out[p] = True if hit else None
+        return out
+
+    def path(self, a: Cell, b: Target) -> PathResult:
+        """The route behind a verdict: the stepped route's cells (see
+        :func:`paastar_cli.sim.stepped_route.route`)."""
+        from ..sim.stepped_route import route
+
+        return route(self, a, b).path
+
+    def stats(self) -> dict:
+        """Counters: the platforms whose programs were played, the ticks simulated."""
+        return {
+            "searches": 0,
+            "expanded": 0,
+            "limit_hits": 0,
+            "graph_ms": self._ms,
+            "graph_edges": sum(len(e) for e in self.graph.edges.values()),
+            "graph_builder": "stepped",
+            "platforms_played": len(self.graph.edges),
+            "ticks_simulated": self.graph.ticks,
+        }
 
 
 def _search(problem: Problem, a: Cell, b: Target, max_expansions: int | None = DEFAULT_MAX_EXPANSIONS) -> PathResult:

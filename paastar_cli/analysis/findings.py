@@ -169,6 +169,7 @@ def goal_findings(
     goal_status: str,
     explanation: Explanation | None = None,
     label: str | None = None,
+    stepped: str | None = None,
 ) -> list[Finding]:
     """PAA001 when the goal is proved unreachable (explained like a platform: the first
     forbidden jump on the closest route), PAA005 when that is unknown. ``label`` is the goal
@@ -182,7 +183,11 @@ def goal_findings(
         return [Finding(RULES["PAA001"], message("goal-unreachable", goal=label, spawn=spawn, because=because), goal,
                         explanation=explanation, jump=explanation.impossible_jumps[0] if explanation and explanation.impossible_jumps else None)]
     if goal_status == "unknown":
-        return [Finding(RULES["PAA005"], message("goal-unknown", goal=label, spawn=spawn), goal, about="goal")]
+        if stepped:
+            text = message("goal-unknown-stepped", goal=label, spawn=spawn, profile=stepped)
+        else:
+            text = message("goal-unknown", goal=label, spawn=spawn)
+        return [Finding(RULES["PAA005"], text, goal, about="goal")]
     return []
 
 
@@ -193,9 +198,12 @@ def platform_findings(
     spawn: Cell | None,
     goal: Cell | None,
     explain_unreachable: bool = True,
+    stepped: str | None = None,
 ) -> list[Finding]:
     """PAA002 soft-locks, PAA003 unreachable platforms (each explained by its route's first
-    impossible jump), PAA004 for each distinct impossible jump, PAA005 for unknowns."""
+    impossible jump), PAA004 for each distinct impossible jump, PAA005 for unknowns (under a
+    stepped profile, named ``stepped``: what no input program of its search reaches)."""
+    suffix = "-stepped" if stepped else ""
     findings: list[Finding] = []
     seen_jumps: set[tuple] = set()
     reachable_cells = [c for ps in statuses if ps.reachable for c in ps.platform.cells]
@@ -208,9 +216,9 @@ def platform_findings(
         if ps.softlock:
             findings.append(Finding(RULES["PAA002"], message("softlock", platform=p.label, target=target), anchor, platform=p))
         elif ps.softlock is None and ps.reachable:
-            findings.append(Finding(RULES["PAA005"], message("softlock-unknown", platform=p.label, target=target), anchor, platform=p, about="softlock"))
+            findings.append(Finding(RULES["PAA005"], message("softlock-unknown" + suffix, platform=p.label, target=target, profile=stepped), anchor, platform=p, about="softlock"))
         if ps.reachable is None:
-            findings.append(Finding(RULES["PAA005"], message("platform-unknown", platform=p.label), anchor, platform=p, about="unreachable"))
+            findings.append(Finding(RULES["PAA005"], message("platform-unknown" + suffix, platform=p.label, profile=stepped), anchor, platform=p, about="unreachable"))
         elif ps.reachable is False:
             origin = "the spawn" if mode == "spawn" else "any other platform"
             expl = None

@@ -178,8 +178,11 @@ def check_level(
         reached_cells = [c for ps in statuses if ps.reachable for c in ps.platform.cells] if mode == "spawn" else []
         goal_why = explain_cell(problem, lambda s: goal, [*reached_cells, spawn], spawn, goal)
     label = region.label if region is not None and region.cell is None else None
-    findings = goal_findings(goal, spawn, goal_status, goal_why, label)
-    findings += platform_findings(problem, statuses, mode, spawn, goal, explain)
+    # A stepped engine's unknowns are what its input programs do not reach (engines.py).
+    stepped = getattr(getattr(eng, "graph", None), "rules", None)
+    stepped_name = stepped.name if eng.name == "stepped" and stepped is not None else None
+    findings = goal_findings(goal, spawn, goal_status, goal_why, label, stepped=stepped_name)
+    findings += platform_findings(problem, statuses, mode, spawn, goal, explain, stepped=stepped_name)
     stats = {
         "engine_ms": engine_ms,
         "precompute_ms": problem.precompute_ms,

@@ -28,6 +28,16 @@ TEMPLATES: dict[str, str] = {
     "be reached from it; give the player a way back or out",
     "softlock-unknown": "unknown whether {target} can be reached from platform {platform}: a search "
     "stopped at --max-states; raise --max-states, or use --engine fast",
+    # PAA005 under a stepped profile: its search plays a family of input programs, which
+    # proves what it reaches and nothing about the rest (README, "Profiles stepped like the game")
+    "goal-unknown-stepped": "goal {goal} is not reached from the spawn {spawn} by any input program "
+    "the stepped search of {profile} tries (run-ups, jump holds and air steering from every platform "
+    "reached); that family is not every program a player can press, so this is unknown, not proved "
+    "unreachable",
+    "softlock-unknown-stepped": "possible soft-lock: no input program the stepped search of {profile} "
+    "tries leads from platform {platform} to {target} (unknown, not proved)",
+    "platform-unknown-stepped": "platform {platform} is not reached by any input program the stepped "
+    "search of {profile} tries (unknown, not proved unreachable)",
     # PAA003 / PAA005 for a platform
     "platform-unreachable": "platform {platform} cannot be reached from {origin}{because}",
     "platform-unknown": "unknown whether platform {platform} can be reached: a search stopped at "

@@ -30,6 +30,10 @@ class RouteReport:
     physics: dict = field(default_factory=dict)
     verify: Any = None  # --verify: a :class:`~paastar_cli.sim.verify.PathVerification`
     kinds: tuple[str, ...] = ()  # "jump" | "fall" for each impossible jump (mid-air take-off: fall)
+    # A profile stepped like the game: the route is the stepped search's (its rules' name),
+    # "unknown" when no program of its family gets there (it proves no unreachability).
+    stepped: str | None = None
+    stepped_reason: str = ""
 
     @property
     def replay_failed(self) -> bool:
@@ -82,10 +86,20 @@ class RouteReport:
                 f"not verified: a path from {s[0]},{s[1]} to {g[0]},{g[1]} exists under the model "
                 f"({len(self.paastar.steps)} cells), but the simulator could not fly it{where}"
             )
+        if self.paastar.found and self.stepped:
+            return (
+                f"traversable: {self.stepped}'s input program gets from {s[0]},{s[1]} to "
+                f"{g[0]},{g[1]} ({len(self.paastar.steps)} cells, {self.paastar.cost:.2f} s of game time)"
+            )
         if self.paastar.found:
             return (
                 f"traversable: a path from {s[0]},{s[1]} to {g[0]},{g[1]} exists "
                 f"({len(self.paastar.steps)} cells, cost {self.paastar.cost:.1f})"
+            )
+        if self.stepped:
+            return (
+                f"unknown: no input program the stepped search tries ({self.stepped}) gets from "
+                f"{s[0]},{s[1]} to {g[0]},{g[1]} ({self.stepped_reason}); not proved unreachable"
             )
         if self.paastar.status == "unknown":
             return (

@@ -96,6 +96,13 @@ def write_table(settings: Settings, out: TextIO) -> None:
     line(f"# paastar settings for {settings.level}")
     line(f"# configuration: {settings.config or 'none found (built-in defaults and flags)'}")
     setting("profile", "profile")
+    stepped = settings.values.get("stepped")
+    if stepped is not None and stepped.value is not None:
+        line(
+            f"# stepped like the game: the per-tick rules {stepped.value} decide every verdict; "
+            "the [physics] values below only place markers and draw",
+            stepped.source,
+        )
     setting("fail-on", "fail-on")
     for role in ("spawn", "goal"):
         s = settings.values.get(role)

@@ -78,6 +78,8 @@ _MECHANIC_KEYS = ("top", "jump_height_min", "air_control", "max_fall_speed", "co
 class _Physics:
     def __init__(self) -> None:
         self.values = {k: Sourced(v, "default") for k, v in PHYSICS_DEFAULTS.items()}
+        # The stepped rules of the last preset applied (None: a closed-form profile).
+        self.stepped = Sourced(None, "default")
 
     def apply(self, values: Mapping[str, Sourced]) -> None:
         for key, s in values.items():
@@ -89,7 +91,9 @@ class _Physics:
 
     def preset(self, name: str, selected_by: Sourced) -> None:
         source = f"preset:{name} via {selected_by.source}"
-        self.apply({k: Sourced(v, source) for k, v in presets.profile(name).values.items()})
+        preset = presets.profile(name)
+        self.apply({k: Sourced(v, source) for k, v in preset.values.items()})
+        self.stepped = Sourced(preset.stepped, source)
 
 
 @dataclass(frozen=True)
@@ -121,6 +125,17 @@ class Settings:
             max_fall_speed=v("max_fall_speed"),
             coyote_time=v("coyote_time"),
         )
+
+    @property
+    def stepped(self):
+        """The per-tick rules (:class:`paastar_cli.stepped.TickRules`) of a profile stepped
+        like the game, else None (a closed-form profile)."""
+        s = self.values.get("stepped")
+        if s is None or s.value is None:
+            return None
+        from ..stepped import rules
+
+        return rules(s.value)
 
     @property
     def top(self) -> str:
@@ -320,7 +335,7 @@ def resolve(
             chosen_spec = Sourced(flag, f"command line (--{role})")
         specs[role] = chosen_spec
 
-    values: dict[str, Sourced] = {"profile": chosen}
+    values: dict[str, Sourced] = {"profile": chosen, "stepped": physics.stepped}
     values.update({f"physics.{k}": physics.values[k] for k in PHYSICS_KEYS})
     values["legend"] = legend.name
     values.update({f"legend.{k}": legend.text[k] for k in (*TILE_CLASSES, *MARKERS)})

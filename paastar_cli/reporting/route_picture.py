@@ -119,7 +119,12 @@ def _legend_entries(level: Level, report: RouteReport, stats: OverlayStats, simu
         entries.append(("jump", f"impossible jump on plain A*'s route ({len(report.impossible_jumps)})"))
     if stats.jumps_total:
         entries.append(("arc", failed_jump_label(stats)))
-    entries.append(("paastar", path_label("PAA*", report.paastar)))
+    if getattr(report, "stepped", None):  # a stepped profile's route: its flights, in seconds
+        p = report.paastar
+        label = f"{report.stepped} route: {len(p.steps)} cells, {p.cost:.2f} s" if p.found else f"{report.stepped} route: {p.status}"
+        entries.append(("paastar", label))
+    else:
+        entries.append(("paastar", path_label("PAA*", report.paastar)))
     if report.paastar.found:
         entries += [("take_off", "take-off"), ("landing", "landing")]
     if simulated:

@@ -29,7 +29,8 @@ def route(report: RouteReport, out: TextIO) -> None:
     style = "green" if report.paastar.found else "yellow" if report.paastar.status == "unknown" else "red"
     con.print(f"[bold {style}]{report.verdict}[/]")
     if report.paastar.found:
-        table = Table(title=f"PAA* path in {report.source}", title_justify="left")
+        name = f"{report.stepped} route" if getattr(report, "stepped", None) else "PAA* path"
+        table = Table(title=f"{name} in {report.source}", title_justify="left")
         table.add_column("step", justify="right")
         table.add_column("cell")
         table.add_column("state")
@@ -62,7 +63,11 @@ def route(report: RouteReport, out: TextIO) -> None:
         con.print(table)
     v = report.verify.to_json() if report.verify is not None else None
     if v is not None:
-        if v.get("executed"):
+        if v.get("executed") and v.get("engine") == "stepped":
+            con.print(f"[green]verified:[/] the route's input script, replayed alone tick by tick, lands "
+                      f"{v.get('flights_landed', 0)} flight(s) where the route chained them and reaches the goal "
+                      f"({v['inputs']['ticks']} ticks)")
+        elif v.get("executed"):
             con.print(f"[green]verified:[/] the simulator executes the PAA* path ({len(v.get('jumps', []))} air time(s))")
             for j in v.get("jumps", []):
                 if j.get("margin"):
@@ -72,6 +77,9 @@ def route(report: RouteReport, out: TextIO) -> None:
             where = f" at {d['cell'][0]},{d['cell'][1]} after {d.get('time', 0):.2f} s" if d else ""
             con.print(f"[red]not verified:[/] {d.get('reason') or v.get('reason')}{where}")
     p = report.paastar
+    if getattr(report, "stepped", None):
+        con.print(f"[dim]stepped route: {len(p.steps)} cells; plain A*: {a.expanded:,} states in {a.time_ms:.1f} ms[/]")
+        return
     con.print(
         f"[dim]PAA*: {p.expanded:,} states expanded in {p.time_ms:.1f} ms; plain A*: "
         f"{a.expanded:,} in {a.time_ms:.1f} ms; collision grid {report.precompute_ms:.2f} ms[/]"
