@@ -711,7 +711,12 @@ def route_stepped(loaded: Loaded, start: Cell, options: RouteOptions, image: Pat
         goal = (rt.path.steps[-1].x, rt.path.steps[-1].y) if isinstance(target, Region) else target
     else:
         goal = target.anchor(start) if isinstance(target, Region) else target
-    plain = problem.plain_astar(start, goal, options.max_states)
+    from .search.problem import PathResult
+
+    try:  # plain A* for comparison (a region's anchor may be a cell the body cannot be in)
+        plain = problem.plain_astar(start, goal, options.max_states)
+    except PaastarError:
+        plain = PathResult("unknown")
     report = RouteReport(
         source=level.source, start=start, goal=goal, paastar=rt.path, astar=plain,
         precompute_ms=problem.precompute_ms, factor=problem.factor, agent=problem.agent,

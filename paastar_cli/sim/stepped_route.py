@@ -32,6 +32,7 @@ from ..stepped import Program, TickSim, TickState, TickWorld
 from .controller import Divergence
 from .inputs_script import MARIO_AI, POSITION_TOLERANCE, InputScript, Tick
 
+TURN_TICKS = 12  # ticks of running before a turn-around, at most (route legs)
 WALK_LIMIT = 600  # ticks a walk to a take-off spot may take (18 s of game time)
 
 
@@ -65,44 +66,6 @@ def _state(s: TickState) -> str:
     return "grounded" if s.on_ground else "jumping" if s.ya < 0 else "falling"
 
 
-def _chain(engine, a: Cell, b: Cell | Region) -> tuple[list[int] | None, dict | None]:
-    """A shortest chain of stepped platforms from ``a`` to one that reaches ``b``: the
-    platform indices (the first is ``a``'s own, or where its fall lands), and for a start
-    in mid-air the fall's programs. None when the graph holds none."""
-    g = engine.graph
-    first = engine.index(a)
-    falls = None
-    if first is not None:
-        srcs = [first]
-    else:
-        landed, hit, got = engine.fall(a)
-        if hit is not None and (isinstance(b, Region) or b in engine.watched):
-            return [], {"hit": hit}
-        srcs = sorted(landed)
-        falls = got
-
-    def done(i: int) -> bool:
-        if isinstance(b, Region) or b in engine.watched:
-            if i in g.hits or g.platform_in_goal(g.platforms[i]):
-                return True
-        return not isinstance(b, Region) and engine.index(b) == i
-
-    parent: dict[int, int | None] = {i: None for i in srcs}
-    todo = deque(srcs)
-    while todo:
-        i = todo.popleft()
-        if done(i):
-            chain = [i]
-            while parent[chain[-1]] is not None:
-                chain.append(parent[chain[-1]])
-            return chain[::-1], falls
-        for q in sorted(engine.out_edges(i)):
-            if q not in parent:
-                parent[q] = i
-                todo.append(q)
-    return None, falls
-
-
 class _Player:
     """Plays ticks on one simulator and records them (closed loop: the real state)."""
 
@@ -124,14 +87,25 @@ class _Player:
         if self.route.goal_tick is None and self.goal_test(s):
             self.route.goal_tick = len(self.route.ticks) - 1
 
-    def settle(self) -> None:
-        """No input until Mario stands at rest (or falls off: the caller sees it)."""
-        for _ in range(WALK_LIMIT):
-            if self.s.on_ground and abs(self.s.xa) < 0.05:
-                return
+    def snapshot(self):
+        return (len(self.route.ticks), len(self.route.legs), self.s.copy(), self.jump, self.route.goal_tick)
+
+    def restore(self, snap) -> None:
+        n, legs, s, jump, goal_tick = snap
+        del self.route.ticks[n:]
+        del self.route.positions[n:]
+        del self.route.legs[legs:]
+        self.s, self.jump, self.route.goal_tick = s.copy(), jump, goal_tick
+
+    def commit(self, ticks) -> None:
+        for move, j in ticks:
+            self.play(move, j)
             if not self.s.alive:
                 return
-            self.play(0, False)
+
+    def settle(self) -> None:
+        """No input until Mario stands at rest (or falls off: the caller sees it)."""
+        self.commit(_settle_ticks(self.sim, self.s.copy(), self.jump))
 
     def walk_to(self, x: float) -> None:
         """Walk to rest near ``x`` px: each tick, the input whose coast ends nearest ``x``."""
@@ -146,26 +120,147 @@ class _Player:
                 return
             self.play(best, False)
 
-    def lands_on(self, prog: Program, q: int) -> bool:
-        """Whether ``prog`` played from the current state lands on platform ``q``."""
-        s = self.s.copy()
-        jump = self.jump
-        sim = self.sim
-        for move, j in prog.ticks:
-            sim.step(s, move, j, was_jump=jump)
-            jump = j
+    # one leg: the programs tried from states Mario can really be in --------------------
+
+    def rest_spots(self) -> list[tuple[TickState, list[tuple[int, bool]]]]:
+        """Where a leg may start: the current state (just landed, maybe still moving: a
+        jump straight off a landing), and the rest states reachable on this platform: brake
+        to rest, then ``k`` ticks of running one way and no input until at rest again (any
+        order of pulses ends at the same place, ``k`` run pulses away), for every ``k``
+        that stays on the ground."""
+        now = self.s.copy()
+        out: list[tuple[TickState, list[tuple[int, bool]]]] = [(now, [])]
+        if not now.on_ground:
+            return out
+        brake = _settle_ticks(self.sim, now.copy(), self.jump)
+        base = now.copy()
+        if not _play(self.sim, base, brake, self.jump) or not base.on_ground:
+            return out
+        out.append((base, brake))
+        for d in (1, -1):
+            for k in range(1, 200):
+                st = base.copy()
+                ticks = brake + [(d, False)] * k
+                ok = _play(self.sim, st, [(d, False)] * k, False)
+                if ok:
+                    rest = _settle_ticks(self.sim, st.copy(), False)
+                    ok = _play(self.sim, st, rest, False)
+                    ticks = ticks + rest
+                if not ok or not st.on_ground:
+                    break
+                if abs(st.x - out[-1][0].x) < 1e-6:
+                    break  # against a wall
+                out.append((st, ticks))
+        # and on the move: a few ticks of running either way from rest, where a run the
+        # other way starts (a turn-around gives phases against the grid that rest cannot)
+        for d in (1, -1):
+            st = base.copy()
+            for j in range(1, TURN_TICKS + 1):
+                if not _play(self.sim, st, [(d, False)], False) or not st.on_ground:
+                    break
+                out.append((st.copy(), brake + [(d, False)] * j))
+        return out
+
+    def leg(self, programs: list[Program], good) -> bool:
+        """Play a leg: a flight from a real rest state that ``good(trace)`` accepts (its
+        states after each tick). The graph's programs first, from the rest spots nearest
+        their starts; then the family itself from every rest spot. False: none found."""
+        spots = self.rest_spots()
+        resting = spots[1:]
+        for prog in programs:
+            near = sorted(resting, key=lambda sp: abs(sp[0].x - prog.start_x))[:3]
+            for st, pre in near:
+                if _accepts(self.sim, st, list(prog.ticks), good, self.jump if not pre else False):
+                    self.commit(pre + list(prog.ticks))
+                    return True
+        for st, pre in sorted(spots, key=lambda sp: len(sp[1])):
+            was = self.jump if not pre else False
+            for ticks in _family_from(self.sim, st, was):
+                if _accepts(self.sim, st, ticks, good, was):
+                    self.commit(pre + ticks)
+                    return True
+        return False
+
+
+def _play(sim: TickSim, s: TickState, ticks, jump: bool) -> bool:
+    for move, j in ticks:
+        sim.step(s, move, j, was_jump=jump)
+        jump = j
+        if not s.alive:
+            return False
+    return True
+
+
+def _settle_ticks(sim: TickSim, s: TickState, jump: bool) -> list[tuple[int, bool]]:
+    """The ticks that bring Mario at ``s`` to rest: against his motion while that slows him
+    (a player brakes so as not to slide off a narrow landing), then no input, until he
+    stands still (or dies / falls too long)."""
+    out: list[tuple[int, bool]] = []
+    acc = sim.r.accel_ground
+    while len(out) < WALK_LIMIT and s.alive and not (s.on_ground and abs(s.xa) < 0.05):
+        m = 0
+        if s.on_ground and abs(s.xa) > acc / 2:
+            m = -1 if s.xa > 0 else 1
+        sim.step(s, m, False, was_jump=jump)
+        jump = False
+        out.append((m, False))
+    return out
+
+
+def _accepts(sim: TickSim, s0: TickState, ticks, good, jump: bool = False) -> bool:
+    s = s0.copy()
+    trace = []
+    for move, j in ticks:
+        sim.step(s, move, j, was_jump=jump)
+        jump = j
+        trace.append(s.copy())
+        if not s.alive:
+            return False
+    return good(trace)
+
+
+def _family_from(sim: TickSim, s0: TickState, was_jump: bool = False):
+    """The graph's program family (:mod:`paastar_cli.stepped`) from the rest state ``s0``:
+    each way, a run of ``t`` ticks (0 up to leaving the ground), then a jump held 1 to 8
+    ticks with each air input (the first ticks of the run), the full jump and a hop (every
+    tick of the run), or running off the edge with each air input; each program ends when
+    Mario lands."""
+    from ..stepped import FLIGHT, HOLDS, _air_inputs
+
+    full = sim.r.jump_ticks + 1
+    for d in (1, -1):
+        s = s0.copy()
+        for t in range(WALK_LIMIT):
+            pre = [(d, False)] * t
+            holds = [(h, m) for h in HOLDS for m in _air_inputs(d)] if t < 4 else [(full, [d] * FLIGHT), (1, [d] * FLIGHT)]
+            if not (t == 0 and was_jump):  # a take-off needs the button released the tick before
+                for hold, moves in holds:
+                    yield pre + _flight(sim, s, moves, hold)
+            sim.step(s, d, False)
             if not s.alive:
-                return False
-        return s.on_ground and self.g_landing(s) == q
+                break
+            if not s.on_ground:
+                for moves in _air_inputs(d):
+                    yield pre + [(d, False)] + _flight(sim, s, moves, 0, walked=True)
+                break
 
-    def g_landing(self, s: TickState) -> int | None:
-        return landing(self.g, self.sim, s)
 
-    def program(self, prog: Program, until_goal: bool = False) -> None:
-        for move, j in prog.ticks:
-            self.play(move, j)
-            if not self.s.alive or (until_goal and self.route.goal_tick is not None):
-                return
+def _flight(sim: TickSim, s0: TickState, moves: list[int], hold: int, walked: bool = False) -> list[tuple[int, bool]]:
+    """The ticks of one air time from ``s0`` up to its landing (or death / the flight's end)."""
+    s = s0.copy()
+    out = []
+    airborne = walked
+    for t, move in enumerate(moves):
+        j = t < hold
+        sim.step(s, move, j, was_jump=0 < t < hold + 1)
+        out.append((move, j))
+        if not s.alive:
+            break
+        if not s.on_ground:
+            airborne = True
+        elif airborne or t > 1:
+            break
+    return out
 
 
 def landing(graph, sim: TickSim, s: TickState) -> int | None:
@@ -198,48 +293,112 @@ def route(engine, a: Cell, b: Cell | Region) -> SteppedRoute:
     px = g.rules.tile_px
     test = goal_test(engine, b)
     player = _Player(engine, _start_state(a, px), test)
-    chain, falls = _chain(engine, a, b)
     rt = player.route
-    if chain is None:
-        rt.reason = "no input program the stepped search tries gets there"
+    goal_like = isinstance(b, Region) or b in engine.watched
+
+    def is_goal_node(i: int) -> bool:
+        if goal_like and (i in g.hits or g.platform_in_goal(g.platforms[i])):
+            return True
+        return not isinstance(b, Region) and engine.index(b) == i
+
+    # the start: a platform, or a fall onto one (or straight through the goal)
+    first = engine.index(a)
+    starts: list[tuple[int, list[tuple[int, bool]]]] = []
+    if first is not None:
+        starts = [(first, [])]
+    else:
+        landed, hit, got = engine.fall(a)
+        if hit is not None and goal_like:
+            player.commit(hit.ticks)
+            return _finish(rt, px, a)
+        starts = [(q, list(got[q].ticks)) for q in sorted(landed) if q in got]
+    reach: set[int] = set()
+    for i, _ in starts:
+        reach |= engine._reach((g.platforms[i].x0, g.platforms[i].y))[0]
+    dist = _distances(engine, reach, is_goal_node)
+    starts = [st for st in starts if st[0] in dist]
+    if not starts:
+        rt.reason = "no chain of the graph's flights leads there"
         return _finish(rt, px, a)
-    if falls is not None:  # a start in mid-air: the fall first
-        if "hit" in falls:
-            player.program(falls["hit"], until_goal=True)
-            return _finish(rt, px, a)
-        player.program(falls[chain[0]])
-        rt.legs.append((len(rt.ticks) - 1, chain[0]))
-    player.settle()
-    for p, q in zip(chain, chain[1:], strict=False):
-        if rt.goal_tick is not None:
-            break
-        progs = g.programs.get((p, q), [])
-        player.walk_to(progs[0].start_x)
-        player.settle()
-        chosen = next((pr for pr in progs if player.lands_on(pr, q)), progs[0])
-        player.program(chosen)
-        rt.legs.append((len(rt.ticks) - 1, q))
-        if not player.s.alive or landing(g, player.sim, player.s) != q:
-            rt.reason = f"the flight from platform {p} did not land on platform {q} from where the walk left Mario"
-            return _finish(rt, px, a)
-        player.settle()
-    if rt.goal_tick is None:
-        last = chain[-1]
-        plat = g.platforms[last]
-        if isinstance(b, Region) or b in engine.watched:
-            hit = g.hits.get(last)
-            if g.platform_in_goal(plat) or hit is None:
-                row = g._goal_rows[max(plat.y, 0)]
-                xs = [x for x in range(plat.x0, plat.x1 + 1) if row[x]]
-                player.walk_to(xs[0] * px + px / 2.0 if xs else player.s.x)
-            else:
-                player.walk_to(hit.start_x)
-                player.settle()
-                player.program(hit, until_goal=True)
+    sim = player.sim
+
+    def lands(q: int):
+        return lambda trace: trace[-1].on_ground and landing(g, sim, trace[-1]) == q
+
+    budget = [LEG_BUDGET]
+    failed: list[str] = []
+
+    def finish_on(i: int) -> bool:
+        plat = g.platforms[i]
+        if goal_like and g.platform_in_goal(plat):
+            row = g._goal_rows[max(plat.y, 0)]
+            xs = [x for x in range(plat.x0, plat.x1 + 1) if row[x]]
+            player.walk_to(xs[0] * px + px / 2.0)
+            player.settle()
+        elif goal_like:
+            hit = g.hits.get(i)
+            player.leg([hit] if hit is not None else [], lambda trace: any(test(st) for st in trace))
         else:
             player.walk_to(b[0] * px + px / 2.0)
-        player.settle()
+            player.settle()
+        return rt.goal_tick is not None
+
+    def dfs(i: int) -> bool:
+        if is_goal_node(i):
+            snap = player.snapshot()
+            if finish_on(i):
+                return True
+            player.restore(snap)
+        for q in sorted((q for q in engine.out_edges(i) if q in dist and dist[q] < dist[i]), key=lambda q: dist[q]):
+            if budget[0] <= 0:
+                return False
+            budget[0] -= 1
+            snap = player.snapshot()
+            if player.leg(g.programs.get((i, q), []), lands(q)):
+                rt.legs.append((len(rt.ticks) - 1, q))
+                if rt.goal_tick is not None or dfs(q):
+                    return True
+            else:
+                p_, q_ = g.platforms[i], g.platforms[q]
+                failed.append(f"{p_.x0}..{p_.x1},{p_.y} to {q_.x0}..{q_.x1},{q_.y}")
+            player.restore(snap)
+        return False
+
+    for i, ticks in sorted(starts, key=lambda st: dist[st[0]]):
+        snap = player.snapshot()
+        player.commit(ticks)
+        if ticks:
+            rt.legs.append((len(rt.ticks) - 1, i))
+        if not player.s.on_ground:  # placed at the start: the first ticks find the ground
+            player.settle()
+        if rt.goal_tick is not None or dfs(i):
+            return _finish(rt, px, a)
+        player.restore(snap)
+    rt.reason = (
+        "the graph's chain needs a flight that Mario cannot start from where he really stands"
+        + (f" (from {failed[0]})" if failed else "")
+    )
     return _finish(rt, px, a)
+
+
+LEG_BUDGET = 64  # legs tried (with backtracking) before a route gives up
+
+
+def _distances(engine, reach: set[int], is_goal) -> dict[int, int]:
+    """Platforms of ``reach`` that lead to the goal, with their number of flights to it."""
+    radj: dict[int, list[int]] = {}
+    for i in reach:
+        for q in engine.out_edges(i):
+            radj.setdefault(q, []).append(i)
+    dist = {i: 0 for i in reach if is_goal(i)}
+    todo = deque(dist)
+    while todo:
+        q = todo.popleft()
+        for i in radj.get(q, ()):
+            if i not in dist:
+                dist[i] = dist[q] + 1
+                todo.append(i)
+    return dist
 
 
 def _finish(rt: SteppedRoute, px: int, a: Cell) -> SteppedRoute:
