@@ -338,7 +338,7 @@ def route(engine, a: Cell, b: Cell | Region) -> SteppedRoute:
         elif goal_like:
             hit = g.hits.get(i)
             player.leg([hit] if hit is not None else [], lambda trace: any(test(st) for st in trace))
-        else:
+        elif not isinstance(b, Region):
             player.walk_to(b[0] * px + px / 2.0)
             player.settle()
         return rt.goal_tick is not None
