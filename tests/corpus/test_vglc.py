@@ -181,3 +181,33 @@ def test_the_games_moves_are_what_reaches_the_route(name: str) -> None:
     reachable = {c: ps.reachable for ps in report.platforms for c in ps.platform.cells}
     route = [c for c in reference_cells(game, name) if c in reachable]
     assert sum(1 for c in route if not reachable[c]) > 10
+
+
+# The Mario AI Framework's small Mario, stepped tick by tick (issue 10's built-in stepped
+# profile): each SMB level is checked as that engine plays it. Its search proves reachability
+# by input programs, so a route cell it does not reach would be "unknown"; none is.
+
+
+@functools.cache
+def _checked_stepped(name: str) -> CheckReport:
+    from paastar_cli.analysis.engines import SteppedEngine
+
+    path = VGLC / "smb" / "levels" / f"{name}.txt"
+    settings = resolve(path, None, CommandLine.from_flags(legend="vglc-smb", profile="mario-ai-small"))
+    loaded = prepare(path, settings)
+    goal = loaded.goal
+    engine = SteppedEngine(loaded.problem, settings.stepped, [goal] if goal is not None else [])
+    return check_level(loaded.problem, loaded.spawn, goal, engine=engine, explain=False)
+
+
+@pytest.mark.parametrize("case", _levels("smb"), ids=_id)
+def test_smb_under_mario_ai_small_reaches_goal_and_reference_route(case: tuple[str, str]) -> None:
+    _, name = case
+    report = _checked_stepped(name)
+    assert report.engine == "stepped" and report.goal_label == "edge:right"
+    assert report.goal_status == "reachable", [f.message for f in report.findings][:3]
+    reachable = {c: ps.reachable for ps in report.platforms for c in ps.platform.cells}
+    on_ground = [c for c in sorted(reference_cells("smb", name)) if c in reachable]
+    unreached = [c for c in on_ground if not reachable[c]]
+    assert len(on_ground) >= 20
+    assert not unreached, f"{len(unreached)} of {len(on_ground)} route cells not reached, first {unreached[:5]}"
