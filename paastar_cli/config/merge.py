@@ -187,6 +187,7 @@ class Settings:
             drop_through=bool(self.physics_value("drop_through")),
             wrap=str(self.physics_value("wrap")),
             spring_height=float(self.physics_value("spring_height")),
+            climb_speed=float(self.physics_value("climb_speed")),
         )
 
     def png_legend(self) -> PngLegend:

@@ -39,6 +39,7 @@ class Moves:
     wrap: str = "none"
     spring_height: float = DEFAULT_SPRING_HEIGHT  # cells
     springs: bool = False  # the level has springs (make_problem decides)
+    climb_speed: float = 4.0  # cells/s up and down a ladder: only the simulator's clock reads it
 
     def __post_init__(self) -> None:
         if self.wrap not in WRAPS:
@@ -108,8 +109,11 @@ def make_problem(
     if moves.wrap != "none":
         from .wrap import WrappedProblem
 
-        return WrappedProblem(level, physics, agent, factor, bottom, chainset, top, moves.wrap)
-    return Problem(level, physics, agent, factor, bottom, chainset, top)
+        problem: Problem = WrappedProblem(level, physics, agent, factor, bottom, chainset, top, moves.wrap)
+    else:
+        problem = Problem(level, physics, agent, factor, bottom, chainset, top)
+    problem.climb_speed = moves.climb_speed  # the simulator's clock on ladders (sim/simulator.py)
+    return problem
 
 
 __all__ = ["Moves", "make_problem", "with_moves"]

@@ -115,6 +115,9 @@ class Problem:
     """One level, agent, physics profile and scale factor, ready to search: PAA*, plain A* and
     indirect validation over one collision grid."""
 
+    # cells/s up and down a ladder: only the simulator's clock reads it (make_problem sets it)
+    climb_speed: float = 4.0
+
     def __init__(
         self,
         level: Level,

@@ -42,8 +42,9 @@ from dataclasses import dataclass, field
 from ..physics import BALLISTIC_SPEEDS
 from ..search.state import GROUNDED, JUMPING, State
 from .groundtruth import find_gt_platforms
+from .moves import DOWN, UP
 from .simulator import DEFAULT_DT, Event, SimState, Simulator, simulator_for
-from .world import EPS
+from .world import EPS, SUPPORTED
 
 AIR_TIMEOUT = 20.0  # seconds of simulated time per air time before giving up
 LATE_STEPS = 24  # hold times tried by the ``late`` schedules
@@ -68,10 +69,18 @@ class Walk:
 
 
 @dataclass(frozen=True)
+class Climb:
+    """A climb along a ladder to ``(x, y)`` (search cells): up, down, or down and sideways."""
+
+    x: int
+    y: int
+
+
+@dataclass(frozen=True)
 class Air:
     """One air time of the path: a jump, a fall or a drop, its take-off and landing cells."""
 
-    kind: str  # jump | fall | drop (placed in mid-air)
+    kind: str  # jump | fall | drop (placed in mid-air) | drop-through (down + jump on a one-way top)
     take_off: tuple[int, int]
     landing: tuple[int, int]
     waypoints: tuple[Waypoint, ...]
@@ -133,7 +142,8 @@ class VerifyResult:
     # The input of every simulated step, ``(move, jump)`` as given to ``Simulator.step``:
     # ``inputs[k]`` took the box from ``trajectory[k]`` to ``trajectory[k + 1]``
     # (:mod:`paastar_cli.sim.inputs_script` turns them into a replayable script).
-    inputs: list[tuple[float, bool | float]] = field(default_factory=list)
+    # ``climb`` is the vertical input (-1 up .. +1 down; ladders, drop-through).
+    inputs: list[tuple[float, bool | float, float]] = field(default_factory=list)
 
     @property
     def aligned(self) -> bool:
@@ -162,9 +172,12 @@ class VerifyResult:
 # Plans ------------------------------------------------------------------------------------
 
 
-def plan(states: list[State]) -> list[Walk | Air]:
-    """Cut a PAA* path (search-cell states) into walks and air times."""
-    out: list[Walk | Air] = []
+def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
+    """Cut a PAA* path (search-cell states) into walks, climbs and air times.
+    ``on_ladder(x, y)``: the box aligned with search cell ``(x, y)`` overlaps a ladder (a
+    Grounded step up or down from or onto one is a climb, as the ``ladder`` filter rules:
+    straight up, or down in any direction); None on a level without ladders."""
+    out: list[Walk | Climb | Air] = []
     if not states:
         return out
     i = 0
@@ -186,11 +199,25 @@ def plan(states: list[State]) -> list[Walk | Air]:
             out.append(Walk(n.x, n.y))
             i += 1
             continue
+        if (
+            n.mode == GROUNDED
+            and on_ladder is not None
+            and (n.y > s.y or n.x == s.x)
+            and (on_ladder(s.x, s.y) or on_ladder(n.x, n.y))
+        ):
+            out.append(Climb(n.x, n.y))
+            i += 1
+            continue
         # an air time from s: up to the next grounded state
         j = i + 1
         while j < len(states) and states[j].mode != GROUNDED:
             j += 1
         kind = "jump" if (n.v0y < 0 if n.mode != GROUNDED else n.y < s.y) else "fall"
+        if n.mode != GROUNDED and (n.gx, n.gy) == (n.x, n.y) != (s.x, s.y):
+            # The air time starts at its first cell, not at the take-off: a drop through the
+            # one-way top underfoot, or a walk onto a spring (the bounce is the take-off).
+            drop = n.mode != JUMPING and n.x == s.x and n.y == s.y + 1
+            kind = "drop-through" if drop else "fall"
         wps = tuple(Waypoint(st.x, st.y, st.mode == JUMPING) for st in states[i + 1 : j])
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
         speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0) else None
@@ -211,21 +238,71 @@ class Replayer:
         self.top_rows = top_rows  # sky rows above the map (``top = open``): reports subtract them
         self.platforms = find_gt_platforms(sim.world, sim.agent)
         self.trajectory: list[tuple[float, float, float]] = []
-        self.inputs: list[tuple[float, bool | float]] = []  # one per step, aligned with trajectory[1:]
+        # one (move, jump, climb) per step, aligned with trajectory[1:]
+        self.inputs: list[tuple[float, bool | float, float]] = []
+        w = sim.world
+        self.period_x = w.width if w.wrap_x else 0  # a map that wraps: its period (search cells)
+        self.period_y = w.height if w.wrap_y else 0
 
     # helpers
+    def fold(self, x: float, y: float) -> tuple[float, float]:
+        """A position on a map that wraps, brought into the map (identity otherwise)."""
+        if self.period_x:
+            x %= self.period_x
+        if self.period_y:
+            y %= self.period_y
+        return x, y
+
     def coarse(self, c: tuple[int, int]) -> tuple[int, int]:
         """A search cell -> the file cell holding it."""
         n = self.factor
-        return (c[0] // n, c[1] // n - self.top_rows)
+        x, y = self.fold(c[0], c[1])
+        return (int(x) // n, int(y) // n - self.top_rows)
 
     def _record(self, s: SimState) -> None:
         n = self.factor
-        self.trajectory.append((s.t, s.x / n, s.y / n - self.top_rows))
+        x, y = self.fold(s.x, s.y)
+        self.trajectory.append((s.t, x / n, y / n - self.top_rows))
+
+    def on_ladder(self, x: int, y: int) -> bool:
+        """The box aligned with search cell ``(x, y)`` overlaps a ladder."""
+        w, h = self.sim.agent
+        return self.sim.world.box_on_ladder(float(x), y + 1.0, w, h)
+
+    def hangs(self, x: int, y: int) -> bool:
+        """The box aligned with ``(x, y)`` holds on to a ladder with nothing to stand on."""
+        world, (w, h) = self.sim.world, self.sim.agent
+        return self.on_ladder(x, y) and world.support(float(x), y + 1.0, w, h) not in SUPPORTED
+
+    def unfold(self, states: list[State]) -> list[State]:
+        """On a map that wraps, the path with every state moved by whole periods next to
+        the one before it (the search folds each landing back into the middle copy): one
+        continuous route through the repeating world. Unchanged otherwise."""
+        if not (self.period_x or self.period_y) or not states:
+            return states
+        out = [states[0]]
+        for st in states[1:]:
+            prev = out[-1]
+            kx = round((st.x - prev.x) / self.period_x) if self.period_x else 0
+            ky = round((st.y - prev.y) / self.period_y) if self.period_y else 0
+            if kx or ky:
+                dx, dy = kx * self.period_x, ky * self.period_y
+                st = st._replace(x=st.x - dx, y=st.y - dy, gx=st.gx - dx, gy=st.gy - dy)
+            out.append(st)
+        return out
+
+    def nearest(self, s: SimState, x: float, y: float | None = None) -> None:
+        """On a map that wraps, move ``s`` by whole periods to the copy nearest ``(x, y)``
+        (the same place: the world repeats)."""
+        if self.period_x:
+            s.x -= round((s.x - x) / self.period_x) * self.period_x
+        if self.period_y and y is not None:
+            s.y -= round((s.y - y) / self.period_y) * self.period_y
 
     def platform_at(self, cell: tuple[int, int]):
         """The platform containing ``cell`` (file cells), or None."""
-        x, y = cell
+        fx, fy = self.fold(*cell)
+        x, y = int(fx), int(fy)
         for p in self.platforms:
             if p.y == y and p.x0 <= x <= p.x1:
                 return p
@@ -235,41 +312,49 @@ class Replayer:
         """(the grounded box stands on the platform holding ``cell``, how far it overhangs
         the platform's ground positions, in search cells: 0 when it is over them)."""
         p = self.platform_at(cell)
-        if p is None or not s.grounded or abs(s.y - (p.y + 1)) > 1e-6:
+        x, y = self.fold(s.x, s.y)
+        if self.period_x and x > p.hi + EPS if p is not None else False:
+            x -= self.period_x  # a platform across the wrapping edge
+        if p is None or not s.grounded or abs(y - (p.y + 1)) > 1e-6:
             return False, 0.0
-        if p.lo - EPS <= s.x <= p.hi + EPS:
-            return True, max(p.x0 - s.x, s.x - p.x1, 0.0)
+        if p.lo - EPS <= x <= p.hi + EPS:
+            return True, max(p.x0 - x, x - p.x1, 0.0)
         return False, 0.0
 
     def describe_cell(self, s: SimState) -> tuple[int, int]:
         """The file cell the simulated agent's feet are in."""
         n = self.factor
-        return (math.floor(s.x / n + 1e-9), math.ceil(s.y / n - 1e-9) - 1 - self.top_rows)
+        x, y = self.fold(s.x, s.y)
+        return (math.floor(x / n + 1e-9), math.ceil(y / n - 1e-9) - 1 - self.top_rows)
 
-    def walk_to(self, s: SimState, x: int, limit: float = 60.0) -> str | None:
-        """Walk (grounded) until aligned with column ``x``; None on success, else a reason."""
+    def walk_to(self, s: SimState, x: int, limit: float = 60.0, grab: bool = False) -> str | None:
+        """Walk (grounded, or sideways along a ladder) until aligned with column ``x``; None
+        on success, else a reason. ``grab``: hold up to catch the ladder on the way (the
+        walk ends hanging on it)."""
         sim = self.sim
         speed = sim.physics.run_speed * sim.dt
         t_end = s.t + limit
         stuck = 0
+        self.nearest(s, x)
         while abs(s.x - x) > 1e-9:
-            if not s.grounded:
+            if not (s.grounded or s.climbing):
                 return f"walked off the ground at {self.describe_cell(s)}"
             before = s.x
             move = max(-1.0, min(1.0, (x - s.x) / speed))
-            ev = sim.step(s, move, False)
-            self.inputs.append((move, False))
+            climb = UP if grab and not s.climbing else 0
+            ev = sim.step(s, move, False, climb)
+            self.inputs.append((move, False, climb))
             self._record(s)
             if abs(s.x - x) <= 1e-7:
                 s.x = float(x)  # floating noise of the last fractional step
             for e in ev:
                 if e.kind in ("hazard", "pit"):
                     return _death(e, self)
-                if e.kind == "leave":
+                if e.kind in ("leave", "bounce"):
                     if abs(s.x - x) <= 1e-9:
                         return None  # the walk-off itself: the caller expects it
                     return f"walked off the ground at {self.describe_cell(s)}"
-            if abs(s.x - before) < 1e-12:
+            if abs(s.x - before) < 1e-12 and not any(e.kind == "grab" for e in ev):
                 stuck += 1
                 if stuck > 2:
                     return f"blocked at {self.describe_cell(s)} walking toward column {x // self.factor}"
@@ -280,34 +365,48 @@ class Replayer:
     # air times
     def fly(
         self, s: SimState, air: Air, policy
-    ) -> tuple[SimState, list[Event], list[tuple[float, float, float]], list[tuple[float, bool | float]]]:
+    ) -> tuple[SimState, list[Event], list[tuple[float, float, float]], list[tuple[float, bool | float, float]]]:
         """Simulate one air time from ``s`` (aligned at the take-off, or just walked off)
         under ``policy(state, ctx) -> move``; returns the end state, events, trajectory and
-        the inputs of its steps."""
+        the inputs of its steps. From a ladder the first step lets go (a fresh jump
+        press); a drop-through's first step is down + jump; an air time that ends hanging
+        on a ladder holds up near its landing cell to grab it."""
         sim = self.sim
         st = s.copy()
         events: list[Event] = []
         traj: list[tuple[float, float, float]] = []
-        inputs: list[tuple[float, bool | float]] = []
+        inputs: list[tuple[float, bool | float, float]] = []
         n = self.factor
         ctx = {"k": 0, "dir": 0, "t0": st.t}
         first = True
         reverse = sim.physics.air_control == "full"
         press = True if air.speed is None else air.speed
         airborne = not st.grounded
+        lx, ly = air.landing
+        grab = sim.world.has_ladders and self.hangs(lx, ly)
+        release = st.climbing
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
             move = policy(st, ctx)
             if ctx["dir"] == 0 and abs(move) > 1e-12:
                 ctx["dir"] = 1 if move > 0 else -1
             if ctx["dir"] and move * ctx["dir"] < 0 and not reverse:
                 move = 0.0
-            jump = first and air.kind == "jump"
-            ev = sim.step(st, move, press if jump else False)
+            jump = first and (air.kind in ("jump", "drop-through") or release)
             # a variable jump's press carries its take-off speed (search cells/s)
-            inputs.append((move, press if jump else False))
+            pressed = press if (jump and air.kind == "jump") else bool(jump)
+            climb = 0
+            if first and air.kind == "drop-through":
+                climb = DOWN
+            elif grab and not first and round(st.x) == lx and abs(st.y - (ly + 1)) <= 1.0:
+                climb = UP
+            ev = sim.step(st, move, pressed, climb)
+            inputs.append((move, pressed, climb))
             first = False
             events.extend(ev)
-            traj.append((st.t, st.x / n, st.y / n - self.top_rows))
+            x, y = self.fold(st.x, st.y)
+            traj.append((st.t, x / n, y / n - self.top_rows))
+            if st.climbing:  # caught the ladder
+                break
             if not st.grounded:
                 airborne = True
             elif airborne or (not jump and air.kind != "fall"):
@@ -315,6 +414,60 @@ class Replayer:
             elif st.t - ctx["t0"] > 2.0:  # a (ballistic) walk-off that never left the ground
                 break
         return st, events, traj, inputs
+
+    # ladders
+    def climb_to(self, s: SimState, y: int, limit: float = 60.0) -> str | None:
+        """Climb (grabbing the ladder first if need be) until aligned with row ``y``; None
+        on success, else a reason."""
+        sim = self.sim
+        speed = sim.moves.climb_speed * sim.dt
+        line = y + 1.0
+        t_end = s.t + limit
+        stuck = 0
+        while abs(s.y - line) > 1e-9:
+            before = s.y
+            c = max(-1.0, min(1.0, (line - s.y) / speed))
+            if not s.climbing:
+                c = UP if c < 0 else DOWN  # hold on first
+            ev = sim.step(s, 0.0, False, c)
+            self.inputs.append((0.0, False, c))
+            self._record(s)
+            if abs(s.y - line) <= 1e-7 and (s.climbing or s.grounded):
+                s.y = line  # floating noise of the last fractional step
+            for e in ev:
+                if e.kind in ("hazard", "pit"):
+                    return _death(e, self)
+                if e.kind in ("leave", "bounce"):
+                    return f"let go of the ladder at {_fmt(self.describe_cell(s))}"
+            if not (s.climbing or s.grounded):
+                return f"fell off the ladder at {_fmt(self.describe_cell(s))}"
+            if abs(s.y - before) < 1e-12 and not any(e.kind == "grab" for e in ev):
+                stuck += 1
+                if stuck > 2:
+                    what = "no ladder to climb" if not s.climbing else "blocked"
+                    return f"{what} at {_fmt(self.describe_cell(s))} climbing toward row {self.coarse((0, y))[1]}"
+            if s.t > t_end:
+                return "timed out climbing"
+        return None
+
+    def climb_segment(self, s: SimState, item: Climb) -> str | None:
+        """A climb step of the path: straight up or down, or down and sideways (the sideways
+        part first, else the climb first: whichever reaches the cell)."""
+        if s.x == item.x:
+            return self.climb_to(s, item.y)
+        orders = (
+            (lambda: self.walk_to(s, item.x, grab=self.hangs(item.x, round(s.y) - 1)), lambda: self.climb_to(s, item.y)),
+            (lambda: self.climb_to(s, item.y), lambda: self.walk_to(s, item.x, grab=self.hangs(item.x, item.y))),
+        )
+        saved, n_traj, n_in = s.copy(), len(self.trajectory), len(self.inputs)
+        why = None
+        for first, second in orders:
+            why = first() or second()
+            if why is None:
+                return None
+            del self.trajectory[n_traj:], self.inputs[n_in:]
+            s.__dict__.update(saved.__dict__)
+        return why
 
     def tracking_policy(self, air: Air, eager: bool = False):
         """Steer toward the next waypoint: arriving as its row is crossed (``eager`` False:
@@ -476,7 +629,8 @@ class Replayer:
     def replay(self, states: list[State]) -> VerifyResult:
         """Fly the PAA* path ``states`` in the simulator and say whether it executes."""
         sim = self.sim
-        steps = plan(states)
+        states = self.unfold(states)
+        steps = plan(states, self.on_ladder if sim.world.has_ladders else None)
         jumps: list[JumpReplay] = []
         if not states:
             return VerifyResult(
@@ -495,21 +649,32 @@ class Replayer:
             return fail("the start touches a hazard")
         for item in steps:
             if isinstance(item, Walk):
-                why = self.walk_to(s, item.x)
+                self.nearest(s, item.x, item.y + 1.0)
+                why = self.walk_to(s, item.x, grab=self.hangs(item.x, item.y))
+                if why is not None:
+                    return fail(why)
+                continue
+            if isinstance(item, Climb):
+                self.nearest(s, item.x, item.y + 1.0)
+                why = self.climb_segment(s, item)
                 if why is not None:
                     return fail(why)
                 continue
             air = item
-            gx, _gy = air.take_off
-            if air.kind == "jump":
+            gx, gy = air.take_off
+            self.nearest(s, gx, gy + 1.0)
+            if air.kind in ("jump", "drop-through"):
                 why = self.walk_to(s, gx)
                 if why is not None:
                     return fail(why)
             elif air.kind == "fall":
                 first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
-                side = _sign(first.x - gx) or 1
+                side = _sign(first.x - gx)
                 why = self.walk_to(s, gx)
-                if why is None and sim.physics.air_control != "none":
+                if s.climbing and side == 0:
+                    pass  # let go straight down: the first step of the air time releases
+                elif why is None and sim.physics.air_control != "none":
+                    side = side or 1
                     # (ballistic: the walk-off speed is the air speed, so the policy walks it)
                     why = self.walk_to(s, gx + side)
                 if why is not None:
@@ -523,6 +688,8 @@ class Replayer:
             for name, policy in self.strategies(air):
                 st, events, traj, ins = self.fly(s, air, policy)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
+                if st.alive and st.climbing and round(st.x) == air.landing[0]:
+                    ok, over = True, 0.0  # caught the ladder at the landing's column
                 if tracked is None:
                     tracked = (st, events, traj, ins)
                 if ok and over <= 1e-9:
@@ -548,12 +715,20 @@ class Replayer:
                 return VerifyResult(
                     False, d, st.t, st.steps, sim.dt, jumps, self.trajectory, self.inputs
                 )
+            if s.climbing:
+                why = self.climb_to(s, air.landing[1])
+                if why is not None:
+                    return fail(why)
             why = self.walk_to(s, air.landing[0])
             if why is not None:
                 return fail(why)
         end = (states[-1].x, states[-1].y)
+        self.nearest(s, end[0], end[1] + 1.0)
         if not (
-            s.alive and s.grounded and abs(s.x - end[0]) < 1e-6 and abs(s.y - (end[1] + 1)) < 1e-6
+            s.alive
+            and (s.grounded or s.climbing)
+            and abs(s.x - end[0]) < 1e-6
+            and abs(s.y - (end[1] + 1)) < 1e-6
         ):
             return fail(f"ended at {self.describe_cell(s)}, not at {_fmt(self.coarse(end))}")
         return VerifyResult(True, None, s.t, s.steps, sim.dt, jumps, self.trajectory, self.inputs)

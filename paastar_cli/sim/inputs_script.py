@@ -8,9 +8,11 @@ test can replay the route and compare. ``paastar path --inputs out.json|out.csv`
 format.
 
 Buttons are named by a :class:`Controls` scheme chosen per profile. The default scheme,
-``keyboard``, has ``left``, ``right`` and ``jump``; paastar's model steers with an analog
+``keyboard``, has ``left``, ``right``, ``up``, ``down`` and ``jump`` (``up``/``down`` climb
+ladders; ``down`` + ``jump`` drops through a one-way platform); paastar's model steers with an analog
 stick (the horizontal speed is any fraction of the run speed), so a tick where the
-controller used less than full speed also carries ``move``, the signed fraction. The
+controller used less than full speed also carries ``move``, the signed fraction (and
+``climb``, the fraction of the climb speed on a ladder, up negative). The
 ``mario-ai`` scheme names the Mario AI Framework's buttons (``LEFT``, ``RIGHT``, ``DOWN``,
 ``SPEED``, ``JUMP``, in the order of its ``MarioActions`` enum), for a profile of that
 framework's own per-tick physics.
@@ -60,12 +62,14 @@ class Controls:
     jump: str
     run: str | None = None
     analog: bool = True
+    up: str | None = None  # climbs a ladder (None: the scheme has no such button)
+    down: str | None = None  # climbs down; with jump, drops through a one-way platform
 
-    def press(self, move: float, jump: bool) -> tuple[str, ...]:
+    def press(self, move: float, jump: bool, climb: float = 0.0) -> tuple[str, ...]:
         """The buttons held for one tick, in canonical order.
 
-        >>> KEYBOARD.press(0.25, True)
-        ('right', 'jump')
+        >>> KEYBOARD.press(0.25, True), KEYBOARD.press(0.0, True, 1.0)
+        (('right', 'jump'), ('down', 'jump'))
         >>> MARIO_AI.press(-1.0, False)
         ('LEFT', 'SPEED')
         """
@@ -78,7 +82,26 @@ class Controls:
             held.add(self.run)
         if jump:
             held.add(self.jump)
+        vertical = self.up if climb < 0 else self.down if climb > 0 else None
+        if climb and vertical is None:
+            raise ValueError(f"controls {self.name!r} have no button to climb {'up' if climb < 0 else 'down'}")
+        if vertical is not None:
+            held.add(vertical)
         return tuple(b for b in self.buttons if b in held)
+
+    def vertical(self, buttons: Sequence[str], climb: float | None = None) -> float:
+        """The vertical input (-1 up .. +1 down) that ``buttons`` (and the analog ``climb``,
+        when given) stand for.
+
+        >>> KEYBOARD.vertical(["up"]), KEYBOARD.vertical(["down"], 0.5), KEYBOARD.vertical([])
+        (-1.0, 0.5, 0.0)
+        """
+        direction = (self.down is not None and self.down in buttons) - (self.up is not None and self.up in buttons)
+        if climb is None:
+            return float(direction)
+        if direction and math.copysign(1.0, climb) != direction:
+            raise ValueError(f"climb {climb} points against the buttons {list(buttons)}")
+        return float(climb)
 
     def read(self, buttons: Sequence[str], move: float | None = None) -> tuple[float, bool]:
         """The simulator input ``(move, jump)`` that ``buttons`` (and the analog ``move``, when
@@ -110,7 +133,9 @@ class Controls:
         return [b in buttons for b in self.buttons]
 
 
-KEYBOARD = Controls("keyboard", ("left", "right", "jump"), "left", "right", "jump")
+KEYBOARD = Controls(
+    "keyboard", ("left", "right", "up", "down", "jump"), "left", "right", "jump", up="up", down="down"
+)
 # The Mario AI Framework's MarioActions enum: LEFT(0), RIGHT(1), DOWN(2), SPEED(3), JUMP(4).
 # paastar moves at the profile's run speed, which in that framework needs SPEED held.
 MARIO_AI = Controls(
@@ -121,6 +146,7 @@ MARIO_AI = Controls(
     "JUMP",
     run="SPEED",
     analog=False,
+    down="DOWN",
 )
 CONTROLS = {c.name: c for c in (KEYBOARD, MARIO_AI)}
 # Profiles whose game has its own buttons; every other profile uses the keyboard.
@@ -150,6 +176,8 @@ class Tick:
     # the take-off tick of a variable jump lower than the full one: its take-off speed
     # (file cells/s; paastar's simulator gives the jump as one impulse)
     jump_speed: float | None = None
+    # a tick that climbed at less than the full climb speed: the signed fraction (up negative)
+    climb: float | None = None
 
 
 @dataclass(frozen=True)
@@ -175,6 +203,10 @@ class InputScript:
         """The simulator inputs ``(move, jump)`` of every tick."""
         return [self.controls.read(t.buttons, t.move) for t in self.ticks]
 
+    def climbs(self) -> list[float]:
+        """The vertical input ``climb`` of every tick (-1 up .. +1 down)."""
+        return [self.controls.vertical(t.buttons, t.climb) for t in self.ticks]
+
     # Files --------------------------------------------------------------------------------
 
     def to_json(self) -> dict:
@@ -186,6 +218,8 @@ class InputScript:
                 item["move"] = t.move
             if t.jump_speed is not None:
                 item["jump_speed"] = t.jump_speed
+            if t.climb is not None:
+                item["climb"] = t.climb
             ticks.append(item)
         return {
             "format": FORMAT,
@@ -207,18 +241,22 @@ class InputScript:
     def to_csv(self) -> str:
         """One row per tick: ``tick``, ``t`` (seconds at the end of the tick), one 0/1 column
         per button of the scheme, ``move`` (analog schemes; empty when the buttons say it),
-        ``x``, ``y``."""
+        ``climb`` (only in a script that climbs at a fraction of the climb speed), ``x``, ``y``."""
         out = io.StringIO()
         w = csv.writer(out, lineterminator="\n")
         analog = self.controls.analog
+        climbs = analog and any(t.climb is not None for t in self.ticks)  # a route on ladders
         w.writerow(
-            ["tick", "t", *self.controls.buttons, *(["move"] if analog else []), "x", "y"]
+            ["tick", "t", *self.controls.buttons, *(["move"] if analog else []),
+             *(["climb"] if climbs else []), "x", "y"]
         )
         for t in self.ticks:
             row: list = [t.tick, _num((t.tick + 1) / self.tick_rate)]
             row += [int(f) for f in self.controls.flags(t.buttons)]
             if analog:
                 row.append("" if t.move is None else repr(t.move))
+            if climbs:
+                row.append("" if t.climb is None else repr(t.climb))
             row += [_num(t.x), _num(t.y)]
             w.writerow(row)
         return out.getvalue()
@@ -249,8 +287,11 @@ class InputScript:
             if t.get("tick") != i:
                 raise ValueError(f"ticks[{i}]: tick {t.get('tick')!r}, expected {i}")
             controls.read(t["buttons"], t.get("move"))
+            controls.vertical(t["buttons"], t.get("climb"))
             ticks.append(
-                Tick(i, tuple(t["buttons"]), t["x"], t["y"], t.get("move"), t.get("jump_speed"))
+                Tick(
+                    i, tuple(t["buttons"]), t["x"], t["y"], t.get("move"), t.get("jump_speed"), t.get("climb")
+                )
             )
         return cls(
             tick_rate=float(doc["tick_rate"]),
@@ -263,6 +304,15 @@ class InputScript:
             executed=bool(doc["executed"]),
             level=doc.get("level", ""),
         )
+
+
+def _gap(a: float, b: float, period: float) -> float:
+    """``|a - b|``, measured around a map that wraps when ``period`` is not 0."""
+    d = abs(a - b)
+    if period:
+        d %= period
+        d = min(d, period - d)
+    return d
 
 
 def _num(v: float) -> str:
@@ -289,15 +339,23 @@ def script_of(
         raise ValueError(f"{len(inputs)} inputs for {len(traj)} trajectory samples")
     ticks: list[Tick] = []
     n = problem.factor
-    for k, (move, jump) in enumerate(inputs):
+    for k, (move, jump, *vertical) in enumerate(inputs):
+        climb = float(vertical[0]) if vertical else 0.0
         _t, x, y = traj[k + 1]
         y0 = traj[k][2]
-        # Hold jump from the take-off tick while the box rises (y decreasing).
-        held = bool(jump) or (bool(ticks) and controls.jump in ticks[-1].buttons and y < y0 - 1e-12)
+        # Hold jump from the take-off tick while the box rises (y decreasing); not while it
+        # climbs (a ladder lets go of a fresh press only, but a script reads better so).
+        held = bool(jump) or (
+            bool(ticks) and controls.jump in ticks[-1].buttons and y < y0 - 1e-12 and not climb
+        )
         partial = controls.analog and move not in (0.0, 1.0, -1.0)
         speed = None if jump is True or jump is False else _r(float(jump) / n)
+        part_climb = float(climb) if climb not in (0.0, 1.0, -1.0) else None
         ticks.append(
-            Tick(k, controls.press(move, held), _r(x), _r(y), float(move) if partial else None, speed)
+            Tick(
+                k, controls.press(move, held, climb), _r(x), _r(y), float(move) if partial else None, speed,
+                part_climb,
+            )
         )
     start = traj[0]
     return InputScript(
@@ -355,20 +413,30 @@ def replay_script(problem, script: InputScript, sim: Simulator | None = None) ->
     fine = (round(script.start[0] * n), round((script.start[1] + k) * n) - 1)
     s = sim.spawn(fine)
     worst, first = 0.0, None
-    for tick, (move, jump) in zip(script.ticks, script.inputs(), strict=False):
+    world = sim.world
+    px = world.width / n if world.wrap_x else 0.0  # a map that wraps: compare around it
+    py = world.height / n if world.wrap_y else 0.0
+    for tick, (move, jump), climb in zip(script.ticks, script.inputs(), script.climbs(), strict=False):
         press = tick.jump_speed * n if (jump and tick.jump_speed is not None) else jump
-        sim.step(s, move, press)
-        d = max(abs(s.x / n - tick.x), abs(s.y / n - k - tick.y))
+        sim.step(s, move, press, climb)
+        d = max(_gap(s.x / n, tick.x, px), _gap(s.y / n - k, tick.y, py))
         worst = max(worst, d)
         if first is None and d > POSITION_TOLERANCE:
             first = tick.tick
         if not s.alive:
             break
     ex, ey = s.x / n, s.y / n - k
-    # At rest on the ground with the box's bottom-left corner in the goal cell.
+    if px:
+        ex %= px
+    if py:
+        ey = (ey + k) % py - k
+    # At rest on the ground (or holding on to a ladder) with the box's bottom-left corner in
+    # the goal cell.
     tol = POSITION_TOLERANCE
     cell = (math.floor(ex + tol), math.ceil(ey - tol) - 1)
-    reached = s.alive and s.grounded and cell == tuple(script.to_cell)
+    if px:
+        cell = (cell[0] % round(px), cell[1])
+    reached = s.alive and (s.grounded or s.climbing) and cell == tuple(script.to_cell)
     return ScriptReplay(len(script.ticks), bool(reached), worst, first, (ex, ey), not s.alive)
 
 

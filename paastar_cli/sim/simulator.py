@@ -23,7 +23,13 @@ are the keyboard) and ``jump`` (pressed or not), and does, in this order:
    first solid or one-way top the bottom edge crosses stops it (*landing*: grounded,
    ``vy = 0``); moving up, the first solid cell the top edge enters stops it flush below
    the cell (*bonk*: ``vy = 0``, it falls from there); a hazard on the way kills it.
-5. ``bottom = "pit"``: a bottom edge below the grid is death.
+5. ``bottom = "pit"``: a bottom edge below the grid is death (not on a map that wraps
+   vertically).
+
+The moves of issue 11 (:mod:`paastar_cli.sim.moves`, one function each): a third input,
+``climb`` (``-1`` up, ``+1`` down, ``0`` neither), grabs and climbs ladders and, with
+``jump``, drops through one-way tops; springs bounce a box that comes to rest on them; a
+wrapping map is a world without edges that way.
 
 ``dt`` defaults to 1/240 s; tests/sim/test_simulator.py shows that halving it changes no
 outcome on the shipped examples (docs/verification.md has the figures).
@@ -36,7 +42,9 @@ from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 from ..physics import PhysicsProfile
-from .world import EPS, HAZARD, ONE_WAY, SOLID, World, cols_of, rows_of
+from . import moves as mv
+from .moves import SimMoves
+from .world import EPS, HAZARD, SOLID, SPRING, SUPPORTED, World, cols_of, rows_of
 
 DEFAULT_DT = 1.0 / 240.0
 
@@ -45,7 +53,7 @@ class Event(NamedTuple):
     """Something that happened during a step. ``cell`` is the tile involved (the wall, the
     ceiling, what was landed on, the hazard), or None."""
 
-    kind: str  # jump | wall | leave | land | bonk | hazard | pit
+    kind: str  # jump | wall | leave | land | bonk | hazard | pit | bounce | drop | grab | release
     t: float
     x: float
     y: float
@@ -64,6 +72,9 @@ class SimState:
     alive: bool = True
     t: float = 0.0
     steps: int = 0
+    climbing: bool = False  # holding on to a ladder (no gravity; see sim/moves.py)
+    drop_row: int | None = None  # the one-way row a drop-through is falling through
+    jump_held: bool = False  # jump was pressed on the previous step (a ladder lets go on a fresh press)
 
     def copy(self) -> SimState:
         """An independent copy (steps mutate states in place)."""
@@ -86,6 +97,7 @@ class Simulator:
     physics: PhysicsProfile
     agent: tuple[int, int] = (1, 1)
     dt: float = DEFAULT_DT
+    moves: SimMoves = field(default_factory=SimMoves)
     _events: list = field(default_factory=list, repr=False)
 
     # Set-up -------------------------------------------------------------------------------
@@ -94,23 +106,42 @@ class Simulator:
         """The agent aligned with ``cell``, at rest; grounded when something is under it."""
         x, y = float(cell[0]), float(cell[1] + 1)
         s = SimState(x, y)
-        sup = self.world.support(x, y, self.agent[0])
-        s.grounded = sup in (SOLID, ONE_WAY)
+        sup = self.world.support(x, y, *self.agent)
+        s.grounded = sup in SUPPORTED
         if self.world.box_hazard(x, y, *self.agent) is not None or sup == HAZARD:
             s.alive = False
+        elif not s.grounded and self.world.box_on_ladder(x, y, *self.agent):
+            s.climbing = True  # placed on a ladder: holding on
         return s
 
     # One step -----------------------------------------------------------------------------
 
-    def step(self, s: SimState, move: float = 0.0, jump: bool | float = False) -> list[Event]:
+    def step(
+        self, s: SimState, move: float = 0.0, jump: bool | float = False, climb: float = 0.0
+    ) -> list[Event]:
         """Advance ``s`` (in place) by one step; returns what happened. ``jump`` True is
-        the full jump; a number is the take-off speed of a variable jump (cells/s)."""
+        the full jump; a number is the take-off speed of a variable jump (cells/s);
+        ``climb`` is the vertical input in [-1, 1] (up negative: a fraction of the climb
+        speed on a ladder; down + jump drops through a one-way top)."""
         ev: list[Event] = []
         if not s.alive:
             return ev
-        w, _h = self.agent
+        w, h = self.agent
         p, dt, world = self.physics, self.dt, self.world
         move = -1.0 if move < -1.0 else 1.0 if move > 1.0 else float(move)
+        held, s.jump_held = s.jump_held, bool(jump)
+        grabbed = bool(climb) and not s.climbing and world.has_ladders and mv.try_grab(self, s, climb, ev)
+        if grabbed:  # the step of the grab is the snap onto the ladder, nothing else
+            move, climb = 0.0, 0.0
+        if s.climbing:
+            s.jump_held = held
+            done = mv.climb_step(self, s, move, bool(jump), climb, ev)
+            s.jump_held = bool(jump)
+            if done:
+                return self._end_step(s, ev)
+            jump = False  # the press let go of the ladder; no jump from it
+        if jump and climb > 0 and mv.try_drop(self, s, ev):
+            jump = False
         if s.grounded or p.air_control != "none":
             s.vx = move * p.run_speed
         if jump and s.grounded:
@@ -127,11 +158,13 @@ class Simulator:
             self._move_x(s, dx, ev)
         if s.alive:
             if s.grounded:
-                sup = world.support(s.x, s.y, w)
+                sup = world.support(s.x, s.y, w, h)
                 if sup == HAZARD:
                     s.alive = False
                     ev.append(Event("hazard", s.t + dt, s.x, s.y, self._hazard_under(s)))
-                elif sup not in (SOLID, ONE_WAY):
+                elif sup == SPRING:
+                    mv.bounce(self, s, s.t + dt, ev)  # walked onto a spring
+                elif sup not in SUPPORTED:
                     s.grounded = False
                     s.vy = 0.0
                     ev.append(Event("leave", s.t + dt, s.x, s.y))
@@ -139,9 +172,14 @@ class Simulator:
                 dy, s.vy = fall_step(s.vy, dt, p.gravity, p.max_fall_speed)
                 if dy > 0:
                     self._move_down(s, dy, ev)
+                    s.drop_row = None
                 elif dy < 0:
                     self._move_up(s, dy, ev)
-        if s.alive and world.bottom == "pit" and s.y > world.height + EPS:
+        return self._end_step(s, ev)
+
+    def _end_step(self, s: SimState, ev: list[Event]) -> list[Event]:
+        world, dt = self.world, self.dt
+        if s.alive and world.bottom == "pit" and not world.wrap_y and s.y > world.height + EPS:
             s.alive = False
             ev.append(Event("pit", s.t + dt, s.x, s.y))
         s.t += dt
@@ -195,21 +233,22 @@ class Simulator:
         world = self.world
         j = math.ceil(s.y - EPS)
         while j < s.y + dy - EPS:
-            best = None
-            for c in cols:
-                k = world.kind(c, j)
-                if k == SOLID or k == ONE_WAY:
-                    best = (k, c)
-                    break
-                if k == HAZARD and best is None:
-                    best = (k, c)
+            best = mv.landing_kind(self, s, j)
+            if best is None:
+                for c in cols:
+                    if world.kind(c, j) == HAZARD:
+                        best = (HAZARD, c)
+                        break
             if best is not None:
                 kind, c = best
                 s.y = float(j)
                 s.vy = 0.0
+                s.drop_row = None
                 if kind == HAZARD:
                     s.alive = False
                     ev.append(Event("hazard", s.t + self.dt, s.x, s.y, (c, j)))
+                elif kind == SPRING:
+                    mv.bounce(self, s, s.t + self.dt, ev, (c, j))
                 else:
                     s.grounded = True
                     ev.append(Event("land", s.t + self.dt, s.x, s.y, (c, j)))
@@ -226,7 +265,7 @@ class Simulator:
         while head + dy < k + 1 - EPS:
             for c in cols:
                 kind = world.kind(c, k)
-                if kind == SOLID:
+                if kind == SOLID or kind == SPRING:
                     s.y = float(k + 1 + h)
                     s.vy = 0.0
                     ev.append(Event("bonk", s.t + self.dt, s.x, s.y, (c, k)))
@@ -244,8 +283,8 @@ class Simulator:
     def run(self, s: SimState, inputs) -> list[Event]:
         """Apply a sequence of ``(move, jump)`` inputs; returns every event."""
         out: list[Event] = []
-        for move, jump in inputs:
-            out.extend(self.step(s, move, jump))
+        for move, jump, *climb in inputs:
+            out.extend(self.step(s, move, jump, *climb))
             if not s.alive:
                 break
         return out
@@ -271,7 +310,7 @@ def _column_hit(world: World, c: int, band: range) -> tuple[int, int] | None:
     hazard = None
     for r in band:
         k = world.kind(c, r)
-        if k == SOLID:
+        if k == SOLID or k == SPRING:
             return (SOLID, r)
         if k == HAZARD and hazard is None:
             hazard = (HAZARD, r)
@@ -282,8 +321,28 @@ def simulator_for(problem, dt: float = DEFAULT_DT) -> Simulator:
     """A simulator of ``problem``'s level, agent and physics, in its search cells (fine
     cells when ``factor`` > 1: the same motion, measured in smaller cells)."""
     n = problem.factor
+    settings = sim_moves_of(problem)
     # the level the search runs on: with ``top = open`` it has sky rows above the map
-    world = World.of(getattr(problem, "grid_level", problem.level), problem.bottom, n)
+    world = World.of(
+        getattr(problem, "grid_level", problem.level), problem.bottom, n, getattr(problem, "wrap", "none")
+    )
     return Simulator(
-        world, problem.physics.scaled(n), (problem.agent[0] * n, problem.agent[1] * n), dt
+        world,
+        problem.physics.scaled(n),
+        (problem.agent[0] * n, problem.agent[1] * n),
+        dt,
+        SimMoves(settings.climb_speed * n, settings.spring_height * n, settings.drop_through),
+    )
+
+
+def sim_moves_of(problem) -> SimMoves:
+    """The move settings of ``problem`` (file cells): the climb speed and spring height of
+    its profile, whether its chains drop through one-way tops."""
+    chains = getattr(problem, "chains", None)
+    ids = {f.id for chain in chains.chains for f in chain} if chains is not None else set()
+    spring = next((f for f in getattr(chains, "post", ()) if f.id == "spring"), None)
+    return SimMoves(
+        climb_speed=float(getattr(problem, "climb_speed", mv.DEFAULT_CLIMB_SPEED)),
+        spring_height=float(getattr(spring, "height", mv.DEFAULT_SPRING_HEIGHT)),
+        drop_through="drop-through" in ids,
     )

@@ -127,9 +127,6 @@ class CheckVerification:
 
     replays: tuple[Replay, ...]
     skipped: int = 0  # paths not replayed because of ``limit``
-    # Paths not replayed because they use a move the simulator does not model yet (issue 11:
-    # ladders, drop-through, wrap-around maps), by move.
-    unsimulated: tuple[tuple[str, int], ...] = ()
 
     @property
     def paths(self) -> int:
@@ -159,30 +156,7 @@ class CheckVerification:
             "aligned": self.aligned,
             "failed": [r.to_json() for r in self.failed],
             "skipped": self.skipped,
-            "unsimulated": dict(self.unsimulated),
         }
-
-
-def unsimulated_move(problem, result) -> str | None:
-    """The move of ``result``'s path the simulator does not model yet, or ``None``: a climb
-    (a state on a ladder position), a bounce off a spring, a drop through a one-way platform,
-    or any path on a map that wraps. Replaying such a path would report a failure the model does not have."""
-    if getattr(problem.ctx, "wrap", None) is not None:
-        return "wrap"
-    climb = getattr(problem.body, "climb", None)
-    states = result.fine_path
-    if climb is not None and climb.any() and any(climb[s[1], s[0]] for s in states):
-        return "ladder"
-    springs = getattr(problem.body, "spring_below", None)
-    if springs is not None and springs.any() and any(springs[s[1], s[0]] for s in states):
-        return "spring"
-    drop = any(f.id == "drop-through" for chain in problem.chains.chains for f in chain)
-    if drop:
-        below = problem.body.one_way_below
-        for a, b in zip(states, states[1:], strict=False):
-            if b[0] == a[0] and b[1] == a[1] + 1 and below[a[1], a[0]] and problem.ctx.is_ground(a[0], a[1]):
-                return "drop-through"
-    return None
 
 
 def verify_route(
@@ -198,9 +172,6 @@ def verify_route(
     air times."""
     if not result.found:
         return PathVerification(None, reason=f"no path to replay ({result.status})")
-    move = unsimulated_move(problem, result)
-    if move is not None:
-        return PathVerification(None, reason=f"not replayed: the path uses {move}, which the simulator does not model yet")
     synth = synthesize(problem, result, dt, **({"controls": controls} if controls else {}))
     ms = tuple(jump_margins(problem, result)) if margins else ()
     return PathVerification(
@@ -240,7 +211,6 @@ def verify_paths(
         skipped = len(qs) - limit
         qs = qs[:limit]
     replays = []
-    unsimulated: dict[str, int] = {}
     for a, b in qs:
         res = path_for(a, b)
         if not isinstance(b, tuple):  # a goal region: the replay names the cell it ends at
@@ -248,17 +218,13 @@ def verify_paths(
         if not res.found:
             replays.append(Replay(a, b, False, False, None, f"search {res.status}"))
             continue
-        move = unsimulated_move(replay_problem, res)
-        if move is not None:
-            unsimulated[move] = unsimulated.get(move, 0) + 1
-            continue
         synth = synthesize(replay_problem, res, dt)
         v = synth.controller
         if v.executed and not synth.executed:
             replays.append(Replay(a, b, False, False, None, "the input script's replay did not reach the goal"))
             continue
         replays.append(Replay(a, b, v.executed, v.aligned, v.divergence))
-    return CheckVerification(tuple(replays), skipped, tuple(sorted(unsimulated.items())))
+    return CheckVerification(tuple(replays), skipped)
 
 
 def verify_path_json(problem, result, dt: float = DEFAULT_DT, trajectory: bool = False, margins: bool = True) -> dict:

@@ -171,14 +171,13 @@ def test_the_check_picture_shows_a_goal_region(cli, tmp_path: Path) -> None:
     assert image.getpixel((left + 1, (top + bottom) // 2)) != GOAL_EDGE_RGB
 
 
-def test_verify_does_not_replay_moves_the_simulator_lacks(cli, tmp_path: Path) -> None:
-    # The simulator has no ladders yet: paths that climb are counted apart, not reported as
-    # failed replays of paths the model found (here every path behind a verdict climbs).
+def test_verify_replays_paths_that_climb(cli, tmp_path: Path) -> None:
+    # Every path behind a verdict climbs the ladder; the simulator climbs it too (issue 11).
     level = write(tmp_path, "....G...\n####|###\n....|...\n....|...\n....|...\nS...|...\n########\n")
     f = as_json(cli, level, "--jump-height", "1.5", "--jump-distance", "3", "--verify")
     v = f["verify"]
-    assert v["unsimulated"].get("ladder", 0) >= 5, v
-    assert v["failed"] == [] and v["executed"] == v["paths"], v
+    assert v["paths"] >= 5 and v["failed"] == [] and v["executed"] == v["paths"], v
+    assert "unsimulated" not in v
     r = cli("path", level, "--jump-height", "1.5", "--jump-distance", "3", "--verify", "--format", "json")
     doc = json.loads(r.stdout)
-    assert "which the simulator does not model yet" in json.dumps(doc["verify"]), doc["verify"]
+    assert doc["verify"]["executed"] is True, doc["verify"]

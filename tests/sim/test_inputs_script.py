@@ -95,7 +95,7 @@ def test_json_and_csv_files_replay_the_same(path):
 
     rows = list(csv.DictReader(io.StringIO(script.render(".csv"))))
     assert len(rows) == len(script.ticks)
-    assert list(rows[0]) == ["tick", "t", "left", "right", "jump", "move", "x", "y"]
+    assert list(rows[0]) == ["tick", "t", "left", "right", "up", "down", "jump", "move", "x", "y"]
     ticks = tuple(
         Tick(
             int(r["tick"]),
