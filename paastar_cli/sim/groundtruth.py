@@ -42,6 +42,26 @@ the cell, feet on its bottom edge. Two readings of the continuous game:
   the model (and ``strict``) allow D - 1.
 
 Both readings are reported; they differ materially (see docs/verification.md).
+
+**The moves of issue 11** (``moves``, ``wrap``; the simulator's rules in
+:mod:`paastar_cli.sim.moves`):
+
+* springs — a landing on a spring is a bounce: a new branch from the spring's top at the
+  bounce speed (walking onto one is the same, the walk-off's first step lands on it);
+* drop-through — from every part of a platform that stands on one-way tops only, a fall from
+  rest through them, in each air direction;
+* wrap — the world repeats (``World.wrap_x``/``wrap_y``); an arc is followed across the edge
+  and its landing read in the map; the two ends of a platform cut by the edge are joined by a
+  walk. A vertical wrap follows a fall at most three map heights;
+* ladders — each connected set of climb positions (aligned cells where the box overlaps a
+  ladder and fits) is one node, the climb itself being free along it. Its edges: climbing out
+  on top (a ladder's top is a platform), onto a floor at its foot, stepping off sideways onto
+  ground; and from each of its aligned cells a let-go (a fall from rest, each air direction)
+  and a step off sideways (the box moves along at that height until clear of the ladder, then
+  falls from rest). Every air time grabs a ladder wherever its box, snapped to the nearest
+  column, overlaps one (``up`` may be held at any step). Releases are tried at whole-cell
+  heights only — every release the model can claim — so on ladders the truth is exhaustive
+  for false positives, and its false negatives are a lower bound.
 """
 
 from __future__ import annotations
@@ -53,8 +73,9 @@ from typing import Any
 
 from ..levels.model import Level
 from ..physics import PhysicsProfile
+from .moves import SimMoves, spring_speed
 from .simulator import DEFAULT_DT, SimState, Simulator, fall_step
-from .world import EPS, World
+from .world import EPS, ONE_WAY, SUPPORTED, World
 
 DELTA = 1e-7  # an open end of an x interval is stored this far inside its bound
 READINGS = ("strict", "lenient")
@@ -78,6 +99,15 @@ class GTPlatform:
     walk_right: bool
 
 
+@dataclass(frozen=True)
+class GTLadder:
+    """A connected set of climb positions (aligned cells, the box on a ladder): one node of
+    the truth's graph (the agent climbs anywhere along it)."""
+
+    index: int
+    cells: frozenset[tuple[int, int]]
+
+
 @dataclass
 class GroundTruth:
     """Exhaustive reachability of a level's platforms in the continuous simulator (the reference
@@ -89,6 +119,8 @@ class GroundTruth:
     bottom: str = "floor"
     dt: float = DEFAULT_DT
     air_control: str | None = None  # None: from the profile's air_control
+    moves: SimMoves = field(default_factory=SimMoves)  # climb speed, spring height, drop-through
+    wrap: str = "none"  # none | horizontal | vertical | both
     platforms: list[GTPlatform] = field(init=False)
     edges: dict[str, dict[int, set[int]]] = field(init=False, default_factory=dict)
     stats: dict = field(init=False, default_factory=dict)
@@ -98,12 +130,19 @@ class GroundTruth:
             self.air_control = _FROM_PROFILE[self.physics.air_control]
         if self.air_control not in AIR_CONTROL:
             raise ValueError(f"air_control must be one of {AIR_CONTROL}")
-        self.world = World(self.level.tiles, self.bottom)
-        self.sim = Simulator(self.world, self.physics, self.agent, self.dt)
+        self.world = World(
+            self.level.tiles,
+            self.bottom,
+            wrap_x=self.wrap in ("horizontal", "both"),
+            wrap_y=self.wrap in ("vertical", "both"),
+        )
+        self.sim = Simulator(self.world, self.physics, self.agent, self.dt, self.moves)
         self.platforms = self._find_platforms()
         self._by_row: dict[int, list[GTPlatform]] = {}
         for p in self.platforms:
             self._by_row.setdefault(p.y, []).append(p)
+        self.ladders = self._find_ladders()
+        self._ladder_of = {c: lad for lad in self.ladders for c in lad.cells}
         self.stats = {"branches": 0, "steps": 0}
 
     # Platforms ----------------------------------------------------------------------------
@@ -111,20 +150,66 @@ class GroundTruth:
     def _find_platforms(self) -> list[GTPlatform]:
         return find_gt_platforms(self.world, self.agent)
 
-    def platform_of(self, cell: tuple[int, int]) -> GTPlatform | None:
-        """The platform containing ``cell``, or None."""
+    def _find_ladders(self) -> list[GTLadder]:
+        """The climb positions, grouped into connected sets (4-neighbours)."""
+        world, (w, h) = self.world, self.agent
+        if not world.has_ladders:
+            return []
+        cells = {
+            (c, r)
+            for r in range(world.height)
+            for c in range(world.width)
+            if world.box_on_ladder(float(c), r + 1.0, w, h) and world.fits(c, r, w, h)
+        }
+        out: list[GTLadder] = []
+        seen: set[tuple[int, int]] = set()
+        for start in sorted(cells, key=lambda c: (c[1], c[0])):
+            if start in seen:
+                continue
+            group, todo = {start}, [start]
+            seen.add(start)
+            while todo:
+                c, r = todo.pop()
+                for n in ((c + 1, r), (c - 1, r), (c, r + 1), (c, r - 1)):
+                    n = self._fold_cell(n)
+                    if n in cells and n not in seen:
+                        seen.add(n)
+                        group.add(n)
+                        todo.append(n)
+            out.append(GTLadder(len(self.platforms) + len(out), frozenset(group)))
+        return out
+
+    def _fold_cell(self, cell: tuple[int, int]) -> tuple[int, int]:
+        x, y = cell
+        if self.world.wrap_x:
+            x %= self.world.width
+        if self.world.wrap_y:
+            y %= self.world.height
+        return (x, y)
+
+    def node(self, index: int) -> GTPlatform | GTLadder:
+        """A node of the truth's graph: a platform, or (indices after them) a ladder."""
+        n = len(self.platforms)
+        return self.platforms[index] if index < n else self.ladders[index - n]
+
+    def platform_of(self, cell: tuple[int, int]):
+        """The platform containing ``cell`` (or, for a position that only hangs on a ladder,
+        its ladder node), or None."""
         x, y = cell
         for p in self._by_row.get(y, ()):
             if p.x0 <= x <= p.x1:
                 return p
-        return None
+        return self._ladder_of.get(cell)
 
     # Reachability -------------------------------------------------------------------------
 
-    def out_edges(self, p: GTPlatform, reading: str) -> set[int]:
-        """Platforms one air time from ``p`` lands on (walking needs no edge)."""
+    def out_edges(self, p, reading: str) -> set[int]:
+        """Nodes one air time (or climb) from ``p`` reaches (walking needs no edge)."""
         cache = self.edges.setdefault(reading, {})
         if p.index in cache:
+            return cache[p.index]
+        if isinstance(p, GTLadder):
+            cache[p.index] = self._ladder_edges(p, reading)
             return cache[p.index]
         dirs = (0,) if self.air_control == "free" else (1, -1)
         take_off = [(p.x0, p.x1)] if reading == "strict" else [(p.lo, p.hi)]
@@ -166,9 +251,107 @@ class GroundTruth:
                     walked=True,
                     frac=f,
                 )
+        if self.moves.drop_through:
+            self._drops(p, reading, landed, dirs)
+        if self.world.wrap_x:
+            landed |= self._across_the_edge(p)
+        landed |= self._ladders_from(p)
         landed.discard(p.index)
         cache[p.index] = landed
         return landed
+
+    # The moves of issue 11 ----------------------------------------------------------------
+
+    def _drops(self, p: GTPlatform, reading: str, landed: set[int], dirs) -> None:
+        """down + jump: a fall from rest through the one-way tops under the platform, from
+        every part of it that stands on one-way tops only."""
+        base = p.y + 1.0
+        a, b = (float(p.x0), float(p.x1)) if reading == "strict" else (p.lo, p.hi)
+        w, h = self.agent
+        for (lo, hi), only_one_way in _pieces(
+            a, b, w, lambda x: self.world.support(x, base, w, h) == ONE_WAY
+        ):
+            if not only_one_way:
+                continue
+            for d in dirs:
+                self._fly(base, 0.0, d, [(lo, hi)], reading, landed, drop_row=p.y + 1)
+
+    def _across_the_edge(self, p: GTPlatform) -> set[int]:
+        """On a map that wraps sideways, the platform the walk across the edge reaches."""
+        out = set()
+        width = self.world.width
+        for q in self._by_row.get(p.y, ()):
+            if q is p:
+                continue
+            if (p.x1 == width - 1 and q.x0 == 0) or (p.x0 == 0 and q.x1 == width - 1):
+                out.add(q.index)
+        return out
+
+    def _ladders_from(self, p: GTPlatform) -> set[int]:
+        """Ladders a standing agent grabs: one its box overlaps, one just above its head
+        (reach up), one under its feet (down on the ladder's top)."""
+        out = set()
+        if not self.ladders:
+            return out
+        for x in range(p.x0, p.x1 + 1):
+            for cell in ((x, p.y), (x, p.y - 1), (x, p.y + 1)):
+                lad = self._ladder_of.get(self._fold_cell(cell))
+                if lad is not None:
+                    out.add(lad.index)
+        return out
+
+    def _ladder_edges(self, lad: GTLadder, reading: str) -> set[int]:
+        """From a ladder: the platforms it touches (climbing out on top, onto a floor at its
+        foot, sideways onto ground), and from each of its cells a let-go and a step off
+        sideways (air times from rest)."""
+        out: set[int] = set()
+        world, (w, h) = self.world, self.agent
+        dirs = (0,) if self.air_control == "free" else (1, -1)
+        step = self.physics.run_speed * self.dt
+        for c, r in lad.cells:
+            for cell in ((c, r), (c, r - 1), (c, r + 1), (c - 1, r), (c + 1, r)):
+                q = self._platform_only(self._fold_cell(cell))
+                if q is not None:
+                    out.add(q.index)
+            base = r + 1.0
+            if world.support(float(c), base, w, h) in SUPPORTED:
+                continue  # standing there: its platform's air times cover it
+            for d in dirs:
+                self._fly(base, 0.0, d, [(float(c), float(c))], reading, out)  # let go
+            for side in (1, -1):
+                n = self._fold_cell((c + side, r))
+                if n in lad.cells or not world.fits(c + side, r, w, h):
+                    continue
+                if world.support(float(c + side), base, w, h) in SUPPORTED:
+                    continue  # onto ground: the platform edge above
+                edge = float(c + side)
+                far = self._probe_x(edge, base, side * step)
+                d = side if self.air_control != "free" else 0
+                self._fly(base, 0.0, d, [(min(edge, far), max(edge, far))], reading, out, walked=True)
+        out.discard(lad.index)
+        return out
+
+    def _platform_only(self, cell: tuple[int, int]) -> GTPlatform | None:
+        x, y = cell
+        for p in self._by_row.get(y, ()):
+            if p.x0 <= x <= p.x1:
+                return p
+        return None
+
+    def _grabs(self, ivs, y: float, landed: set[int]) -> None:
+        """Ladders an airborne box in ``ivs`` at height ``y`` can grab this step (snapped to
+        the nearest column)."""
+        world, (w, h) = self.world, self.agent
+        for lo, hi in ivs:
+            for c in range(math.ceil(lo - 0.5 - EPS), math.floor(hi + 0.5 + EPS) + 1):
+                if not (world.box_on_ladder(float(c), y, w, h) and world.box_free(float(c), y, w, h)):
+                    continue
+                feet = math.ceil(y - EPS) - 1
+                for r in (feet, feet + 1, feet - 1):
+                    lad = self._ladder_of.get(self._fold_cell((c, r)))
+                    if lad is not None:
+                        landed.add(lad.index)
+                        break
 
     def jump_speeds(self) -> list[float]:
         """Take-off speeds tried: the model's, and every quarter-cell apex between."""
@@ -182,12 +365,12 @@ class GroundTruth:
                 a += 0.25
         return sorted(speeds, reverse=True)
 
-    def reachable_from(self, p: GTPlatform, reading: str = "strict") -> set[int]:
-        """The indices of every platform reachable from ``p`` under ``reading``."""
+    def reachable_from(self, p, reading: str = "strict") -> set[int]:
+        """The indices of every node (platforms, ladders) reachable from ``p`` under ``reading``."""
         seen = {p.index}
         todo = deque([p.index])
         while todo:
-            q = self.platforms[todo.popleft()]
+            q = self.node(todo.popleft())
             for r in self.out_edges(q, reading):
                 if r not in seen:
                     seen.add(r)
@@ -241,6 +424,7 @@ class GroundTruth:
         landed: set[int],
         walked: bool = False,
         frac: float | None = None,
+        drop_row: int | None = None,
     ) -> None:
         """Every step of one air time: from height ``base`` (bottom edge) with vertical
         speed ``v``, air direction ``d`` (+1 right, -1 left, 0 either way), ``x`` in
@@ -251,12 +435,14 @@ class GroundTruth:
         vmax = self.physics.max_fall_speed
         step = self.physics.run_speed * dt
         shift = 0.0 if frac is None else step * frac
-        pit = self.world.bottom == "pit"
+        pit = self.world.bottom == "pit" and not self.world.wrap_y
         height = self.world.height
-        todo = [(base, v, d, _normalise(list(intervals)))]
+        deepest = base + 3 * height if self.world.wrap_y else math.inf
+        grabs = self.world.has_ladders
+        todo = [(base, v, d, _normalise(list(intervals)), drop_row)]
         launched: dict[tuple[float, int], list[tuple[float, float]]] = {}
         while todo:
-            b, v0, dd, ivs = todo.pop()
+            b, v0, dd, ivs, through = todo.pop()
             self.stats["branches"] += 1
             k = 0
             y = b
@@ -276,6 +462,8 @@ class GroundTruth:
                             lo = self._probe_x(lo, y, -step)
                     nxt.append((lo, hi))
                 ivs = _normalise(nxt)
+                if grabs:
+                    self._grabs(ivs, y, landed)
                 # y-move: exact sample of the parabola (the simulator's step, capped fall)
                 k += 1
                 if vmax is None:
@@ -293,29 +481,31 @@ class GroundTruth:
                             lo,
                             hi,
                             self.agent[0],
-                            lambda x, y=y, vy=vy, dy=dy: self._outcome(x, y, vy, dy),
+                            lambda x, y=y, vy=vy, dy=dy, through=through: self._outcome(x, y, vy, dy, through),
                         ):
                             kind = outcome[0]
                             if kind == "free":
                                 cont.append((plo, phi))
                             elif kind == "land":
                                 self._land(outcome[1], plo, phi, reading, landed)
-                            elif kind == "bonk":
-                                key = (outcome[1], dd)
+                            elif kind in ("bonk", "bounce"):
+                                # a bonk falls on from rest; a bounce rises at the spring's speed
+                                key = (outcome[1], dd, kind)
                                 prev = launched.setdefault(key, [])
                                 if not _covered(prev, plo, phi):
                                     prev.append((plo, phi))
-                                    todo.append((outcome[1], 0.0, dd, [(plo, phi)]))
+                                    v_new = 0.0 if kind == "bonk" else -spring_speed(self.sim)
+                                    todo.append((outcome[1], v_new, dd, [(plo, phi)], None))
                     ivs = _normalise(cont)
                 y, vy = y_new, vy_new
                 self.stats["steps"] += 1
-                if pit and y > height + EPS:
+                if (pit and y > height + EPS) or y > deepest:
                     break
                 if k > 100_000:  # cannot happen with a floor or a pit; a guard all the same
                     break
 
-    def _outcome(self, x: float, y: float, vy: float, dy: float) -> tuple:
-        s = SimState(x, y, vy=vy)
+    def _outcome(self, x: float, y: float, vy: float, dy: float, drop_row: int | None = None) -> tuple:
+        s = SimState(x, y, vy=vy, drop_row=drop_row)
         ev: list = []
         if dy > 0:
             self.sim._move_down(s, dy, ev)
@@ -329,14 +519,25 @@ class GroundTruth:
                 return ("land", s.y)
             if kind == "bonk":
                 return ("bonk", s.y)
+            if kind == "bounce":
+                return ("bounce", s.y)
         return ("free",)
 
     def _land(self, y: float, lo: float, hi: float, reading: str, landed: set[int]) -> None:
         row = round(y) - 1
+        if self.world.wrap_y:
+            row %= self.world.height
+        period = self.world.width if self.world.wrap_x else 0
         for p in self._by_row.get(row, ()):
             a, b = (p.x0, p.x1) if reading == "strict" else (p.lo, p.hi)
-            if lo <= b + EPS and hi >= a - EPS:
-                landed.add(p.index)
+            if not period:
+                if lo <= b + EPS and hi >= a - EPS:
+                    landed.add(p.index)
+                continue
+            for k in range(math.floor((lo - b) / period) - 1, math.ceil((hi - a) / period) + 2):
+                if lo <= b + k * period + EPS and hi >= a + k * period - EPS:
+                    landed.add(p.index)
+                    break
 
 
 def find_gt_platforms(world: World, agent: tuple[int, int]) -> list[GTPlatform]:

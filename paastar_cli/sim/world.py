@@ -167,8 +167,8 @@ class World:
         the grid) and stands on a solid or one-way cell (or on the floor edge)."""
         out = np.zeros((self.height, self.width), dtype=bool)
         for r in range(self.height):
-            for c in range(self.width - w + 1):
-                if r - h + 1 < 0:
+            for c in range(self.width if self.wrap_x else self.width - w + 1):
+                if r - h + 1 < 0 and not self.wrap_y:
                     continue
                 y = r + 1.0
                 if self.box_free(c, y, w, h) and self.support(c, y, w, h) in SUPPORTED:
@@ -178,10 +178,8 @@ class World:
     def fits(self, c: int, r: int, w: int, h: int) -> bool:
         """The box aligned with cell (c, r) is inside the grid and touches nothing."""
         return (
-            0 <= c
-            and c + w <= self.width
-            and r - h + 1 >= 0
-            and r < self.height
+            (self.wrap_x or (0 <= c and c + w <= self.width))
+            and (self.wrap_y or (r - h + 1 >= 0 and r < self.height))
             and self.box_free(c, r + 1.0, w, h)
         )
 
