@@ -671,8 +671,9 @@ class Replayer:
                 first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
                 side = _sign(first.x - gx)
                 why = self.walk_to(s, gx)
-                if s.climbing and side == 0:
-                    pass  # let go straight down: the first step of the air time releases
+                if s.climbing and (side == 0 or first.y > gy):
+                    # let go (down, or down and sideways): the air time's first step releases
+                    pass
                 elif why is None and sim.physics.air_control != "none":
                     side = side or 1
                     # (ballistic: the walk-off speed is the air speed, so the policy walks it)

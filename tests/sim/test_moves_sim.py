@@ -338,3 +338,25 @@ def test_states_of_a_drop_and_a_bounce_are_planned_as_such() -> None:
     assert [getattr(i, "kind", None) for i in plan(drop)] == ["drop-through"]
     walk = [State(0, 0, GROUNDED, 0, 0, 0.0), State(0, 1, FALLING, 0, 0, 0.0), State(0, 3, GROUNDED, 0, 3, 0.0)]
     assert [getattr(i, "kind", None) for i in plan(walk)] == ["fall"]
+
+
+def test_letting_go_diagonally_beside_a_wall_flies() -> None:
+    # Found on Mega Man 1_4 (67, 31): the path leaves the ladder down and to the right while
+    # the cell beside the rung is a wall. A step off sideways is blocked there; the replay
+    # lets go (a fresh jump press) and steers right once clear of the wall, as the model's
+    # fall from rest at the rung means.
+    level = """
+    ..S...
+    ##|###
+    ##|###
+    ##|###
+    ##|###
+    ..|...
+    ......
+    ######
+    """
+    p = problem(level, H=1.5, D=3.0)
+    states = [State(2, 4, GROUNDED, 2, 4, 0.0), State(3, 5, FALLING, 2, 4, 0.0), State(3, 6, GROUNDED, 3, 6, 0.0)]
+    v = Replayer(simulator_for(p)).replay(states)
+    assert v.executed, v.divergence
+    assert v.inputs[0][1] is True  # the first input lets go of the ladder
