@@ -67,11 +67,17 @@ class ChainSet:
     Likewise a filter with ``applies(ctx)`` may say that it accepts every candidate,
     unchanged, in that context (``hazard`` on a level without hazards); :meth:`step` then
     leaves it out for that context, which changes no answer and no rejection.
+
+    ``launch`` is the chain of the moves that start a new air time in the air (air jumps,
+    wall kicks, a wall slide's release: ``search/moves.py`` builds it when one of them is
+    on; empty, the paper's): its filters' ``launches`` hooks name the candidates, and
+    :meth:`launch_step` runs it, then the post-filters.
     """
 
     chains: tuple[tuple[Filter, ...], tuple[Filter, ...], tuple[Filter, ...]]
     post: tuple[Filter, ...]
     moves: tuple[tuple[tuple[tuple[int, int, float], ...], ...], ...] = ()
+    launch: tuple[Filter, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.moves:
@@ -112,7 +118,7 @@ class ChainSet:
                 for f in (*chain, *self.post)
                 if f.applies(ctx)
             )
-            for chain in self.chains
+            for chain in (*self.chains, self.launch)
         )
         ctx.caches.bound_chains = (self, bound)
         return bound
@@ -123,6 +129,19 @@ class ChainSet:
         cached = ctx.caches.bound_chains
         bound = cached[1] if cached[0] is self else self.bound_for(ctx)
         for check, filter_id in bound[state.mode]:
+            out = check(state, cand, ctx)
+            if out.__class__ is Reject:
+                out.filter = filter_id
+                return out
+            cand = out
+        return cand
+
+    def launch_step(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
+        """Run the ``launch`` chain, then the post-filters, on a candidate that starts a new
+        air time where the airborne ``state`` is (see :meth:`Filter.launches`)."""
+        cached = ctx.caches.bound_chains
+        bound = cached[1] if cached[0] is self else self.bound_for(ctx)
+        for check, filter_id in bound[3]:
             out = check(state, cand, ctx)
             if out.__class__ is Reject:
                 out.filter = filter_id

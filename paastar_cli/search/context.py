@@ -57,6 +57,10 @@ class FilterContext:
     height: int = field(init=False)
     jump_v0y: float = field(init=False)
     caches: SearchCaches = field(default_factory=SearchCaches, repr=False)
+    # A wall jump's kick (filters/wall_jump.py) flies at its own horizontal speed: the
+    # profile with that run speed, in search cells; None when the kick's speed is the run
+    # speed (the problem sets it from its chains).
+    kick_physics: PhysicsProfile | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         # Python lists: scalar look-ups on numpy arrays cost ~10x more in the hot loop.
@@ -70,6 +74,11 @@ class FilterContext:
         self.clear = self.body.clear.tolist() if self.has_hazard else self.valid
         self.height, self.width = self.body.valid.shape
         self.jump_v0y = -self.physics.jump_speed
+
+    def air_physics(self, kick: int) -> PhysicsProfile:
+        """The profile an air time is judged with: the kick's for a wall jump's (``kick`` 1,
+        when its speed differs from the run speed), else the profile."""
+        return self.kick_physics if kick and self.kick_physics is not None else self.physics
 
     def is_valid(self, x: int, y: int) -> bool:
         """Whether the agent's body fits at ``(x, y)`` (False outside the grid)."""

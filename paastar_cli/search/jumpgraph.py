@@ -279,9 +279,9 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
                 cells = grid.to_flat(origins[hits] + (rel.y * pw + rel.x)).tolist()
                 for c, o in zip(cells, grid.to_flat(origins[hits]).tolist(), strict=False):
                     watched[c].add(o)
-        x, y, mode, gx, gy, v0y = rel
+        x, y, mode, gx, gy, v0y, air, kick = rel
         for dx, dy, _, v in problem.moves[mode][(x > gx) - (x < gx) + 1]:
-            cand = State(x + dx, y + dy, mode, gx, gy, v0y if v is None else v)
+            cand = State(x + dx, y + dy, mode, gx, gy, v0y if v is None else v, air, kick)
             for nxt, org in _run_batch(problem, grid, rel, cand, origins):
                 if nxt.mode == GROUNDED:
                     src_parts.append(org)
@@ -309,7 +309,11 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
 
 
 def batchable(problem: Problem) -> bool:
-    """Every filter of the problem's chains is grid-free or has a batch form."""
+    """Every filter of the problem's chains is grid-free or has a batch form, and no move
+    starts an air time in the air (an air jump, a wall kick or slide: those air times start
+    away from the graph's take-off cell, which the batch walk cannot express)."""
+    if problem.launches:
+        return False
     return all(
         f.grid_free or f.has_batch for chain in (*problem.chains.chains, problem.chains.post) for f in chain
     )

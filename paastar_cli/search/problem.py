@@ -26,7 +26,7 @@ from .filters import Reject
 from .filters.jump_reachability import reach
 from .filters.jump_trajectory import bonk, plan, trajectory
 from .filters.jump_trajectory_exact import exact_verdict
-from .state import FALLING, GROUNDED, MODE_NAMES, State
+from .state import FALLING, GROUNDED, JUMPING, MODE_NAMES, State
 
 
 @dataclass(frozen=True)
@@ -162,6 +162,18 @@ class Problem:
             tuple(f for f in (*chain, *self.chains.post) if f.applies(self.ctx))
             for chain in self.chains.chains
         )
+        self.prepare_launches()
+
+    def prepare_launches(self) -> None:
+        """The moves that start a new air time in the air (air jumps, wall kicks, slides:
+        the ``launch`` chain's ``launches`` hooks), for this problem's context, and the
+        kick's profile on the context. Called again by a subclass that rebuilds the context."""
+        live = [f for f in self.chains.launch if f.applies(self.ctx)]
+        self.launches = tuple(m for f in live for m in f.launches(self.ctx))
+        for f in live:
+            kick = f.launch_physics(self.ctx)  # WallJump's: the kick's horizontal speed
+            if kick is not None:
+                self.ctx.kick_physics = kick
 
     def clear_caches(self) -> None:
         """Forget every memo of the filters (a cold start: benchmarks): the problem's own, and
@@ -220,8 +232,16 @@ class Problem:
         starts with (a variable jump has several); by default the full jump."""
         if v0y is None:
             v0y = self.ctx.jump_v0y if state.mode == GROUNDED and dy < 0 else state.v0y
-        cand = State(state.x + dx, state.y + dy, state.mode, state.gx, state.gy, v0y)
+        cand = State(state.x + dx, state.y + dy, state.mode, state.gx, state.gy, v0y, state.air_used, state.kick)
         return self.chains.step(state, cand, self.ctx)
+
+    def launch(self, state: State, entry: tuple[int, int, float, float, int, int]) -> State | Reject:
+        """One move that starts a new air time where the airborne ``state`` is (an entry of
+        :attr:`launches`), through the launch chain."""
+        dx, dy, _, v, spent, kick = entry
+        x, y = state.x, state.y
+        cand = State(x + dx, y + dy, JUMPING if dy < 0 else FALLING, x, y, v, state.air_used + spent, kick)
+        return self.chains.launch_step(state, cand, self.ctx)
 
     def successors(self, state: State) -> list[tuple[State, float]]:
         """Physics-aware neighbours (paper, Section 3.1): each of the 8 directions becomes a
@@ -230,14 +250,21 @@ class Problem:
         jump (the candidate carries its ``v0y``)."""
         step = self.chains.step
         ctx = self.ctx
-        x, y, mode, gx, gy, v0y = state
+        x, y, mode, gx, gy, v0y, air, kick = state
         new = tuple.__new__  # State(...) without NamedTuple's Python-level __new__
         out = []
         side = (x > gx) - (x < gx)
         for dx, dy, cost, v in self.moves[mode][side + 1]:
-            nxt = step(state, new(State, (x + dx, y + dy, mode, gx, gy, v0y if v is None else v)), ctx)
+            nxt = step(state, new(State, (x + dx, y + dy, mode, gx, gy, v0y if v is None else v, air, kick)), ctx)
             if not isinstance(nxt, Reject):  # Reject has no subclasses: an exact type check
                 out.append((nxt, cost))
+        if mode and self.launches:  # airborne: air jumps, wall kicks, slides
+            launch = self.chains.launch_step
+            for dx, dy, cost, v, spent, k in self.launches:
+                cand = new(State, (x + dx, y + dy, JUMPING if dy < 0 else FALLING, x, y, v, air + spent, k))
+                nxt = launch(state, cand, ctx)
+                if not isinstance(nxt, Reject):
+                    out.append((nxt, cost))
         return out
 
     def geometric_successors(self, cell: tuple[int, int]) -> list[tuple[tuple[int, int], float]]:
@@ -348,6 +375,8 @@ class Problem:
                 out = self._take_off(state, fine_cells, i)
             else:
                 out = self.step(state, dx, dy)
+            if isinstance(out, Reject) and state.mode != GROUNDED:
+                out = self._relaunch(state, dx, dy, out)
             if not isinstance(out, Reject):
                 state = out
                 states.append(state)
@@ -375,6 +404,16 @@ class Problem:
             state = self.start_state(fine_cells[land])
             states[-1] = state
         return states, jumps
+
+    def _relaunch(self, state: State, dx: int, dy: int, rejected: Reject) -> State | Reject:
+        """A replayed air move the chains refuse: the first launch (air jump, wall kick,
+        slide) that makes it, else the refusal."""
+        for entry in self.launches:
+            if entry[0] == dx and entry[1] == dy:
+                out = self.launch(state, entry)
+                if not isinstance(out, Reject):
+                    return out
+        return rejected
 
     def _take_off(self, state: State, cells: Sequence[tuple[int, int]], i: int) -> State | Reject:
         """A variable jump's first move on a replayed path: the highest take-off speed whose

@@ -108,6 +108,7 @@ class WrappedProblem(Problem):
             tuple(f for f in (*chain, *self.chains.post) if f.applies(self.ctx))
             for chain in self.chains.chains
         )
+        self.prepare_launches()
         # The jump graph's take-offs: the middle copy's ground positions (search/jumpgraph.py).
         mask = np.zeros_like(self.body.ground)
         ys = slice(geo.y0, geo.y0 + geo.period_y) if geo.period_y else slice(None)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from .air_jump import AirJump
 from .base import Filter, NoBatch, Reject
 from .blocked_diagonal import BlockedDiagonal
 from .downward_only import DownwardOnly
@@ -28,6 +29,7 @@ from .one_way_platform import OneWayPlatform
 from .spring import Spring
 from .transition_to_ground import TransitionToGround
 from .valid_cell import ValidCell
+from .wall_jump import WallJump
 from .wrap import Wrap
 
 _FILTERS: dict[str, Filter] = {
@@ -52,6 +54,9 @@ _FILTERS: dict[str, Filter] = {
         DropThroughStart(),
         Wrap(),
         Spring(),
+        # Launches (search/moves.py builds them with their settings): air jumps, wall jumps.
+        AirJump(),
+        WallJump(),
     )
 }
 

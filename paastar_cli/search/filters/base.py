@@ -89,6 +89,19 @@ class Filter:
         a level without hazards): the chain then leaves it out there."""
         return True
 
+    def launches(self, ctx: FilterContext) -> tuple[tuple[int, int, float, float, int, int], ...]:
+        """The moves this filter adds from an airborne state that start a new air time where
+        the agent is (an air jump, a wall kick, a wall slide's release), each ``(dx, dy,
+        cost, v0y, spent, kick)``: the candidate is ``State(x + dx, y + dy, JUMPING if dy < 0
+        else FALLING, x, y, v0y, air_used + spent, kick)``, judged by the chain set's
+        ``launch`` chain (see ``search/chains.py``). The default adds none."""
+        return ()
+
+    def launch_physics(self, ctx: FilterContext) -> Any:
+        """The profile (search cells) the air times this filter launches with ``kick = 1``
+        fly with, when it is not the context's (a wall jump's kick speed); None by default."""
+        return None
+
     def batch(self, state: State, cand: State, grid: Any, origins: Any) -> list:
         """The decision of :meth:`check` for every take-off cell in ``origins`` at once
         (``cand`` relative to take-off; see :mod:`paastar_cli.search.jumpgraph`): a list of

@@ -19,4 +19,4 @@ class FallingMovement(Filter):
     def check(self, state: State, cand: State, ctx: FilterContext) -> State:
         if cand.mode == FALLING and cand.gx == state.gx and cand.gy == state.gy:
             return cand
-        return State(cand.x, cand.y, FALLING, state.gx, state.gy, state.v0y)
+        return State(cand.x, cand.y, FALLING, state.gx, state.gy, state.v0y, state.air_used, state.kick)

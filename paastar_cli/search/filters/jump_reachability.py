@@ -40,12 +40,16 @@ _MISSING = object()
 
 
 def adjusted_run(dx: int, v0y: float) -> int:
-    """Horizontal travel, in cells, that an air move ``dx`` columns from take-off needs.
+    """Horizontal travel, in cells, that an air move ``dx`` columns from take-off needs. A
+    wall slide's release (``v0y > 0``, ``filters/wall_jump.py``) starts in the air beside the
+    wall: no ledge to clear, so it travels ``|dx|`` as a jump does.
 
     >>> adjusted_run(5, -20.0), adjusted_run(-1, -20.0), adjusted_run(1, 0.0), adjusted_run(3, 0.0)
     (5, 1, 0, 2)
+    >>> adjusted_run(3, 2.0)
+    3
     """
-    return abs(dx) if v0y < 0 else max(abs(dx) - 1, 0)
+    return abs(dx) if v0y != 0 else max(abs(dx) - 1, 0)
 
 
 def reach(physics: PhysicsProfile, dx: int, dy: int, v0y: float) -> Reject | None:
@@ -88,8 +92,8 @@ class JumpReachability(Filter):
     grid_free = True
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
-        key = (cand.x - cand.gx, cand.y - cand.gy, cand.v0y)
+        key = (cand.x - cand.gx, cand.y - cand.gy, cand.v0y, cand.kick)
         verdict = ctx.caches.reach.get(key, _MISSING)
         if verdict is _MISSING:
-            verdict = ctx.caches.reach[key] = reach(ctx.physics, *key)
+            verdict = ctx.caches.reach[key] = reach(ctx.air_physics(cand.kick), *key[:3])
         return cand if verdict is None else verdict

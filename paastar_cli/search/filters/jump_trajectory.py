@@ -183,10 +183,14 @@ def _how_blocked(ctx: FilterContext, cell: tuple[int, int]) -> tuple[str, dict]:
     return "is blocked at {cell}", {}
 
 
-def trajectory(ctx: FilterContext, gx: int, gy: int, x: int, y: int, v0y: float, rising: bool) -> Reject | None:
-    """None when the approximated arc from take-off (gx, gy) to (x, y) is free."""
+def trajectory(
+    ctx: FilterContext, gx: int, gy: int, x: int, y: int, v0y: float, rising: bool, kick: int = 0
+) -> Reject | None:
+    """None when the approximated arc from take-off (gx, gy) to (x, y) is free (``kick``: a
+    wall jump's air time, at the kick's horizontal speed)."""
     origin, end = (gx, gy), (x, y)
-    p = plan(ctx.physics, x - gx, y - gy, v0y, rising)
+    physics = ctx.air_physics(kick)
+    p = plan(physics, x - gx, y - gy, v0y, rising)
 
     def at(o: Offset) -> tuple[int, int]:
         return (gx + o[0], gy + o[1])
@@ -222,7 +226,7 @@ def trajectory(ctx: FilterContext, gx: int, gy: int, x: int, y: int, v0y: float,
             "the rise from {origin} to the apex {apex} " + how,
             origin=origin, apex=at(p.apex), end=end, cell=at(p.rise_cells[i]), **extra,
         )
-    b = bonk(ctx.physics, p, v0y, i)
+    b = bonk(physics, p, v0y, i)
     if b.reason is not None:
         return Reject(b.reason, ceiling=at(b.ceiling), **dict(b.values))
     j = _first_blocked(ctx, gx, gy, b.fall_cells)
@@ -242,11 +246,11 @@ class JumpTrajectory(Filter):
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
         rising = cand.mode == JUMPING
-        key = (cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising)
+        key = (cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising, cand.kick)
         verdict = ctx.caches.trajectory.get(key, _MISSING)
         if verdict is _MISSING:
             verdict = ctx.caches.trajectory[key] = trajectory(
-                ctx, cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising
+                ctx, cand.gx, cand.gy, cand.x, cand.y, cand.v0y, rising, cand.kick
             )
         return cand if verdict is None else verdict
 

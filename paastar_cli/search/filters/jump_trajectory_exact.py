@@ -204,18 +204,19 @@ class _Exact:
 
     # The reachable set of one take-off ----------------------------------------------------
 
-    def reach(self, gx: int, gy: int, v0y: float) -> tuple[frozenset, frozenset]:
+    def reach(self, gx: int, gy: int, v0y: float, run_speed: float | None = None) -> tuple[frozenset, frozenset]:
         """Ground cells (relative to take-off) the box lands on aligned, and cells it is
-        within one cell of at some instant (air cells)."""
-        key = (gx, gy, v0y)
+        within one cell of at some instant (air cells). ``run_speed``: the air time's top
+        horizontal speed when it is not the profile's (a wall jump's kick)."""
+        key = (gx, gy, v0y) if run_speed is None else (gx, gy, v0y, run_speed)
         got = self.cache.get(key)
         if got is None:
-            aligned, near = self._reach(gx, gy, v0y)
+            aligned, near = self._reach(gx, gy, v0y, run_speed)
             got = (frozenset(aligned), frozenset(near))
             self._remember(key, got)
         return got
 
-    def _remember(self, key: tuple[int, int, float], got: tuple[frozenset, frozenset]) -> None:
+    def _remember(self, key: tuple, got: tuple[frozenset, frozenset]) -> None:
         """Cache one take-off's sets, evicting the oldest take-offs first once the cache holds
         more than :data:`REACH_CACHE_CELLS` cells (issue 17: unbounded, it reached 3.9 GB on a
         2000 x 2000 level); a take-off whose sets alone are larger is kept alone. An evicted
@@ -227,8 +228,8 @@ class _Exact:
         self.cache[key] = got
         self.cache_cells += size
 
-    def accepts(self, gx: int, gy: int, x: int, y: int, v0y: float) -> bool:
-        aligned, near = self.reach(gx, gy, v0y)
+    def accepts(self, gx: int, gy: int, x: int, y: int, v0y: float, run_speed: float | None = None) -> bool:
+        aligned, near = self.reach(gx, gy, v0y, run_speed)
         return (x - gx, y - gy) in (aligned if self.is_ground(x, y) else near)
 
     def lands(self, gx: int, gy: int, x: int, y: int, v0y: float, run_speed: float) -> bool:
@@ -266,7 +267,8 @@ class _Exact:
         for d, speed in plans:
             self._v0x = speed
             starts: list[tuple[int, list[Interval]]] = []
-            if v0y < 0:
+            if v0y < 0 or (v0y > 0 and not self.is_ground(gx, gy)):
+                # a jump, or a wall slide's release (a fall already moving down at v0y)
                 starts.append((d, [(float(gx), float(gx))]))
             elif self.is_ground(gx, gy):
                 for side in ((1, -1) if d == 0 else (d,)):
@@ -280,7 +282,7 @@ class _Exact:
             else:  # placed in mid-air: drops from rest where it is
                 starts.append((d, [(float(gx), float(gx))]))
             for dd, ivs in starts:
-                pieces = [(gy, 0.0, 0.0 if v0y >= 0 else v0y, ivs)]
+                pieces = [(gy, 0.0, 0.0 if v0y == 0 or (v0y > 0 and self.is_ground(gx, gy)) else v0y, ivs)]
                 while pieces:
                     level, t0, v, piece = pieces.pop()
                     self._piece(level, t0, v, piece, dd, gx, gy, cells, near, pieces)
@@ -306,7 +308,8 @@ class _Exact:
         m = math.floor(apex + EPS) + 1
         fall_time = self.physics.fall_time
         while m <= self.h:
-            yield (t_apex + fall_time(0.0, max(m - apex, 0.0)), m, "down")
+            # from the apex at rest; a release already falling (v > 0) at its own speed
+            yield (t_apex + fall_time(max(v, 0.0), max(m - apex, 0.0)), m, "down")
             m += 1
 
     def _piece(self, level, t0, v, ivs, d, gx, gy, cells, near, pieces) -> None:
@@ -514,7 +517,8 @@ class JumpTrajectoryExact(Filter):
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
         if cand.mode == GROUNDED:  # a walk (in the grounded chain): nothing to sweep
             return cand
-        if tables(ctx).accepts(cand.gx, cand.gy, cand.x, cand.y, cand.v0y):
+        speed = ctx.air_physics(cand.kick).run_speed if cand.kick else None
+        if tables(ctx).accepts(cand.gx, cand.gy, cand.x, cand.y, cand.v0y, speed):
             return cand
         return exact_trajectory(ctx, cand.gx, cand.gy, cand.x, cand.y, cand.v0y)  # type: ignore[return-value]
 

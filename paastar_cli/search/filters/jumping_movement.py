@@ -26,4 +26,4 @@ class JumpingMovement(Filter):
         mode = JUMPING if cand.y < state.y else FALLING
         if mode == cand.mode:
             return cand
-        return State(cand.x, cand.y, mode, state.gx, state.gy, state.v0y)
+        return State(cand.x, cand.y, mode, state.gx, state.gy, state.v0y, state.air_used, state.kick)

@@ -30,6 +30,8 @@ IDS = {
     "drop-through",
     "wrap",
     "spring",
+    "air-jump",
+    "wall-jump",
 }
 
 
@@ -163,7 +165,13 @@ def test_every_filter_declares_its_hooks_on_the_base_class():
     # drop-through starts an air time below its take-off cell, which the arc filters' batch
     # forms (take-off = the origin) cannot express: with it the graph is built scalar.
     # spring starts a new air time where it bounces: the same, on levels with springs.
-    assert all(filters.get(fid).has_batch or filters.get(fid).grid_free for fid in IDS - {"drop-through", "spring"})
+    # air-jump and wall-jump start new air times in mid-air (their candidates come from the
+    # launches hook, which the batch walk does not run): the graph is built scalar with them.
+    launchers = {"air-jump", "wall-jump"}
+    assert all(
+        filters.get(fid).has_batch or filters.get(fid).grid_free for fid in IDS - {"drop-through", "spring"} - launchers
+    )
+    assert all(filters.get(fid).launches.__func__ is not Filter.launches for fid in launchers)
     assert not filters.get("drop-through").has_batch
 
 
