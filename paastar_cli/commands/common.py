@@ -159,6 +159,55 @@ SpringHeight = Annotated[
         help="Cells a spring tile throws the agent up [default: 7].",
     ),
 ]
+AirJumps = Annotated[
+    int | None,
+    typer.Option(
+        "--air-jumps",
+        metavar="N",
+        show_default=False,
+        help="Jumps in mid-air before landing again, rising or falling (1: a double jump; 0 to 8) [default: 0].",
+    ),
+]
+AirJumpHeight = Annotated[
+    float | None,
+    typer.Option(
+        "--air-jump-height",
+        show_default=False,
+        help="Cells an air jump rises [default: the jump height].",
+    ),
+]
+WallJump = Annotated[
+    bool | None,
+    typer.Option(
+        "--wall-jump/--no-wall-jump",
+        show_default=False,
+        help="Airborne and touching a solid wall, kick off it, away from it [default: no].",
+    ),
+]
+WallJumpHeight = Annotated[
+    float | None,
+    typer.Option(
+        "--wall-jump-height",
+        show_default=False,
+        help="Cells a wall kick rises [default: the jump height].",
+    ),
+]
+WallJumpSpeed = Annotated[
+    float | None,
+    typer.Option(
+        "--wall-jump-speed",
+        show_default=False,
+        help="Cells/s a wall kick moves away from the wall, at most [default: the run speed].",
+    ),
+]
+WallSlideSpeed = Annotated[
+    float | None,
+    typer.Option(
+        "--wall-slide-speed",
+        show_default=False,
+        help="Cells/s the agent falls at, at most, while touching a wall (with --wall-jump) [default: no slide].",
+    ),
+]
 Wrap = Annotated[
     str | None,
     typer.Option(
@@ -290,7 +339,10 @@ SHARED_OPTIONS = (
     "top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time",
 )
 # The moves' settings (search/moves.py): commands without them pass None (not given).
-MOVE_OPTIONS = ("climb_speed", "drop_through", "wrap", "spring_height")
+MOVE_OPTIONS = (
+    "climb_speed", "drop_through", "wrap", "spring_height",
+    "air_jumps", "air_jump_height", "wall_jump", "wall_jump_height", "wall_jump_speed", "wall_slide_speed",
+)
 
 
 def shared_options(params: dict[str, Any], **extra: Any) -> CommandLine:
@@ -323,7 +375,10 @@ def command_line(
                 check_spec(value, role)
             except ValueError as exc:
                 raise UsageError(f"--{role}: {exc}") from None
-    for key in ("climb_speed", "wrap", "spring_height"):
+    for key in (
+        "climb_speed", "wrap", "spring_height",
+        "air_jumps", "air_jump_height", "wall_jump_height", "wall_jump_speed", "wall_slide_speed",
+    ):
         if physics.get(key) is not None:
             try:
                 check_physics_value(key, physics[key])

@@ -23,6 +23,8 @@ from .check import fail_on_categories
 from .common import (
     Agent,
     AirControl,
+    AirJumpHeight,
+    AirJumps,
     Bottom,
     ClimbSpeed,
     ConfigFileOpt,
@@ -42,6 +44,10 @@ from .common import (
     SpringHeight,
     TileSize,
     Top,
+    WallJump,
+    WallJumpHeight,
+    WallJumpSpeed,
+    WallSlideSpeed,
     Wrap,
     fail,
     resolver,
@@ -174,6 +180,12 @@ def config(
     drop_through: DropThrough = None,
     wrap: Wrap = None,
     spring_height: SpringHeight = None,
+    air_jumps: AirJumps = None,
+    air_jump_height: AirJumpHeight = None,
+    wall_jump: WallJump = None,
+    wall_jump_height: WallJumpHeight = None,
+    wall_jump_speed: WallJumpSpeed = None,
+    wall_slide_speed: WallSlideSpeed = None,
     fmt: Annotated[
         str, typer.Option("--format", "-f", help=f"Output format: {', '.join(FORMATS)}.")
     ] = "table",

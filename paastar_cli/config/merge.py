@@ -187,6 +187,12 @@ class Settings:
             drop_through=bool(self.physics_value("drop_through")),
             wrap=str(self.physics_value("wrap")),
             spring_height=float(self.physics_value("spring_height")),
+            air_jumps=int(self.physics_value("air_jumps")),
+            air_jump_height=self.physics_value("air_jump_height"),
+            wall_jump=bool(self.physics_value("wall_jump")),
+            wall_jump_height=self.physics_value("wall_jump_height"),
+            wall_jump_speed=self.physics_value("wall_jump_speed"),
+            wall_slide_speed=self.physics_value("wall_slide_speed"),
         )
 
     def png_legend(self) -> PngLegend:

@@ -37,6 +37,12 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     spring_height = 7.0               # cells a spring tile throws the agent up
     wrap = "none"                     # none | horizontal | vertical | both (leave one side,
                                       # enter the opposite one)
+    air_jumps = 0                     # jumps in mid-air before landing again (1: double jump)
+    air_jump_height = "none"          # cells an air jump rises ("none": the jump height)
+    wall_jump = false                 # kick off a wall, away from it, while airborne
+    wall_jump_height = "none"         # cells a kick rises ("none": the jump height)
+    wall_jump_speed = "none"          # cells/s, the kick's horizontal speed ("none": run speed)
+    wall_slide_speed = "none"         # cells/s, the fall along a wall ("none": no slide)
 
     [profiles.swim]                   # named profiles: [physics], then these keys
     jump_height = 6.0                 # (a profile may have its own preset)
@@ -111,14 +117,35 @@ CONFIG_FILE = "paastar.toml"
 PYPROJECT = "pyproject.toml"
 
 # The moves of issue 11 (paastar_cli/search/moves.py), set like the physics keys.
-MOVE_KEYS = ("climb_speed", "drop_through", "wrap", "spring_height")
+MOVE_KEYS = (
+    "climb_speed", "drop_through", "wrap", "spring_height",
+    "air_jumps", "air_jump_height", "wall_jump", "wall_jump_height", "wall_jump_speed",
+    "wall_slide_speed",
+)
 MOVE_DEFAULTS: dict[str, Any] = {
     "climb_speed": 4.0,  # cells/s; only the simulator's clock reads it
     "drop_through": False,
     "wrap": "none",
     "spring_height": 7.0,  # cells a spring throws the agent up: twice the default jump
+    # Off by default: the paper's character has neither; a level checked with them on
+    # accepts routes a character without them cannot take (search/filters/air_jump.py,
+    # wall_jump.py). Unset heights and speeds follow the jump (a double jump or a kick as
+    # high as the jump, a kick as fast as the run): no game number to copy.
+    "air_jumps": 0,
+    "air_jump_height": None,  # cells; None: the jump height
+    "wall_jump": False,
+    "wall_jump_height": None,  # cells; None: the jump height
+    "wall_jump_speed": None,  # cells/s; None: the run speed
+    "wall_slide_speed": None,  # cells/s; None: a wall does not slow a fall (no slide)
 }
-BOOLEAN_KEYS = ("drop_through",)  # --X / --no-X on the command line
+BOOLEAN_KEYS = ("drop_through", "wall_jump")  # --X / --no-X on the command line
+# Unset (None, "none" in a file) means the fallback named above.
+OPTIONAL_MOVE_KEYS = {
+    "air_jump_height": "cells",
+    "wall_jump_height": "cells",
+    "wall_jump_speed": "cells/s",
+    "wall_slide_speed": "cells/s",
+}
 
 PHYSICS_KEYS = (
     "jump_height",
@@ -285,6 +312,14 @@ def check_physics_value(key: str, value: Any) -> Any:
         return _positive(value, "cells/s")
     if key == "spring_height":
         return _positive(value, "cells")
+    if key == "air_jumps":
+        from ..search.filters.air_jump import MAX_AIR_JUMPS
+
+        return _whole(value, 0, MAX_AIR_JUMPS, f"a whole number from 0 to {MAX_AIR_JUMPS}")
+    if key in OPTIONAL_MOVE_KEYS:
+        if value is None or value == "none":
+            return None
+        return _positive(value, OPTIONAL_MOVE_KEYS[key])
     if key in BOOLEAN_KEYS:
         if not isinstance(value, bool):
             raise ValueError(f"must be true or false, got {value!r}")

@@ -9,22 +9,25 @@ An air jump starts a new air time at the agent's cell: take-off there, ``v0y =
 new air time has no heading yet, so ``momentum-preservation`` lets it turn, as most games
 let a double jump change direction). From there the arc filters judge it as any jump's.
 It has one height: a shorter air jump (releasing the button early) is not tried; a ceiling
-still cuts it (a bonk). A spring's bounce is a landing and resets the count too.
+still cuts it (a bonk). A spring's bounce is a landing and resets the count too. An air
+jump starts when the body is aligned with a cell (the search's positions), so the part of
+the rise above the last whole cell before it is not used: a 1.5-cell jump and a 1.5-cell air
+jump reach 2.5 cells, not 3. That can only miss a route, never add one.
 
 The moves are candidates of their own (:meth:`AirJump.launches`); this filter refuses one
 when no air jump is left.
 
-PASS (``air_jumps = 1``, jump height 1.5: A jumps, then jumps again at its apex and
-lands on the ledge B, 3 cells up, that a single 1.5-cell jump never reaches)::
+PASS (``air_jumps = 1``, jump height 1.5: A jumps, jumps again one cell up and lands on
+the ledge B, 2 cells up, that a single 1.5-cell jump never reaches)::
 
-    . . B
-    . . #
-    . . #
-    A . #
-    # # #
+    . . . . B .
+    . . . . # .
+    . A . . # .
+    # # # # # #
 
-FAIL with ``air_jumps = 0`` ("needs 3.0 cells of height, a jump reaches 1.5"), and a
-second air jump with ``air_jumps = 1`` ("no air jump left: 1 of 1 spent").
+FAIL with ``air_jumps = 0`` ("needs 2.0 cells of height, a jump reaches 1.5"), and a
+second air jump with ``air_jumps = 1`` ("no air jump left at (x, y): 1 of 1 spent since
+the last landing").
 """
 
 from __future__ import annotations
