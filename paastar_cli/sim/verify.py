@@ -167,6 +167,11 @@ def unsimulated_move(problem, result) -> str | None:
     """The move of ``result``'s path the simulator does not model yet, or ``None``: a climb
     (a state on a ladder position), a bounce off a spring, a drop through a one-way platform,
     or any path on a map that wraps. Replaying such a path would report a failure the model does not have."""
+    from .air_moves import air_move
+
+    launch = air_move(problem, result.fine_path)  # air jumps, wall kicks and slides
+    if launch is not None:
+        return launch
     if getattr(problem.ctx, "wrap", None) is not None:
         return "wrap"
     climb = getattr(problem.body, "climb", None)

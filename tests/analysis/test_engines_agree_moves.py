@@ -98,3 +98,48 @@ def test_fast_equals_pairwise_with_every_move_on(mode: str) -> None:
     # Agreement where nothing is reachable would prove nothing.
     assert seen["checks"] >= 8 and seen["reachable"] >= 0.25 * seen["platforms"], seen
     assert seen["goals"] >= 2 and seen["climbs"] >= 20, seen
+
+
+@pytest.mark.parametrize("mode", ["exact", "paper"])
+def test_fast_equals_pairwise_with_air_and_wall_jumps(mode: str) -> None:
+    """The same agreement with the moves that start air times in mid-air; the moves must
+    also matter (reach platforms the same level does not reach without them)."""
+    seen = {"checks": 0, "reachable": 0, "platforms": 0, "goals": 0, "gained": 0}
+
+    @settings(
+        max_examples=10, deadline=None, database=None, derandomize=True,
+        suppress_health_check=[HealthCheck.too_slow],
+    )
+    @given(
+        seed=st.integers(0, 10_000),
+        width=st.integers(12, 20),
+        height=st.integers(7, 10),
+        air=st.integers(0, 2),
+        wall=st.booleans(),
+        slide=st.sampled_from([None, 2.0]),
+        kick=st.sampled_from([None, 12.0]),
+    )
+    def agree(seed, width, height, air, wall, slide, kick) -> None:
+        level = generate(width, height, seed)
+        physics = resolve_profile(jump_height=2.0, jump_distance=4.0)
+        moves = Moves(air_jumps=air, wall_jump=wall or not air, wall_slide_speed=slide, wall_jump_speed=kick)
+        problem = make_problem(level, physics, chains=TRAJECTORY_MODES[mode], moves=moves)
+        spawn = level.spawn
+        if spawn is None or not problem.coarse_body.valid[spawn[1], spawn[0]]:
+            return
+        goal = level.goal if level.goal and problem.coarse_body.valid[level.goal[1], level.goal[0]] else None
+        fast = check_level(problem, spawn, goal, engine="fast", explain=False)
+        pair = check_level(problem, spawn, goal, engine="pairwise", explain=False)
+        assert _summary(fast) == _summary(pair), (seed, width, height, air, wall, slide, kick)
+        assert jumpgraph.build_scalar(problem).edge_set() == jumpgraph.build(problem).edge_set()
+        plain = make_problem(level, physics, chains=TRAJECTORY_MODES[mode])
+        base = check_level(plain, spawn, goal, engine="fast", explain=False)
+        seen["checks"] += 1
+        seen["platforms"] += len(pair.platforms)
+        seen["reachable"] += sum(1 for ps in pair.platforms if ps.reachable)
+        seen["goals"] += pair.goal_status == "reachable"
+        seen["gained"] += sum(ps.reachable for ps in pair.platforms) - sum(ps.reachable for ps in base.platforms)
+
+    agree()
+    assert seen["checks"] >= 6 and seen["reachable"] >= 0.25 * seen["platforms"], seen
+    assert seen["goals"] >= 2 and seen["gained"] >= 10, seen
