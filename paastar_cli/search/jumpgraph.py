@@ -50,6 +50,12 @@ class GroundGraph:
     build_ms: float = 0.0
     builder: str = ""
     relative_states: int = 0  # batch builder: relative air states visited
+    # Batch builder: the box ``(x_min, x_max, y_min, y_max)`` (search cells, relative to
+    # take-off) holding every relative air state visited and every landing. A take-off's
+    # air times read the grid only within it grown by one move: the repair's incremental
+    # re-check (paastar_cli/repair/incremental.py) rebuilds only the take-offs whose box
+    # meets an edit.
+    extent: tuple[int, int, int, int] | None = None
 
     def adjacency(self) -> dict[int, list[int]]:
         """Node -> the nodes its edges lead to."""
@@ -269,23 +275,28 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     heap: list[tuple[int, int, int, State]] = [(-1, 0, 0, root)]
     tie = 0
     visited = 0
+    x_min = x_max = y_min = y_max = 0
     while heap:
         _, _, _, rel = heapq.heappop(heap)
         origins = np.unique(np.concatenate(pending.pop(rel)))
         visited += 1
+        x_min, x_max = min(x_min, rel.x), max(x_max, rel.x)
+        y_min, y_max = min(y_min, rel.y), max(y_max, rel.y)
         if watch_padded is not None and rel.mode != GROUNDED:
             hits = np.isin(origins + (rel.y * pw + rel.x), watch_padded)
             if hits.any():
                 cells = grid.to_flat(origins[hits] + (rel.y * pw + rel.x)).tolist()
                 for c, o in zip(cells, grid.to_flat(origins[hits]).tolist(), strict=False):
                     watched[c].add(o)
-        x, y, mode, gx, gy, v0y = rel
+        x, y, mode, gx, gy, v0y, air, kick = rel
         for dx, dy, _, v in problem.moves[mode][(x > gx) - (x < gx) + 1]:
-            cand = State(x + dx, y + dy, mode, gx, gy, v0y if v is None else v)
+            cand = State(x + dx, y + dy, mode, gx, gy, v0y if v is None else v, air, kick)
             for nxt, org in _run_batch(problem, grid, rel, cand, origins):
                 if nxt.mode == GROUNDED:
                     src_parts.append(org)
                     dst_parts.append(org + (nxt.y * pw + nxt.x))
+                    x_min, x_max = min(x_min, nxt.x), max(x_max, nxt.x)
+                    y_min, y_max = min(y_min, nxt.y), max(y_max, nxt.y)
                     continue
                 if nxt in pending:
                     pending[nxt].append(org)
@@ -304,12 +315,16 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     return GroundGraph(
         width=ctx.width, height=ctx.height, nodes=ground_flat, src=src, dst=dst,
         watched=watched, build_ms=(time.perf_counter() - t0) * 1e3, builder="batch",
-        relative_states=visited,
+        relative_states=visited, extent=(x_min, x_max, y_min, y_max),
     )
 
 
 def batchable(problem: Problem) -> bool:
-    """Every filter of the problem's chains is grid-free or has a batch form."""
+    """Every filter of the problem's chains is grid-free or has a batch form, and no move
+    starts an air time in the air (an air jump, a wall kick or slide: those air times start
+    away from the graph's take-off cell, which the batch walk cannot express)."""
+    if problem.launches:
+        return False
     return all(
         f.grid_free or f.has_batch for chain in (*problem.chains.chains, problem.chains.post) for f in chain
     )
