@@ -135,11 +135,13 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
 # The settings a stepped profile's own rules decide: a value for one of them from anywhere
 # but the profile (a flag, an override, a legend's wrap) would be silently ignored, so it is
 # an error instead.
-STEPPED_FIXED = (
-    "jump_height", "jump_distance", "gravity", "run_speed", "jump_speed", "jump_height_min",
-    "air_control", "max_fall_speed", "coyote_time", "agent", "factor", "bottom", "top",
-    "wrap", "drop_through", "spring_height", "climb_speed",
-)
+def _stepped_fixed() -> tuple[str, ...]:
+    from .config.schema import PHYSICS_KEYS
+
+    return tuple(k for k in PHYSICS_KEYS if k != "tile_size")  # a PNG's pixels per tile still apply
+
+
+STEPPED_FIXED = _stepped_fixed()
 
 
 def check_stepped(settings: Settings) -> None:

@@ -189,6 +189,8 @@ PROFILES: dict[str, ProfilePreset] = {
                 "top": "open",
                 "wrap": "none",
                 "drop_through": False,
+                "air_jumps": 0,
+                "wall_jump": False,
             },
             "small Mario of the Mario AI Framework, stepped tick by tick from its own rules "
             "(33.3 ticks/s, 0.5 x 0.75-tile box; paastar_cli/stepped.py)",
