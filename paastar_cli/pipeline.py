@@ -722,6 +722,9 @@ def diff_files(
 # The run ----------------------------------------------------------------------------------
 
 
+PAIRS_FORMS = ("groups", "full")  # ``check --pairs``
+
+
 @dataclass(frozen=True)
 class Summary:
     """What a reporter needs beside the results: the command, the order the user gave the
@@ -736,6 +739,9 @@ class Summary:
     # of an output that differs between runs and --jobs values), so the output is
     # byte-identical for the same inputs.
     timings: bool = True
+    # ``--pairs``: "groups" (the ledge groups and the DAG between them, linear in the answer)
+    # or "full" (also every reachable ordered pair, streamed by the reporter).
+    pairs: str = "groups"
 
     def position(self, path: str) -> int:
         """Where ``path`` came in the user's arguments (0 when unknown)."""

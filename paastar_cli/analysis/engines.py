@@ -26,6 +26,7 @@ from ..search import jumpgraph
 from ..search.problem import DEFAULT_MAX_EXPANSIONS, PathResult, Problem
 from ..search.regions import fine_flats, paastar_region
 from .platforms import Platform
+from .reachability import Condensation, LedgeReachability, from_graph, from_pairs
 
 ENGINES = ("fast", "pairwise")
 
@@ -69,11 +70,16 @@ class Engine(Protocol):
         and the pairs left unknown."""
         ...
 
+    def ledge_reachability(self, ledges: Sequence[Cell], progress: Progress | None) -> LedgeReachability:
+        """The same relation as :meth:`ledge_pairs`, as groups of mutually reachable ledges
+        and the DAG between them (:mod:`paastar_cli.analysis.reachability`)."""
+        ...
+
     def reached_by_others(
-        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+        self, platforms: Sequence[Platform], reach: LedgeReachability
     ) -> dict[Platform, bool | None]:
         """For each platform, whether some *other* platform reaches it (all-pairs mode;
-        ``pairs`` are the reachable ledge pairs already found). A platform is one walkable
+        ``reach`` is the ledge relation already found). A platform is one walkable
         run, so "from Q to P" is asked from Q's leftmost cell to P's."""
         ...
 
@@ -107,6 +113,7 @@ class GraphEngine:
         self._radj: dict[int, list[int]] | None = None
         self.ground = set(self.graph.nodes.tolist())
         self._paths: dict[tuple[Cell, Target], PathResult] = {}
+        self._condensation: Condensation | None = None
 
     @property
     def radj(self) -> dict[int, list[int]]:
@@ -176,28 +183,42 @@ class GraphEngine:
         good = self._nodes_reaching(goal)
         return {p: flat(self.problem, (p.x0, p.y)) not in good for p in reachable}
 
+    @property
+    def condensation(self) -> Condensation:
+        """The ground graph's strongly connected components, built on first use."""
+        if self._condensation is None:
+            self._condensation = Condensation.of(self.adj)
+        return self._condensation
+
+    def _relation(self, cells: Sequence[Cell]) -> LedgeReachability:
+        """Which of ``cells`` reach which, read off the ground graph's condensation (linear in
+        the graph; a breadth-first search per cell was quadratic, issue 13)."""
+
+        def node_of(c: Cell) -> int | None:
+            f = flat(self.problem, c)
+            return f if f in self.ground else None
+
+        return from_graph(cells, self.condensation, node_of, lambda c: self.sources(c)[0])
+
+    def ledge_reachability(self, ledges: Sequence[Cell], progress: Progress | None) -> LedgeReachability:
+        """The ledge relation as groups and their DAG (never unknown)."""
+        rel = self._relation(ledges)
+        if progress:
+            progress(len(ledges), len(ledges))
+        return rel
+
     def ledge_pairs(
         self, ledges: Sequence[Cell], progress: Progress | None
     ) -> tuple[list[Pair], set[Pair]]:
         """The ordered ledge pairs, and the subset reachable one from the other."""
-        flats = {c: flat(self.problem, c) for c in ledges}
-        pairs: list[Pair] = []
-        for i, a in enumerate(ledges):
-            reach, _ = self._reach(a)
-            pairs.extend((a, b) for b in ledges if b != a and flats[b] in reach)
-            if progress:
-                progress(i + 1, len(ledges))
-        return pairs, set()
+        return list(self.ledge_reachability(ledges, progress).pairs()), set()
 
     def reached_by_others(
-        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+        self, platforms: Sequence[Platform], reach: LedgeReachability
     ) -> dict[Platform, bool | None]:
-        """For each platform, whether another platform's ledges reach it."""
-        reach = {p: self._reach((p.x0, p.y))[0] for p in platforms}
-        return {
-            p: any(flat(self.problem, (p.x0, p.y)) in reach[q] for q in platforms if q is not p)
-            for p in platforms
-        }
+        """For each platform, whether another platform's leftmost cell reaches its own."""
+        by = self._relation([(p.x0, p.y) for p in platforms]).reached_by_others()
+        return {p: bool(b) for p, b in zip(platforms, by, strict=True)}
 
     def path(self, a: Cell, b: Target) -> PathResult:
         # The graph holds edges, not paths: one PAA* search, under the same problem.
@@ -288,14 +309,19 @@ class PairwiseEngine:
                     progress(done, total)
         return pairs, unknown
 
+    def ledge_reachability(self, ledges: Sequence[Cell], progress: Progress | None) -> LedgeReachability:
+        """The pairs found (one search each; unknown ones left out) as groups and their DAG."""
+        pairs, _unknown = self.ledge_pairs(ledges, progress)
+        return from_pairs(ledges, pairs)
+
     def reached_by_others(
-        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+        self, platforms: Sequence[Platform], reach: LedgeReachability
     ) -> dict[Platform, bool | None]:
         """For each platform, whether another platform's ledges reach it, from the pairs already
         searched."""
         owner = {c: p for p in platforms for c in p.ledges}
         out: dict[Platform, bool | None] = {}
-        for a, b in pairs:  # a ledge of another platform reaches one of its ledges
+        for a, b in reach.pairs():  # a ledge of another platform reaches one of its ledges
             if owner[a] is not owner[b]:
                 out[owner[b]] = True
         for p in platforms:

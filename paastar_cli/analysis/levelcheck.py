@@ -35,6 +35,7 @@ from .findings import (
     platform_findings,
 )
 from .platforms import find_platforms
+from .reachability import LedgeReachability
 
 
 @dataclass(frozen=True)
@@ -52,7 +53,10 @@ class CheckReport:
     goal_reachable: bool | None  # None: no goal, or unknown (see goal_status)
     goal_status: str  # reachable | unreachable | unknown | no-goal
     findings: list[Finding] = field(default_factory=list)
-    reachable_pairs: list[tuple[Cell, Cell]] | None = None
+    # All-pairs mode: which ledges reach which, as groups of mutually reachable ledges and
+    # the DAG between them (linear in the answer's structure, issue 13); the ordered pairs
+    # are derived from it on request (:attr:`reachable_pairs`, ``reachability.pairs()``).
+    reachability: LedgeReachability | None = None
     stats: dict = field(default_factory=dict)
     failing: bool = False  # set by :func:`with_fail_on`
     verify: object | None = None  # --verify: a :class:`~paastar_cli.sim.verify.CheckVerification`
@@ -70,6 +74,13 @@ class CheckReport:
     # --suggest: one :class:`~paastar_cli.repair.RepairResult` (or None: not searched) per
     # finding, in the order of ``findings``; empty without --suggest.
     repairs: tuple = ()
+
+    @property
+    def reachable_pairs(self) -> list[tuple[Cell, Cell]] | None:
+        """All-pairs mode: every reachable ordered ledge pair ``(a, b)``, ``a != b``, as a
+        list (quadratic in the ledges: for large levels iterate ``reachability.pairs()``);
+        None in spawn mode."""
+        return None if self.reachability is None else list(self.reachability.pairs())
 
     @property
     def ledges(self) -> list[Cell]:
@@ -130,7 +141,7 @@ def check_level(
     soft: dict = {}
     goal_status = "no-goal"
     goal_reachable: bool | None = None
-    pairs: list[tuple[Cell, Cell]] | None = None
+    relation: LedgeReachability | None = None
 
     if mode == "spawn":
         assert spawn is not None
@@ -153,10 +164,10 @@ def check_level(
             progress(total, total)
     else:
         ledges = [c for p in platforms for c in p.ledges]
-        pairs, _unknown = eng.ledge_pairs(ledges, progress)
+        relation = eng.ledge_reachability(ledges, progress)
         # A platform counts as reached when another platform reaches it: its own ledges
         # reaching each other says nothing (a platform of one is not assessed).
-        by_others = eng.reached_by_others(platforms, pairs) if len(platforms) > 1 else {}
+        by_others = eng.reached_by_others(platforms, relation) if len(platforms) > 1 else {}
         if spawn is not None and target is not None:
             goal_reachable = eng.reaches(spawn, target)
             goal_status = _goal_status(goal_reachable)
@@ -198,7 +209,7 @@ def check_level(
         goal_reachable=goal_reachable,
         goal_status=goal_status,
         findings=findings,
-        reachable_pairs=pairs,
+        reachability=relation,
         stats=stats,
         goal_region=region,
     )

@@ -122,6 +122,16 @@ def check(
             "--all-pairs", help="Check every ordered pair of ledges (the paper's protocol)."
         ),
     ] = False,
+    pairs: Annotated[
+        str,
+        typer.Option(
+            "--pairs",
+            metavar="groups|full",
+            help="All-pairs mode: how reachable ledge pairs are reported. groups: the groups of "
+            "mutually reachable ledges and which groups reach which (linear in the answer); "
+            "full: also every ordered pair, streamed to the output.",
+        ),
+    ] = "groups",
     engine: Annotated[
         str,
         typer.Option(
@@ -226,12 +236,14 @@ def check(
     quoted glob such as 'levels/**/*.txt'.
     """
     from ..analysis.engines import ENGINES
-    from ..pipeline import CheckOptions, Summary, exit_code, summary_fail_on
+    from ..pipeline import PAIRS_FORMS, CheckOptions, Summary, exit_code, summary_fail_on
 
     try:
         reporter = get_reporter(fmt)
         if engine not in ENGINES:
             raise UsageError(f"--engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+        if pairs not in PAIRS_FORMS:
+            raise UsageError(f"--pairs must be one of {', '.join(PAIRS_FORMS)}, got {pairs!r}")
         categories = fail_on_categories(fail_on)
         level_files = expand(level_files)
         if not level_files:
@@ -291,6 +303,7 @@ def check(
         fail_on=summary_fail_on(results, categories),
         order={str(f): i for i, f in enumerate(level_files)},
         timings=not no_timings,
+        pairs=pairs,
     )
     if html is not None:
         write_html(html, results, summary, level_files)

@@ -149,9 +149,25 @@ def is_timing(key: str) -> bool:
     return key.endswith("_ms") or key.endswith("_s")
 
 
-def check_file_dict(r, timings: bool = True) -> dict[str, Any]:
+def reachability(rel) -> dict[str, Any]:
+    """All-pairs mode's answer, linear in its structure: ``groups`` of mutually reachable
+    ledges in topological order (a group only reaches groups after it), ``edges`` ``[i, j]``
+    between group indices (the transitive reduction: ``i`` reaches ``j`` directly, not
+    through another group; a group reaches every group its edges lead to, transitively),
+    and ``pairs``, how many ordered ledge pairs that makes."""
+    return {
+        "ledges": len(rel.ledges),
+        "pairs": rel.pair_count,
+        "groups": [[_cell(rel.ledges[i]) for i in members] for members in rel.groups],
+        "edges": [[i, j] for i, j in rel.edges],
+    }
+
+
+def check_file_dict(r, timings: bool = True, pairs: str = "groups") -> dict[str, Any]:
     """One file's ``check`` result (see :class:`paastar_cli.analysis.levelcheck.CheckReport`);
-    without the measured durations when ``timings`` is false (``--no-timings``)."""
+    without the measured durations when ``timings`` is false (``--no-timings``). With
+    ``pairs="full"`` ``reachable_pairs`` holds a placeholder :func:`write` streams the pairs
+    into."""
     seen: set[tuple] = set()
     jumps = []
     for f in r.findings:
@@ -190,15 +206,36 @@ def check_file_dict(r, timings: bool = True) -> dict[str, Any]:
     }
     if r.verify is not None:
         out["verify"] = r.verify.to_json()
-    if r.reachable_pairs is not None:
-        out["reachable_pairs"] = [[_cell(a), _cell(b)] for a, b in r.reachable_pairs]
+    if r.reachability is not None:
+        out["reachability"] = reachability(r.reachability)
+        if pairs == "full":
+            out["reachable_pairs"] = _PAIRS_MARK
     return out
+
+
+# Where a file's pair list goes in the document: :func:`write` streams the pairs there, so
+# the (quadratic) list is never held as one string or one Python list.
+_PAIRS_MARK = "\u0000reachable_pairs\u0000"
+
+
+def _stream_pairs(rel, out: TextIO, indent: str) -> None:
+    out.write("[")
+    first = True
+    chunk: list[str] = []
+    for a, b in rel.pairs():
+        chunk.append(f"{'' if first else ','}\n{indent}  [[{a[0]}, {a[1]}], [{b[0]}, {b[1]}]]")
+        first = False
+        if len(chunk) >= 4096:
+            out.write("".join(chunk))
+            chunk.clear()
+    out.write("".join(chunk))
+    out.write("]" if first else f"\n{indent}]")
 
 
 def check_dict(results, summary) -> dict[str, Any]:
     """The ``check`` document: one object per file in the user's order, and the summary."""
     files = [
-        check_file_dict(r.report, getattr(summary, "timings", True))
+        check_file_dict(r.report, getattr(summary, "timings", True), getattr(summary, "pairs", "groups"))
         if r.report is not None
         else {"path": r.path, "ok": False, "error": r.error}
         for r in results
@@ -238,7 +275,20 @@ def diff_dict(result) -> dict[str, Any]:
 def write(results, summary, out: TextIO) -> None:
     """The reporter protocol (see :mod:`paastar_cli.reporting`)."""
     if summary.command == "check":
-        doc = check_dict(results, summary)
+        text = json.dumps(check_dict(results, summary), indent=2)
+        mark = json.dumps(_PAIRS_MARK)
+        if mark not in text:
+            out.write(text + "\n")
+            return
+        # --pairs full: each file's pairs streamed in place of its placeholder, in file order.
+        relations = [r.report.reachability for r in results if r.report is not None and r.report.reachability is not None]
+        parts = text.split(mark)
+        assert len(parts) == len(relations) + 1
+        for part, rel in zip(parts, relations, strict=False):
+            out.write(part)
+            _stream_pairs(rel, out, " " * 6)  # a file object's keys are at depth 3
+        out.write(parts[-1] + "\n")
+        return
     elif summary.command == "path":
         doc = route_dict(results[0].report)
     else:

@@ -78,26 +78,64 @@ def route(report: RouteReport, out: TextIO) -> None:
     )
 
 
-# The table lists this many reachable pairs; JSON lists them all.
+# The table lists this many reachable pairs (``--pairs full`` lists them all).
 PAIRS_SHOWN = 12
+# A level with at most this many ledge groups gets the groups table (JSON always has them).
+GROUPS_SHOWN = 40
 
 
-def pairs_line(pairs, ledges: int, source: str) -> str:
-    """All-pairs mode: how many ordered ledge pairs are reachable, and the first
-    :data:`PAIRS_SHOWN` of them ("+N more" beyond).
+def pairs_line(rel, source: str) -> str:
+    """All-pairs mode: how many ordered ledge pairs are reachable, in how many groups of
+    mutually reachable ledges and group-to-group edges, and the first :data:`PAIRS_SHOWN`
+    pairs ("+N more" beyond).
 
-    >>> pairs_line([((1, 2), (3, 4))], 2, "a.txt")
-    'a.txt: 1 of 2 ordered ledge pairs reachable: 1,2 -> 3,4'
-    >>> pairs_line([((0, 0), (1, 1))] * 14, 5, "a.txt").endswith("+2 more (--format json lists all)")
-    True
+    >>> from paastar_cli.analysis.reachability import from_pairs
+    >>> pairs_line(from_pairs([(1, 2), (3, 4)], [((1, 2), (3, 4))]), "a.txt")
+    'a.txt: 1 of 2 ordered ledge pairs reachable (2 groups, 1 group edge): 1,2 -> 3,4'
     """
+    ledges = len(rel.ledges)
     total = ledges * (ledges - 1)
-    head = f"{source}: {len(pairs)} of {total} ordered ledge pairs reachable"
-    if not pairs:
+    count = rel.pair_count
+    ng, ne = len(rel.groups), len(rel.edges)
+    head = (f"{source}: {count} of {total} ordered ledge pairs reachable "
+            f"({ng} group{'s' * (ng != 1)}, {ne} group edge{'s' * (ne != 1)})")
+    if not count:
         return head
-    shown = ", ".join(f"{a[0]},{a[1]} -> {b[0]},{b[1]}" for a, b in pairs[:PAIRS_SHOWN])
-    more = len(pairs) - PAIRS_SHOWN
-    return f"{head}: {shown}" + (f", +{more} more (--format json lists all)" if more > 0 else "")
+    shown = []
+    for a, b in rel.pairs():
+        if len(shown) == PAIRS_SHOWN:
+            break
+        shown.append(f"{a[0]},{a[1]} -> {b[0]},{b[1]}")
+    more = count - len(shown)
+    return f"{head}: {', '.join(shown)}" + (f", +{more} more (--pairs full lists all)" if more > 0 else "")
+
+
+def _groups_table(rel, source: str) -> Table:
+    """The ledge groups (mutually reachable ledges) and the groups each reaches directly."""
+    t = Table(title=f"ledge groups in {source} (a group reaches the groups it names, and theirs)",
+              title_justify="left")
+    t.add_column("group", justify="right")
+    t.add_column("ledges")
+    t.add_column("reaches")
+    direct: dict[int, list[int]] = {}
+    for i, j in rel.edges:
+        direct.setdefault(i, []).append(j)
+    for g, members in enumerate(rel.groups):
+        t.add_row(str(g), " ".join(f"{rel.ledges[i][0]},{rel.ledges[i][1]}" for i in members),
+                  " ".join(str(j) for j in direct.get(g, ())) or "-")
+    return t
+
+
+def _write_pairs(rel, source: str, out: TextIO) -> None:
+    """``--pairs full``: every reachable ordered pair, one a line, streamed."""
+    out.write(f"reachable ledge pairs in {source}:\n")
+    chunk: list[str] = []
+    for a, b in rel.pairs():
+        chunk.append(f"  {a[0]},{a[1]} -> {b[0]},{b[1]}\n")
+        if len(chunk) >= 4096:
+            out.write("".join(chunk))
+            chunk.clear()
+    out.write("".join(chunk))
 
 
 def _goal_text(r) -> str:
@@ -152,9 +190,16 @@ def check(results, summary, out: TextIO) -> None:
             style = {"error": "red", "warning": "yellow", "note": "dim"}[f.rule.level]
             t.add_row(f"[{style}]{f.rule.id} {f.rule.name}[/]", f"{f.cell[0]},{f.cell[1]}", f.message)
         con.print(t)
+    full = getattr(summary, "pairs", "groups") == "full"
     for r in reports:
-        if r.reachable_pairs is not None:
-            con.print(pairs_line(r.reachable_pairs, len(r.ledges), r.source), soft_wrap=True)
+        rel = r.reachability
+        if rel is not None:
+            if len(rel.groups) <= GROUPS_SHOWN or full:
+                con.print(_groups_table(rel, r.source))
+            con.print(pairs_line(rel, r.source), soft_wrap=True)
+            if full:
+                con.file.flush()
+                _write_pairs(rel, r.source, out)
     for r in reports:
         _suggestions(con, r)
     for r in reports:

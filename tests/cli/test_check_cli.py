@@ -70,13 +70,46 @@ def test_too_high_goal_is_unreachable(cli) -> None:
     assert [s["x0"] for s in paper["files"][0]["softlocks"]] == [14]
 
 
+def _closure_pairs(rel: dict) -> list:
+    """The ordered pairs a JSON ``reachability`` object stands for (groups + edges, closed)."""
+    groups = rel["groups"]
+    succ: dict = {}
+    for i, j in rel["edges"]:
+        succ.setdefault(i, []).append(j)
+    out = []
+    for g, members in enumerate(groups):
+        seen, todo = set(), [g]
+        while todo:
+            for j in succ.get(todo.pop(), []):
+                if j not in seen:
+                    seen.add(j)
+                    todo.append(j)
+        targets = [c for j in sorted(seen) for c in groups[j]] + members
+        out += [[a, b] for a in members for b in targets if a != b]
+    return sorted(out)
+
+
 def test_all_pairs_lists_ordered_pairs_and_engines_agree(cli) -> None:
-    fast = as_json(cli, EXAMPLES / "detour.txt", "--all-pairs")
-    slow = as_json(cli, EXAMPLES / "detour.txt", "--all-pairs", "--engine", "pairwise")
+    fast = as_json(cli, EXAMPLES / "detour.txt", "--all-pairs", "--pairs", "full")
+    slow = as_json(cli, EXAMPLES / "detour.txt", "--all-pairs", "--engine", "pairwise", "--pairs", "full")
     (a,), (b,) = fast["files"], slow["files"]
     assert a["reachable_pairs"] and sorted(a["reachable_pairs"]) == sorted(b["reachable_pairs"])
     for pair in a["reachable_pairs"]:
         assert pair[0] != pair[1]
+    # The groups and edges stand for exactly those pairs.
+    assert _closure_pairs(a["reachability"]) == sorted(a["reachable_pairs"])
+    assert a["reachability"]["pairs"] == len(a["reachable_pairs"])
+
+
+def test_all_pairs_default_output_is_groups_not_pairs(cli) -> None:
+    doc = as_json(cli, EXAMPLES / "unreachable_platform.txt", "--all-pairs")
+    (f,) = doc["files"]
+    assert "reachable_pairs" not in f
+    rel = f["reachability"]
+    assert len(rel["groups"]) == 2 and rel["edges"] == [[0, 1]] and rel["pairs"] == 8
+    assert [[3, 2], [6, 2]] in _closure_pairs(rel)
+    bad = cli("check", EXAMPLES / "detour.txt", "--all-pairs", "--pairs", "some")
+    assert bad.exit_code == 2 and "error: --pairs must be one of groups, full" in bad.stderr
 
 
 def test_level_without_goal_reports_reachability_only(cli, tmp_path: Path) -> None:

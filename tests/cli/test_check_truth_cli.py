@@ -31,7 +31,7 @@ def _no_markers(tmp_path: Path, name: str) -> Path:
 def test_all_pairs_reports_the_platform_no_other_platform_reaches(cli) -> None:
     # Its two ledges reach each other, which used to count as "reached".
     for engine in ("fast", "pairwise"):
-        doc = as_json(cli, EXAMPLES / "unreachable_platform.txt", "--all-pairs", "--engine", engine)
+        doc = as_json(cli, EXAMPLES / "unreachable_platform.txt", "--all-pairs", "--engine", engine, "--pairs", "full")
         (f,) = doc["files"]
         unreached = [(p["x0"], p["y"]) for p in f["platforms"] if p["reachable"] is False]
         assert unreached == [(3, 2)], engine
@@ -62,13 +62,18 @@ def test_all_pairs_with_a_spawn_still_reports_soft_locks(cli) -> None:
 
 def test_table_lists_the_reachable_pairs_and_summarises_long_lists(cli) -> None:
     r = cli("check", EXAMPLES / "unreachable_platform.txt", "--all-pairs")
-    assert "8 of 12 ordered ledge pairs reachable: 3,2 -> 6,2" in r.stdout
-    assert "more (--format json lists all)" not in r.stdout
+    assert "8 of 12 ordered ledge pairs reachable (2 groups, 1 group edge): 3,2 -> 6,2" in r.stdout
+    assert "more (--pairs full lists all)" not in r.stdout
     r = cli("check", EXAMPLES / "detour.txt", "--all-pairs")
     (line,) = [x for x in r.stdout.splitlines() if "ordered ledge pairs reachable" in x]
-    doc = as_json(cli, EXAMPLES / "detour.txt", "--all-pairs")
+    doc = as_json(cli, EXAMPLES / "detour.txt", "--all-pairs", "--pairs", "full")
     n = len(doc["files"][0]["reachable_pairs"])
-    assert n > 12 and line.endswith(f"+{n - 12} more (--format json lists all)")
+    assert n == doc["files"][0]["reachability"]["pairs"]
+    assert n > 12 and line.endswith(f"+{n - 12} more (--pairs full lists all)")
+    # --pairs full lists every pair in the table too, one a line.
+    full = cli("check", EXAMPLES / "detour.txt", "--all-pairs", "--pairs", "full")
+    listed = [x.strip() for x in full.stdout.splitlines() if x.startswith("  ") and " -> " in x]
+    assert listed == [f"{a[0]},{a[1]} -> {b[0]},{b[1]}" for a, b in doc["files"][0]["reachable_pairs"]]
     # Listed even when there is no finding (the findings table is not printed then).
     assert "findings in" not in r.stdout
 

@@ -267,14 +267,25 @@ def test_reachable_pairs_are_all_listed(site, pages):
     detour = next(p for p in pages if p.source.endswith("detour.txt"))
     text = next(site.glob("levels/*detour.txt.html")).read_text(encoding="utf-8")
     table = text[text.index('id="pairs"') :]
+    table = table[: table.index("</table>")]
     rows = table.split("<tr>")[2:]  # after the header row
-    listed = []
+    groups: list[list[str]] = []
+    succ: dict[int, list[int]] = {}
     for row in rows:
-        cells = [c.split("</td>")[0] for c in row.split("<td")[1:]]
-        src = cells[0].lstrip(">")
-        targets = cells[2].lstrip(">").split()
-        assert int(cells[1].split(">")[1]) == len(targets)
-        listed += [(src, t) for t in targets]
+        cells = [c.split("</td>")[0].split(">", 1)[1] for c in row.split("<td")[1:]]
+        assert int(cells[0]) == len(groups)
+        groups.append(cells[1].split())
+        succ[len(groups) - 1] = [int(j) for j in cells[2].split() if j != "-"]
+    listed = []  # the pairs the groups and their edges stand for (closed transitively)
+    for g, members in enumerate(groups):
+        seen, todo = set(), [g]
+        while todo:
+            for j in succ[todo.pop()]:
+                if j not in seen:
+                    seen.add(j)
+                    todo.append(j)
+        targets = [c for j in seen for c in groups[j]] + members
+        listed += [(a, b) for a in members for b in targets if a != b]
     expected = [(f"{a[0]},{a[1]}", f"{b[0]},{b[1]}") for a, b in detour.report.reachable_pairs]
     assert sorted(listed) == sorted(expected)
 

@@ -272,20 +272,25 @@ def _level(page: LevelPage, slug: str, index: int, total: int, slugs: list[str],
         else:
             parts.append("<p>No findings.</p>")
         parts.append(_verify_section(None if r.verify is None else r.verify.to_json()))  # type: ignore[attr-defined]
-        if r.reachable_pairs is not None:
-            # One row per take-off ledge, its reachable ledges in one cell (in report order).
-            by_source: dict = {}
-            for a, b in r.reachable_pairs:
-                by_source.setdefault(tuple(a), []).append(b)
-            pairs = "".join(
-                f"<tr><td>{_cell(a)}</td><td class=\"n\">{len(bs)}</td>"
-                f"<td>{' '.join(_cell(b) for b in bs)}</td></tr>"
-                for a, bs in by_source.items()
+        rel = r.reachability
+        if rel is not None:
+            # One row per group of mutually reachable ledges and the groups it reaches
+            # directly (transitively, theirs too): linear in the answer, where the pair list
+            # was quadratic in the ledges (issue 13; JSON --pairs full lists the pairs).
+            direct: dict = {}
+            for i, j in rel.edges:
+                direct.setdefault(i, []).append(j)
+            rows = "".join(
+                f"<tr><td class=\"n\">{g}</td><td>{' '.join(_cell(rel.ledges[i]) for i in members)}</td>"
+                f"<td>{' '.join(str(j) for j in direct.get(g, ())) or '-'}</td></tr>"
+                for g, members in enumerate(rel.groups)
             )
             parts.append(
-                f"<h2 id=\"pairs\">Reachable ledge pairs ({len(r.reachable_pairs)})</h2>"
-                "<table class=\"pairs\"><thead><tr><th>from</th><th>count</th>"
-                f"<th>reaches</th></tr></thead><tbody>{pairs}</tbody></table>"
+                f"<h2 id=\"pairs\">Reachable ledge pairs ({rel.pair_count})</h2>"
+                f"<p>{len(rel.groups)} group(s) of mutually reachable ledges; a group reaches the "
+                "groups it names and, through them, theirs.</p>"
+                "<table class=\"pairs\"><thead><tr><th>group</th><th>ledges</th>"
+                f"<th>reaches</th></tr></thead><tbody>{rows}</tbody></table>"
             )
     parts.append("</main>")
     return _page(f"{page.source} — paastar check", "\n".join(parts), "../style.css")
