@@ -101,7 +101,7 @@ def pairs_line(rel, source: str) -> str:
             f"({ng} group{'s' * (ng != 1)}, {ne} group edge{'s' * (ne != 1)})")
     if not count:
         return head
-    shown = []
+    shown: list[str] = []
     for a, b in rel.pairs():
         if len(shown) == PAIRS_SHOWN:
             break
