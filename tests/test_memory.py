@@ -117,7 +117,9 @@ def test_a_tiny_reach_cache_gives_the_same_answers(name: str, monkeypatch) -> No
 
     def run():
         problem = Problem(level, resolve_profile(), chains=TRAJECTORY_MODES["exact"])
-        report = check_level(problem, level.spawn, level.goal, all_pairs=True)
+        # The scalar chain (one PAA* search per pair) is what reads the reach cache; the
+        # graph builder indexes every take-off's sets once, without it.
+        report = check_level(problem, level.spawn, level.goal, all_pairs=True, engine="pairwise")
         t = exact.tables(problem.ctx)
         return report, t
 

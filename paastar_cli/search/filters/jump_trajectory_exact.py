@@ -179,13 +179,16 @@ class _Exact:
             gr = supported[r] if 0 <= r < h else empty
             self.down[r] = _Runs(both & ~gr)
         self._none = _Runs(empty)
+        # Per row, the columns that are ground, sorted: a landing sweep finds the ground under
+        # an x interval with two bisections instead of a test per column.
+        self.ground_cols = [np.flatnonzero(ground[r]).tolist() for r in range(h)]
         self.ground = ground.tolist()
         self.valid = valid.tolist()
         self.hang = hang.tolist()
-        self.cache: dict[tuple[int, int, float], tuple[frozenset, frozenset]] = {}
+        self.cache: dict[tuple[int, int, float], tuple[frozenset, dict]] = {}
         self.cache_cells = 0  # relative cells held by ``cache``; bounded by REACH_CACHE_CELLS
-        # v0y -> (aligned, overlap): relative cell -> the padded take-off cells reaching it
-        self.index: dict[float, tuple[dict[tuple[int, int], np.ndarray], ...]] = {}
+        # v0y -> the batch index of every take-off's sets (see :func:`_build_index`)
+        self.index: dict[float, _Index] = {}
 
     def pair_runs(self, r: int) -> _Runs:
         return self.pair.get(r, self._none)
@@ -204,32 +207,43 @@ class _Exact:
 
     # The reachable set of one take-off ----------------------------------------------------
 
-    def reach(self, gx: int, gy: int, v0y: float) -> tuple[frozenset, frozenset]:
-        """Ground cells (relative to take-off) the box lands on aligned, and cells it is
-        within one cell of at some instant (air cells)."""
+    def reach(self, gx: int, gy: int, v0y: float) -> tuple[frozenset, dict[int, tuple[tuple[int, int], ...]]]:
+        """Ground cells (relative to take-off) the box lands on aligned, and the cells it is
+        within one cell of at some instant (air cells), as closed column runs per relative
+        row: ``{dy: ((dx0, dx1), ...)}``."""
         key = (gx, gy, v0y)
         got = self.cache.get(key)
         if got is None:
             aligned, near = self._reach(gx, gy, v0y)
-            got = (frozenset(aligned), frozenset(near))
+            got = (frozenset(aligned), _rows(near))
             self._remember(key, got)
         return got
 
-    def _remember(self, key: tuple[int, int, float], got: tuple[frozenset, frozenset]) -> None:
+    def near_cells(self, gx: int, gy: int, v0y: float) -> set[tuple[int, int]]:
+        """The air cells of :meth:`reach` as a set of relative cells (for tests)."""
+        return {(dx, dy) for dy, runs in self.reach(gx, gy, v0y)[1].items() for a, b in runs for dx in range(a, b + 1)}
+
+    def _remember(self, key: tuple[int, int, float], got: tuple[frozenset, dict]) -> None:
         """Cache one take-off's sets, evicting the oldest take-offs first once the cache holds
         more than :data:`REACH_CACHE_CELLS` cells (issue 17: unbounded, it reached 3.9 GB on a
         2000 x 2000 level); a take-off whose sets alone are larger is kept alone. An evicted
         take-off is recomputed when asked again: same answer."""
-        size = len(got[0]) + len(got[1]) + 1
+        size = len(got[0]) + sum(map(len, got[1].values())) + 1
         while self.cache and self.cache_cells + size > REACH_CACHE_CELLS:
             old = self.cache.pop(next(iter(self.cache)))
-            self.cache_cells -= len(old[0]) + len(old[1]) + 1
+            self.cache_cells -= len(old[0]) + sum(map(len, old[1].values())) + 1
         self.cache[key] = got
         self.cache_cells += size
 
     def accepts(self, gx: int, gy: int, x: int, y: int, v0y: float) -> bool:
         aligned, near = self.reach(gx, gy, v0y)
-        return (x - gx, y - gy) in (aligned if self.is_ground(x, y) else near)
+        dx, dy = x - gx, y - gy
+        if self.is_ground(x, y):
+            return (dx, dy) in aligned
+        for a, b in near.get(dy, ()):
+            if a <= dx <= b:
+                return True
+        return False
 
     def lands(self, gx: int, gy: int, x: int, y: int, v0y: float, run_speed: float) -> bool:
         """Uncached: does an air time with these speeds reach ground cell ``(x, y)``
@@ -249,8 +263,10 @@ class _Exact:
     _extent: dict | None = None
 
     def _reach(self, gx: int, gy: int, v0y: float, run_speed: float | None = None):
+        """The landing cells (a set of relative cells) and the air cells, as a list of
+        ``(dy, dx0, dx1)`` closed column runs (overlapping: merged by the callers)."""
         cells: set[tuple[int, int]] = set()
-        near: set[tuple[int, int]] = set()
+        near: list[tuple[int, int, int]] = []
         p = self.physics
         top = p.run_speed if run_speed is None else run_speed
         # The horizontal motion: ``steer`` (any speed up to v0x, one way: the x set grows
@@ -312,15 +328,20 @@ class _Exact:
     def _piece(self, level, t0, v, ivs, d, gx, gy, cells, near, pieces) -> None:
         v0x = self._v0x
         prev = None  # (time, band runs) of the stretch being flown
+        floor, ceil = math.floor, math.ceil
+        add_near = near.append
+        h = self.h
         for t, row, phase in self._instants(level, t0, v):
             if prev is not None:
                 # the stretch just flown: x sets only grow, so ``ivs`` now holds every x
                 # the box had in it, between levels prev[2] and prev[2] + 1
                 ivs = _expand(ivs, prev[1], v0x * (t - prev[0]), d, self._shift)
+                r0 = prev[2] - gy
                 for lo, hi in ivs:
-                    for c in range(math.floor(lo - 1 + EPS) + 1, math.ceil(hi + 1 - EPS)):
-                        near.add((c - gx, prev[2] - gy))
-                        near.add((c - gx, prev[2] + 1 - gy))
+                    a, b = floor(lo - 1 + EPS) + 1 - gx, ceil(hi + 1 - EPS) - 1 - gx
+                    if b >= a:
+                        add_near((r0, a, b))
+                        add_near((r0 + 1, a, b))
             ry = row - gy
             if self._extent is not None and ivs:
                 lo0, hi0 = ivs[0][0] - gx, ivs[-1][1] - gx
@@ -328,14 +349,17 @@ class _Exact:
                 self._extent[ry] = (
                     (lo0, hi0) if old is None else (min(old[0], lo0), max(old[1], hi0))
                 )
-            down = phase == "down"
+            # landings: aligned over a ground position while coming down
+            cols = self.ground_cols[row] if phase == "down" and 0 <= row < h else None
             for lo, hi in ivs:
-                if down:  # landings: aligned over a ground position while coming down
-                    for c in range(math.ceil(lo - EPS), math.floor(hi + EPS) + 1):
-                        if self.is_ground(c, row):
-                            cells.add((c - gx, ry))
-                for c in range(math.floor(lo - 1 + EPS) + 1, math.ceil(hi + 1 - EPS)):
-                    near.add((c - gx, ry))
+                if cols:
+                    i = bisect.bisect_left(cols, ceil(lo - EPS))
+                    j = bisect.bisect_right(cols, floor(hi + EPS))
+                    for c in cols[i:j]:
+                        cells.add((c - gx, ry))
+                a, b = floor(lo - 1 + EPS) + 1 - gx, ceil(hi + 1 - EPS) - 1 - gx
+                if b >= a:
+                    add_near((ry, a, b))
             if phase == "down":
                 band, top = self.pair_runs(row), row
                 ivs = _merge(self.down_runs(row).intersect(ivs))
@@ -528,32 +552,92 @@ class JumpTrajectoryExact(Filter):
         index = t.index.get(cand.v0y)
         if index is None:
             index = t.index[cand.v0y] = _build_index(t, grid, cand.v0y)
+        keys = index.keys(cand.x, cand.y, origins)
         on_ground = grid.ground_at(origins, cand.x, cand.y)
-        keep = np.zeros(len(origins), dtype=bool)
-        for which, mask in ((0, on_ground), (1, ~on_ground)):
-            members = index[which].get((cand.x, cand.y))
-            if members is not None:
-                # membership in a sorted array (np.isin sorts both sides every call)
-                at = np.searchsorted(members, origins)
-                at[at == len(members)] = 0
-                keep |= mask & (members[at] == origins)
+        keep = np.where(on_ground, _member(index.aligned, keys), _member(index.near, keys))
         return [(cand, origins[keep])]
 
 
-def _build_index(t: _Exact, grid, v0y: float) -> tuple[dict[tuple[int, int], np.ndarray], ...]:
-    """For every ground cell as take-off: relative cell -> padded take-off cells reaching
-    it, once for the aligned sets (landings) and once for the overlap sets (air cells)."""
+def _member(sorted_keys: np.ndarray, keys: np.ndarray) -> np.ndarray:
+    """Per key, whether it is in ``sorted_keys`` (np.isin would sort both sides every call)."""
+    if not len(sorted_keys):
+        return np.zeros(len(keys), dtype=bool)
+    at = np.searchsorted(sorted_keys, keys)
+    at[at == len(sorted_keys)] = 0
+    return sorted_keys[at] == keys
+
+
+def _rows(near: list[tuple[int, int, int]]) -> dict[int, tuple[tuple[int, int], ...]]:
+    """Column runs ``(dy, dx0, dx1)`` -> per row ``dy`` the merged runs, left to right."""
+    by: dict[int, list[tuple[int, int]]] = {}
+    for dy, a, b in near:
+        by.setdefault(dy, []).append((a, b))
+    out = {}
+    for dy, runs in by.items():
+        runs.sort()
+        merged = [runs[0]]
+        for a, b in runs[1:]:
+            if a <= merged[-1][1] + 1:
+                if b > merged[-1][1]:
+                    merged[-1] = (merged[-1][0], b)
+            else:
+                merged.append((a, b))
+        out[dy] = tuple(merged)
+    return out
+
+
+class _Index:
+    """Every take-off's sets for one ``v0y``, as sorted int64 keys ``code(dx, dy) * P +
+    take-off`` (P: the padded grid's size; take-offs as padded flat indices): whether a
+    relative cell is in a take-off's set is one binary search, for all take-offs at once."""
+
+    def __init__(self, grid, aligned: np.ndarray, near: np.ndarray) -> None:
+        self.size = len(grid.valid)
+        self.ox, self.oy = grid.pad_x + grid.w, grid.pad_y + grid.ctx.height
+        self.sx = 2 * self.ox + 1
+        self.aligned = aligned
+        self.near = near
+
+    def code(self, dx: np.ndarray | int, dy: np.ndarray | int):
+        """The relative cell ``(dx, dy)`` as one non-negative integer."""
+        return (dy + self.oy) * self.sx + (dx + self.ox)
+
+    def keys(self, dx: int, dy: int, origins: np.ndarray) -> np.ndarray:
+        """The keys of relative cell ``(dx, dy)`` for each take-off of ``origins``."""
+        return self.code(dx, dy) * self.size + origins
+
+
+def _build_index(t: _Exact, grid, v0y: float) -> _Index:
+    """For every ground cell as take-off, its aligned (landing) and overlap (air) sets, as
+    the keys of an :class:`_Index`: the runs of air cells are expanded into cells with
+    numpy, not one Python set insertion per cell."""
     # The graph's take-offs (on a wrapped map only the middle copy's: WrapContext).
     mask = getattr(t.ctx, "take_off_mask", None)
     ground = np.flatnonzero(np.asarray(t.ctx.body.ground if mask is None else mask, dtype=bool).ravel())
     padded = grid.to_padded(ground).tolist()
-    acc: tuple[dict, dict] = ({}, {})
+    index = _Index(grid, np.zeros(0, np.int64), np.zeros(0, np.int64))
+    cells: list[tuple[int, int]] = []
+    cell_pad: list[int] = []
+    runs: list[tuple[int, int, int]] = []
+    run_pad: list[int] = []
     for flat, pad in zip(ground.tolist(), padded, strict=False):
         gy, gx = divmod(flat, t.w)
-        for which, cells in enumerate(t.reach(gx, gy, v0y)):
-            for rel in cells:
-                acc[which].setdefault(rel, []).append(pad)
-    return tuple({k: np.array(sorted(v), dtype=np.int64) for k, v in a.items()} for a in acc)
+        aligned, near = t._reach(gx, gy, v0y)
+        cells.extend(aligned)
+        cell_pad.extend([pad] * len(aligned))
+        runs.extend(near)
+        run_pad.extend([pad] * len(near))
+    if cells:
+        c = np.array(cells, dtype=np.int64)
+        index.aligned = np.unique(index.code(c[:, 0], c[:, 1]) * index.size + np.array(cell_pad, dtype=np.int64))
+    if runs:
+        r = np.array(runs, dtype=np.int64)
+        lengths = r[:, 2] - r[:, 1] + 1
+        which = np.repeat(np.arange(len(r)), lengths)
+        offsets = np.arange(len(which)) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+        codes = index.code(r[which, 1] + offsets, r[which, 0])
+        index.near = np.unique(codes * index.size + np.array(run_pad, dtype=np.int64)[which])
+    return index
 
 
 def __getattr__(name: str):
