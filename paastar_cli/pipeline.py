@@ -33,7 +33,6 @@ from .errors import LevelError, PaastarError, UsageError, internal_error_line
 from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
 from .goals import GoalError, Region, Site, point, resolve_goal, resolve_spawn
 from .levels import Level, load_level
-from .levels.image import PNG_SIGNATURE, load_png
 from .levels.model import Cell
 from .physics import PhysicsProfile
 from .search.context import FilterContext
@@ -49,6 +48,11 @@ def resolver(config: Path | None, no_config: bool) -> Resolver:
     """The configuration resolver: ``config`` for every level, none with ``no_config``,
     else the nearest ``paastar.toml`` / ``pyproject.toml [tool.paastar]`` above each level."""
     return Resolver(config=config, isolated=no_config)
+
+
+# The PNG signature (as paastar_cli/levels/image.py has it): the image loader and Pillow are
+# imported only for a PNG level (issue 13: nothing imported that the command does not use).
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def is_png(path: Path) -> bool:
@@ -90,6 +94,8 @@ def load(path: Path, settings: Settings) -> Level:
     colour legend and tile size; for the level editors' formats their ``[ldtk]``,
     ``[godot]``, ``[ogmo]`` names), markers as the file gives them."""
     if is_png(path):
+        from .levels.image import load_png
+
         try:
             return load_png(path, settings.tile_size, settings.png_legend())
         except LevelError as exc:
@@ -111,10 +117,13 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
     """The search problem for ``level`` under ``settings``, with the ``--trajectory`` mode's
     chains and the physics shrunk by ``--margin`` cells."""
     from .search.filters import chains_for
-    from .sim.margins import with_margin
 
     try:
-        physics = with_margin(settings.physics, margin)
+        physics = settings.physics
+        if margin != 0:  # the simulator package is imported only for --margin
+            from .sim.margins import with_margin
+
+            physics = with_margin(physics, margin)
         chains = chains_for(trajectory)
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None

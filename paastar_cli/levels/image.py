@@ -37,9 +37,12 @@ import zlib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from PIL import Image
+
+if TYPE_CHECKING:
+    from PIL import Image
 
 from ..errors import LevelError, UsageError
 from .model import Cell, Level, Tile
@@ -222,6 +225,8 @@ def _decode(path: Path, tile_size: int) -> np.ndarray:
     if not head.startswith(PNG_SIGNATURE):
         raise _not_png(source, head)
     _check_size(source, *_header_size(source, head), tile_size)
+    from PIL import Image  # Pillow only when a PNG is decoded (start-up, issue 13)
+
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", Image.DecompressionBombWarning)
@@ -414,6 +419,8 @@ def save_png(
     same ``legend``)."""
     path = Path(path)
     rgb = to_rgba(level, tile_size, legend)[..., :3]
+    from PIL import Image
+
     try:
         Image.fromarray(np.ascontiguousarray(rgb)).save(path, format="PNG")
     except OSError as exc:

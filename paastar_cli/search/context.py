@@ -27,6 +27,8 @@ class SearchCaches:
     # ChainSet.bound_for: (chain set, its chains' bound checks without the filters that do
     # not apply here). Bound methods resolved once: attribute look-ups are the hot loop's cost.
     bound_chains: tuple = (None, None)
+    # plain A*'s moves: (per cell the bit mask of allowed moves, per mask the moves)
+    geometric: Any = None
 
     def clear(self) -> None:
         """Drop every cached result (a new physics profile or grid invalidates them)."""
@@ -34,6 +36,7 @@ class SearchCaches:
         self.trajectory.clear()
         self.exact = None
         self.bound_chains = (None, None)
+        self.geometric = None
 
 
 @dataclass(eq=False)

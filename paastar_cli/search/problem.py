@@ -14,6 +14,8 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from ..body import BodyGrid, explain_invalid
 from ..defaults import DEFAULT_MAX_EXPANSIONS  # noqa: E402,F401 (2,000,000 states; re-exported)
 from ..errors import UsageError
@@ -242,7 +244,41 @@ class Problem:
 
     def geometric_successors(self, cell: tuple[int, int]) -> list[tuple[tuple[int, int], float]]:
         """Plain A*'s neighbours: the same universal rules (body fits, no squeezing between
-        two blocked cardinals), and nothing else."""
+        two blocked cardinals), and nothing else. Read off :meth:`_geometric_table`: per cell
+        a bit mask of the moves allowed, per mask the moves in :data:`MOVES` order."""
+        masks, by_mask = self._geometric_table()
+        x, y = cell
+        w, h = self.ctx.width, self.ctx.height
+        if not (0 <= x < w and 0 <= y < h):
+            return self._geometric_slow(cell)
+        return [((x + dx, y + dy), cost) for dx, dy, cost in by_mask[masks[y][x]]]
+
+    def _geometric_table(self) -> tuple[list[list[int]], list[tuple[tuple[int, int, float], ...]]]:
+        """Per cell, the bit mask of the :data:`MOVES` plain A* allows from it (numpy, once per
+        problem, in the problem's caches), and per mask value the moves it stands for."""
+        got = self.caches.geometric
+        if got is not None:
+            return got
+        valid = np.asarray(self.ctx.body.valid, dtype=bool)
+        h, w = valid.shape
+        pad = np.zeros((h + 2, w + 2), dtype=bool)
+        pad[1:-1, 1:-1] = valid
+
+        def at(dx: int, dy: int) -> np.ndarray:
+            return pad[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
+
+        mask = np.zeros((h, w), dtype=np.int64)
+        for k, (dx, dy, _) in enumerate(MOVES):
+            ok = at(dx, dy)
+            if dx and dy:
+                ok = ok & (at(dx, 0) | at(0, dy))
+            mask |= ok.astype(np.int64) << k
+        by_mask = [tuple(m for k, m in enumerate(MOVES) if v >> k & 1) for v in range(1 << len(MOVES))]
+        got = self.caches.geometric = (mask.tolist(), by_mask)
+        return got
+
+    def _geometric_slow(self, cell: tuple[int, int]) -> list[tuple[tuple[int, int], float]]:
+        """:meth:`geometric_successors` of a cell outside the grid, cell by cell."""
         valid, w, h = self.ctx.valid, self.ctx.width, self.ctx.height
         x, y = cell
         out = []
@@ -251,8 +287,8 @@ class Problem:
             if not (0 <= nx < w and 0 <= ny < h and valid[ny][nx]):
                 continue
             if dx and dy:
-                side_x = 0 <= nx < w and valid[y][nx]
-                side_y = 0 <= ny < h and valid[ny][x]
+                side_x = 0 <= nx < w and 0 <= y < h and valid[y][nx]
+                side_y = 0 <= ny < h and 0 <= x < w and valid[ny][x]
                 if not (side_x or side_y):
                     continue
             out.append(((nx, ny), cost))
