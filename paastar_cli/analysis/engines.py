@@ -509,15 +509,20 @@ class SteppedEngine:
                 progress(k + 1, len(ledges))
         return pairs, unknown
 
+    def ledge_reachability(self, ledges: Sequence[Cell], progress: Progress | None) -> LedgeReachability:
+        """The pairs a program connects as groups and their DAG (the unknown ones left out)."""
+        pairs, _unknown = self.ledge_pairs(ledges, progress)
+        return from_pairs(ledges, pairs)
+
     def reached_by_others(
-        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+        self, platforms: Sequence[Platform], reach: LedgeReachability
     ) -> dict[Platform, bool | None]:
         """For each platform: True when a program from another platform lands on it, else None."""
-        reach = {p: self._reach((p.x0, p.y))[0] for p in platforms}
+        reached = {p: self._reach((p.x0, p.y))[0] for p in platforms}
         out: dict[Platform, bool | None] = {}
         for p in platforms:
             i = self.index((p.x0, p.y))
-            hit = i is not None and any(i in reach[q] for q in platforms if q is not p)
+            hit = i is not None and any(i in reached[q] for q in platforms if q is not p)
             out[p] = True if hit else None
         return out
 
