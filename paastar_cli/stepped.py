@@ -151,6 +151,8 @@ class TickState:
 class TickSim:
     """One tick of the rules (Mario.java's ``update()`` and ``move()``)."""
 
+    _direct = True  # moves within one step skip the split (ReferenceTickSim: never)
+
     def __init__(self, world: TickWorld, rules: TickRules) -> None:
         self.world = world
         self.r = rules
@@ -182,8 +184,21 @@ class TickSim:
         accel = r.accel_ground if s.on_ground else r.accel_air
         s.xa += accel * move
         s.on_ground = False
-        self._move(s, s.xa, 0.0)
-        self._move(s, 0.0, s.ya)
+        if self._direct:  # a move within one step needs no split (the common case)
+            xa, ya, step = s.xa, s.ya, r.max_step
+            if xa != 0.0:
+                if -step <= xa <= step:
+                    self._step_x(s, xa)
+                else:
+                    self._move(s, xa, 0.0)
+            if ya != 0.0:
+                if -step <= ya <= step:
+                    self._step_y(s, ya)
+                else:
+                    self._move(s, 0.0, ya)
+        else:
+            self._move(s, s.xa, 0.0)
+            self._move(s, 0.0, s.ya)
         if s.y > self.world.h * r.tile_px + r.death_below:
             s.alive = False
         if s.x < 0:
@@ -220,6 +235,124 @@ class TickSim:
         cx = 0 if cx < 0 else w.w - 1 if cx >= w.w else cx
         f = w.flags[cy][cx]
         return f == BLOCK_ALL or (f == BLOCK_UPPER and ya > 0)
+
+    def _move(self, s: TickState, xa: float, ya: float) -> bool:
+        """``Mario.move``: split into steps of at most ``max_step`` px, each checked at the
+        box's corner points (the same checks, in the same order, as
+        :meth:`ReferenceTickSim._move`, written without a call per point: the graph's hot
+        loop; tests/sim/test_stepped_speed.py holds them equal)."""
+        step = self.r.max_step
+        while xa > step:
+            if not self._step_x(s, step):
+                return False
+            xa -= step
+        while xa < -step:
+            if not self._step_x(s, -step):
+                return False
+            xa += step
+        while ya > step:
+            if not self._step_y(s, step):
+                return False
+            ya -= step
+        while ya < -step:
+            if not self._step_y(s, -step):
+                return False
+            ya += step
+        if xa != 0.0:
+            return self._step_x(s, xa) if ya == 0.0 else ReferenceTickSim._move(self, s, xa, ya)
+        if ya != 0.0:
+            return self._step_y(s, ya)
+        s.x += xa
+        s.y += ya
+        return True
+
+    def _step_x(self, s: TickState, xa: float) -> bool:
+        """One horizontal step (``ya`` = 0): the leading side at the head, the middle and
+        the feet."""
+        w = self.world
+        size, hgt, wid, flags = w.px, w.h, w.w, w.flags
+        r = self.r
+        x, y = s.x, s.y
+        fx, fy = int(x / size), int(y / size)
+        px = x + xa + r.half_width if xa > 0 else x + xa - r.half_width
+        cx0 = int(px / size)
+        for py in (y - r.height, y - r.height / 2, y):
+            cy = int(py / size)
+            if cy < 0 or cy >= hgt or (cx0 == fx and cy == fy):
+                continue
+            cx = 0 if cx0 < 0 else wid - 1 if cx0 >= wid else cx0
+            if flags[cy][cx] == BLOCK_ALL:  # ya = 0: a one-way tile never blocks sideways
+                tile = r.tile_px
+                if xa < 0:
+                    s.x = int((x - r.half_width) / tile) * tile + r.half_width
+                else:
+                    s.x = int((x + r.half_width) / tile + 1) * tile - r.half_width - 1
+                s.xa = 0.0
+                return False
+        s.x = x + xa
+        return True
+
+    def _step_y(self, s: TickState, ya: float) -> bool:
+        """One vertical step (``xa`` = 0): falling, the feet's corners (and one pixel
+        below them, where a one-way tile blocks); rising, the head's centre and corners."""
+        w = self.world
+        size, hgt, wid, flags = w.px, w.h, w.w, w.flags
+        r = self.r
+        x, y = s.x, s.y
+        fx, fy = int(x / size), int(y / size)
+        hw = r.half_width
+        hit = False
+        if ya > 0:
+            # the feet's corners in the row below (solid only), then one pixel lower (a
+            # one-way tile too), in the framework's order
+            cl, cr = int((x - hw) / size), int((x + hw) / size)
+            kl = 0 if cl < 0 else wid - 1 if cl >= wid else cl
+            kr = 0 if cr < 0 else wid - 1 if cr >= wid else cr
+            for cy, upper in ((int((y + ya) / size), False), (int((y + ya + 1) / size), True)):
+                if cy < 0 or cy >= hgt:
+                    continue
+                row = flags[cy]
+                if not (cl == fx and cy == fy):
+                    f = row[kl]
+                    if f == BLOCK_ALL or (upper and f == BLOCK_UPPER):
+                        hit = True
+                        break
+                if not (cr == fx and cy == fy):
+                    f = row[kr]
+                    if f == BLOCK_ALL or (upper and f == BLOCK_UPPER):
+                        hit = True
+                        break
+        else:
+            cy = int((y + ya - r.height) / size)
+            if 0 <= cy < hgt:
+                row = flags[cy]
+                for px in (x, x - hw, x + hw):
+                    cx = int(px / size)
+                    if cx == fx and cy == fy:
+                        continue
+                    if row[0 if cx < 0 else wid - 1 if cx >= wid else cx] == BLOCK_ALL:
+                        hit = True
+                        break
+        if hit:
+            tile = r.tile_px
+            if ya < 0:
+                s.y = int((y - r.height) / tile) * tile + r.height
+                s.jump_time = 0
+                s.ya = 0.0
+            else:
+                s.y = int((y - 1) / tile + 1) * tile - 1
+                s.on_ground = True
+            return False
+        s.y = y + ya
+        return True
+
+
+class ReferenceTickSim(TickSim):
+    """:class:`TickSim` with ``move`` written as the framework's code reads (one
+    ``isBlocking`` call per corner point, recursion for the split): the simple version the
+    fast one is tested against."""
+
+    _direct = False
 
     def _move(self, s: TickState, xa: float, ya: float) -> bool:
         step = self.r.max_step
@@ -631,6 +764,7 @@ __all__ = [
     "Platform",
     "Program",
     "SteppedGraph",
+    "ReferenceTickSim",
     "TickRules",
     "TickSim",
     "TickState",
