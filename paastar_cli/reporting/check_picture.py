@@ -180,7 +180,7 @@ def _check_legend_entries(level: Level, report: CheckReport, stats: OverlayStats
         ("reachable", "reachable"),
         ("unreachable", "unreachable"),
         ("softlock", "soft-lock"),
-        ("unknown", "unknown (search limit)"),
+        ("unknown", "unknown: no tried input program reaches it" if report.engine == "stepped" else "unknown (search limit)"),
     ):
         if kind in states:
             entries.append((kind, label))
