@@ -762,6 +762,8 @@ def route_loaded(
 ) -> RouteReport:
     """The route question on a prepared level, from ``start`` to ``goal``; :func:`route_file`
     and the Python API call it."""
+    if loaded.settings.stepped is not None:  # a profile stepped like the game: its own route
+        return route_stepped(loaded, start, replace(options, goal=goal), image).report
     report = analyse_route(loaded.problem, start, goal, options.max_states)
     if options.verify:
         from .sim.verify import verify_route
