@@ -259,7 +259,7 @@ class TickSim:
                 return False
             ya += step
         if xa != 0.0:
-            return self._step_x(s, xa) if ya == 0.0 else ReferenceTickSim._move(self, s, xa, ya)
+            return self._step_x(s, xa) if ya == 0.0 else _reference_move(self, s, xa, ya)
         if ya != 0.0:
             return self._step_y(s, ya)
         s.x += xa
@@ -355,75 +355,79 @@ class ReferenceTickSim(TickSim):
     _direct = False
 
     def _move(self, s: TickState, xa: float, ya: float) -> bool:
-        step = self.r.max_step
-        while xa > step:
-            if not self._move(s, step, 0.0):
-                return False
-            xa -= step
-        while xa < -step:
-            if not self._move(s, -step, 0.0):
-                return False
-            xa += step
-        while ya > step:
-            if not self._move(s, 0.0, step):
-                return False
-            ya -= step
-        while ya < -step:
-            if not self._move(s, 0.0, -step):
-                return False
-            ya += step
-        w, h = self.r.half_width, self.r.height
-        x, y = s.x, s.y
-        blk = self._blocking
-        collide = False
-        if ya > 0:
-            if (
-                blk(s, x + xa - w, y + ya, 0.0)
-                or blk(s, x + xa + w, y + ya, 0.0)
-                or blk(s, x + xa - w, y + ya + 1, ya)
-                or blk(s, x + xa + w, y + ya + 1, ya)
-            ):
-                collide = True
-        if ya < 0:
-            if (
-                blk(s, x + xa, y + ya - h, ya)
-                or blk(s, x + xa - w, y + ya - h, ya)
-                or blk(s, x + xa + w, y + ya - h, ya)
-            ):
-                collide = True
-        if xa > 0:
-            if (
-                blk(s, x + xa + w, y + ya - h, ya)
-                or blk(s, x + xa + w, y + ya - h / 2, ya)
-                or blk(s, x + xa + w, y + ya, ya)
-            ):
-                collide = True
-        if xa < 0:
-            if (
-                blk(s, x + xa - w, y + ya - h, ya)
-                or blk(s, x + xa - w, y + ya - h / 2, ya)
-                or blk(s, x + xa - w, y + ya, ya)
-            ):
-                collide = True
-        if collide:
-            px = self.r.tile_px
-            if xa < 0:
-                s.x = int((x - w) / px) * px + w
-                s.xa = 0.0
-            if xa > 0:
-                s.x = int((x + w) / px + 1) * px - w - 1
-                s.xa = 0.0
-            if ya < 0:
-                s.y = int((y - h) / px) * px + h
-                s.jump_time = 0
-                s.ya = 0.0
-            if ya > 0:
-                s.y = int((y - 1) / px + 1) * px - 1
-                s.on_ground = True
+        return _reference_move(self, s, xa, ya)
+
+
+def _reference_move(self: TickSim, s: TickState, xa: float, ya: float) -> bool:
+    step = self.r.max_step
+    while xa > step:
+        if not self._move(s, step, 0.0):
             return False
-        s.x += xa
-        s.y += ya
-        return True
+        xa -= step
+    while xa < -step:
+        if not self._move(s, -step, 0.0):
+            return False
+        xa += step
+    while ya > step:
+        if not self._move(s, 0.0, step):
+            return False
+        ya -= step
+    while ya < -step:
+        if not self._move(s, 0.0, -step):
+            return False
+        ya += step
+    w, h = self.r.half_width, self.r.height
+    x, y = s.x, s.y
+    blk = self._blocking
+    collide = False
+    if ya > 0:
+        if (
+            blk(s, x + xa - w, y + ya, 0.0)
+            or blk(s, x + xa + w, y + ya, 0.0)
+            or blk(s, x + xa - w, y + ya + 1, ya)
+            or blk(s, x + xa + w, y + ya + 1, ya)
+        ):
+            collide = True
+    if ya < 0:
+        if (
+            blk(s, x + xa, y + ya - h, ya)
+            or blk(s, x + xa - w, y + ya - h, ya)
+            or blk(s, x + xa + w, y + ya - h, ya)
+        ):
+            collide = True
+    if xa > 0:
+        if (
+            blk(s, x + xa + w, y + ya - h, ya)
+            or blk(s, x + xa + w, y + ya - h / 2, ya)
+            or blk(s, x + xa + w, y + ya, ya)
+        ):
+            collide = True
+    if xa < 0:
+        if (
+            blk(s, x + xa - w, y + ya - h, ya)
+            or blk(s, x + xa - w, y + ya - h / 2, ya)
+            or blk(s, x + xa - w, y + ya, ya)
+        ):
+            collide = True
+    if collide:
+        px = self.r.tile_px
+        if xa < 0:
+            s.x = int((x - w) / px) * px + w
+            s.xa = 0.0
+        if xa > 0:
+            s.x = int((x + w) / px + 1) * px - w - 1
+            s.xa = 0.0
+        if ya < 0:
+            s.y = int((y - h) / px) * px + h
+            s.jump_time = 0
+            s.ya = 0.0
+        if ya > 0:
+            s.y = int((y - 1) / px + 1) * px - 1
+            s.on_ground = True
+        return False
+    s.x += xa
+    s.y += ya
+    return True
 
 
 # Tables -----------------------------------------------------------------------------------

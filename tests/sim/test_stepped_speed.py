@@ -13,7 +13,14 @@ import pytest
 
 from paastar_cli.levels import load_level
 from paastar_cli.levels.model import Level, Tile
-from paastar_cli.stepped import MARIO_AI_SMALL, ReferenceTickSim, TickSim, TickState, TickWorld, ground_graph
+from paastar_cli.stepped import (
+    MARIO_AI_SMALL,
+    ReferenceTickSim,
+    TickSim,
+    TickState,
+    TickWorld,
+    ground_graph,
+)
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
