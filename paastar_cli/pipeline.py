@@ -24,7 +24,7 @@ from typing import Any
 
 from . import presets
 from .analysis.diff import LevelDiff, diff_reports
-from .analysis.engines import make_engine
+from .analysis.engines import STEPPED, make_engine
 from .analysis.levelcheck import CheckReport, check_level, with_fail_on
 from .analysis.route import RouteReport, analyse_route
 from .analysis.rules import DEFAULT_FAIL_ON
@@ -33,7 +33,6 @@ from .errors import LevelError, PaastarError, UsageError, internal_error_line
 from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
 from .goals import GoalError, Region, Site, point, resolve_goal, resolve_spawn
 from .levels import Level, load_level
-from .levels.image import PNG_SIGNATURE, load_png
 from .levels.model import Cell
 from .physics import PhysicsProfile
 from .search.context import FilterContext
@@ -49,6 +48,11 @@ def resolver(config: Path | None, no_config: bool) -> Resolver:
     """The configuration resolver: ``config`` for every level, none with ``no_config``,
     else the nearest ``paastar.toml`` / ``pyproject.toml [tool.paastar]`` above each level."""
     return Resolver(config=config, isolated=no_config)
+
+
+# The PNG signature (as paastar_cli/levels/image.py has it): the image loader and Pillow are
+# imported only for a PNG level (issue 13: nothing imported that the command does not use).
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def is_png(path: Path) -> bool:
@@ -90,6 +94,8 @@ def load(path: Path, settings: Settings) -> Level:
     colour legend and tile size; for the level editors' formats their ``[ldtk]``,
     ``[godot]``, ``[ogmo]`` names), markers as the file gives them."""
     if is_png(path):
+        from .levels.image import load_png
+
         try:
             return load_png(path, settings.tile_size, settings.png_legend())
         except LevelError as exc:
@@ -111,13 +117,17 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
     """The search problem for ``level`` under ``settings``, with the ``--trajectory`` mode's
     chains and the physics shrunk by ``--margin`` cells."""
     from .search.filters import chains_for
-    from .sim.margins import with_margin
 
     try:
-        physics = with_margin(settings.physics, margin)
+        physics = settings.physics
+        if margin != 0:  # the simulator package is imported only for --margin
+            from .sim.margins import with_margin
+
+            physics = with_margin(physics, margin)
         chains = chains_for(trajectory)
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
+    check_stepped(settings)
     check_physics_fits(level, settings)
     check_memory(level, settings.factor)
     from .search.moves import make_problem
@@ -129,6 +139,33 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
         )
     except ValueError as exc:
         raise LevelError(f"{level.source}: {exc}") from None
+
+
+# The settings a stepped profile's own rules decide: a value for one of them from anywhere
+# but the profile (a flag, an override, a legend's wrap) would be silently ignored, so it is
+# an error instead.
+def _stepped_fixed() -> tuple[str, ...]:
+    from .config.schema import PHYSICS_KEYS
+
+    return tuple(k for k in PHYSICS_KEYS if k != "tile_size")  # a PNG's pixels per tile still apply
+
+
+STEPPED_FIXED = _stepped_fixed()
+
+
+def check_stepped(settings: Settings) -> None:
+    """Refuse a physics value a stepped profile cannot take (see :data:`STEPPED_FIXED`)."""
+    if settings.stepped is None:
+        return
+    name = settings["profile"]
+    for key in STEPPED_FIXED:
+        s = settings.values.get(f"physics.{key}")
+        if s is None or s.source == "default" or s.source.startswith("preset:") or s.value is None:
+            continue
+        raise UsageError(
+            f"{key} = {show(s.value)} ({s.source}): profile {name!r} is stepped like the game, "
+            f"its own per-tick rules fix {key}; drop the setting, or choose a closed-form profile"
+        )
 
 
 def check_physics_fits(level: Level, settings: Settings) -> None:
@@ -489,14 +526,20 @@ def check_loaded(
     if options.goal is not None:
         goal = point(options.goal, level.width, level.height)
     target = goal.cell if goal is not None and goal.cell is not None else goal
-    if options.engine == "fast":
-        check_graph_memory(Path(level.source), problem)
-    engine = make_engine(options.engine, problem, [target] if target is not None else [], options.max_states)
+    engine = engine_for(loaded, options.engine, [target] if target is not None else [], options.max_states)
     report = check_level(
         problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
-        max_expansions=options.max_states, progress=progress,
+        max_expansions=options.max_states, progress=progress, explain=engine.name != STEPPED,
     )
-    if options.verify:
+    if options.verify and engine.name == STEPPED:
+        from .analysis.findings import replay_findings
+        from .sim.stepped_route import verify_check
+
+        # The routes behind the verdicts, played as input programs and replayed alone.
+        verification = verify_check(engine, report)
+        found = replay_findings(report.platforms, report.goal, verification.replays)
+        report = replace(report, verify=verification, findings=[*report.findings, *found])
+    elif options.verify:
         from .analysis.findings import replay_findings
         from .sim.verify import verify_paths
 
@@ -515,6 +558,25 @@ def check_loaded(
 
         write_image(render_check(level, report, physics=problem.physics, agent=problem.agent), image)
     return report
+
+
+def engine_for(loaded: Loaded, name: str, watch: Sequence[Any], max_states: int | None = DEFAULT_MAX_EXPANSIONS):
+    """The engine for one level: the stepped engine when the profile is stepped like the
+    game (whatever ``--engine`` says, except ``pairwise``, which is refused: it searches the
+    closed-form model the stepped profile replaces), else ``--engine``'s."""
+    rules = loaded.settings.stepped
+    if rules is not None:
+        if name == "pairwise":
+            raise UsageError(
+                f"--engine pairwise: profile {loaded.settings['profile']!r} is stepped like the game; "
+                "its verdicts come from the stepped engine (drop --engine)"
+            )
+        from .analysis.engines import SteppedEngine
+
+        return SteppedEngine(loaded.problem, rules, watch)
+    if name == "fast":
+        check_graph_memory(Path(loaded.level.source), loaded.problem)
+    return make_engine(name, loaded.problem, watch, max_states)
 
 
 def check_picture_png(loaded: Loaded, report: CheckReport) -> bytes:
@@ -637,6 +699,8 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
     goal = options.goal or level.goal
     if start is None:
         raise UsageError(f"{path}: no spawn{marker_label(path, settings, 'spawn')} in the level; give --from X,Y")
+    if settings.stepped is not None:
+        return route_stepped(loaded, start, options, image)
     if goal is None and loaded.goal is not None:
         # A goal region: the route goes to the first of its cells PAA* reaches (or, when
         # none is reachable, to the region's cell nearest the start, for the explanation).
@@ -659,6 +723,57 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
     return RouteResult(str(path), report, level.warnings, script)
 
 
+def route_stepped(loaded: Loaded, start: Cell, options: RouteOptions, image: Path | None = None) -> RouteResult:
+    """``path`` under a stepped profile: the stepped route (cells of its flights), plain
+    A*'s route for comparison, ``--verify``'s replay of the route's input script, and the
+    script for ``--inputs`` (the same one the replay judged)."""
+    from .analysis.engines import SteppedEngine
+    from .sim.stepped_route import replay, route, script
+
+    level, problem, rules = loaded.level, loaded.problem, loaded.settings.stepped
+    target: Cell | Region
+    if options.goal is not None:
+        target = options.goal
+    elif loaded.goal is not None:
+        target = loaded.goal.cell if loaded.goal.cell is not None else loaded.goal
+    else:
+        raise UsageError(f"{level.source}: no goal{marker_label(Path(level.source), loaded.settings, 'goal')} in the level; give --to X,Y")
+    problem.check_cell(start, "start")
+    if not isinstance(target, Region):
+        problem.check_cell(target, "goal")
+    engine = SteppedEngine(problem, rules, [target])
+    rt = route(engine, start, target)
+    if rt.path.found:
+        goal = (rt.path.steps[-1].x, rt.path.steps[-1].y) if isinstance(target, Region) else target
+    else:
+        goal = target.anchor(start) if isinstance(target, Region) else target
+    from .search.problem import PathResult
+
+    try:  # plain A* for comparison (a region's anchor may be a cell the body cannot be in)
+        plain = problem.plain_astar(start, goal, options.max_states)
+    except PaastarError:
+        plain = PathResult("unknown")
+    report = RouteReport(
+        source=level.source, start=start, goal=goal, paastar=rt.path, astar=plain,
+        precompute_ms=problem.precompute_ms, factor=problem.factor, agent=problem.agent,
+        physics={}, stepped=rules.name, stepped_reason=rt.reason,
+    )
+    sc = script(rt, rules, start, goal, level.source) if rt.path.found else None
+    if options.verify:
+        from .sim.verify import PathVerification
+
+        verification: Any = (
+            replay(engine, rt, start, target, sc, trajectory=image is not None) if sc is not None
+            else PathVerification(None, reason=f"no route to replay ({rt.reason})")
+        )
+        report = replace(report, verify=verification)
+    if image is not None:
+        from .reporting.image import render_route
+
+        write_image(render_route(level, report), image)
+    return RouteResult(str(level.source), report, level.warnings, sc if options.inputs else None)
+
+
 def route_controls(loaded: Loaded):
     """The button scheme of the level's profile (:func:`~paastar_cli.sim.inputs_script.controls_for`)."""
     from .sim.inputs_script import controls_for
@@ -671,6 +786,8 @@ def route_loaded(
 ) -> RouteReport:
     """The route question on a prepared level, from ``start`` to ``goal``; :func:`route_file`
     and the Python API call it."""
+    if loaded.settings.stepped is not None:  # a profile stepped like the game: its own route
+        return route_stepped(loaded, start, replace(options, goal=goal), image).report
     report = analyse_route(loaded.problem, start, goal, options.max_states)
     if options.verify:
         from .sim.verify import verify_route
@@ -734,7 +851,12 @@ def diff_files(
             continue
         loaded = prepare(p, settings, options.trajectory, options.margin)
         warnings.extend(loaded.level.warnings)
-        report = check_level(loaded.problem, loaded.level.spawn, loaded.goal, max_expansions=options.max_states)
+        target = loaded.goal.cell if loaded.goal is not None and loaded.goal.cell is not None else loaded.goal
+        engine = engine_for(loaded, options.engine, [target] if target is not None else [], options.max_states)
+        report = check_level(
+            loaded.problem, loaded.level.spawn, loaded.goal, engine=engine, max_expansions=options.max_states,
+            explain=engine.name != STEPPED,
+        )
         # Each version's own verdict ("ok" in JSON) under the categories the diff judges by.
         reports.append(with_fail_on(report, fail_on))
     old, new = reports
@@ -745,6 +867,9 @@ def diff_files(
 
 
 # The run ----------------------------------------------------------------------------------
+
+
+PAIRS_FORMS = ("groups", "full")  # ``check --pairs``
 
 
 @dataclass(frozen=True)
@@ -761,6 +886,9 @@ class Summary:
     # of an output that differs between runs and --jobs values), so the output is
     # byte-identical for the same inputs.
     timings: bool = True
+    # ``--pairs``: "groups" (the ledge groups and the DAG between them, linear in the answer)
+    # or "full" (also every reachable ordered pair, streamed by the reporter).
+    pairs: str = "groups"
 
     def position(self, path: str) -> int:
         """Where ``path`` came in the user's arguments (0 when unknown)."""
@@ -830,6 +958,13 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     from .repair import Repairer, TextNames, WritableNames, apply_edits, edited_problem, repairable
 
     settings = resolver(options.config, options.no_config).resolve(path, options.cli)
+    if settings.stepped is not None:
+        # The repair search screens edits on the closed-form graph and replays them in the
+        # closed-form simulator; neither is the stepped profile's game.
+        raise UsageError(
+            f"{path}: paastar fix does not repair under a stepped profile ({settings['profile']}) yet; "
+            "check it with paastar check, and edit by hand"
+        )
     loaded = prepare(path, settings, options.trajectory, options.margin)
     level, problem = loaded.level, loaded.problem
     spawn = options.spawn or level.spawn

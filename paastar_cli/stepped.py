@@ -151,6 +151,8 @@ class TickState:
 class TickSim:
     """One tick of the rules (Mario.java's ``update()`` and ``move()``)."""
 
+    _direct = True  # moves within one step skip the split (ReferenceTickSim: never)
+
     def __init__(self, world: TickWorld, rules: TickRules) -> None:
         self.world = world
         self.r = rules
@@ -182,8 +184,21 @@ class TickSim:
         accel = r.accel_ground if s.on_ground else r.accel_air
         s.xa += accel * move
         s.on_ground = False
-        self._move(s, s.xa, 0.0)
-        self._move(s, 0.0, s.ya)
+        if self._direct:  # a move within one step needs no split (the common case)
+            xa, ya, step = s.xa, s.ya, r.max_step
+            if xa != 0.0:
+                if -step <= xa <= step:
+                    self._step_x(s, xa)
+                else:
+                    self._move(s, xa, 0.0)
+            if ya != 0.0:
+                if -step <= ya <= step:
+                    self._step_y(s, ya)
+                else:
+                    self._move(s, 0.0, ya)
+        else:
+            self._move(s, s.xa, 0.0)
+            self._move(s, 0.0, s.ya)
         if s.y > self.world.h * r.tile_px + r.death_below:
             s.alive = False
         if s.x < 0:
@@ -222,75 +237,197 @@ class TickSim:
         return f == BLOCK_ALL or (f == BLOCK_UPPER and ya > 0)
 
     def _move(self, s: TickState, xa: float, ya: float) -> bool:
+        """``Mario.move``: split into steps of at most ``max_step`` px, each checked at the
+        box's corner points (the same checks, in the same order, as
+        :meth:`ReferenceTickSim._move`, written without a call per point: the graph's hot
+        loop; tests/sim/test_stepped_speed.py holds them equal)."""
         step = self.r.max_step
         while xa > step:
-            if not self._move(s, step, 0.0):
+            if not self._step_x(s, step):
                 return False
             xa -= step
         while xa < -step:
-            if not self._move(s, -step, 0.0):
+            if not self._step_x(s, -step):
                 return False
             xa += step
         while ya > step:
-            if not self._move(s, 0.0, step):
+            if not self._step_y(s, step):
                 return False
             ya -= step
         while ya < -step:
-            if not self._move(s, 0.0, -step):
+            if not self._step_y(s, -step):
                 return False
             ya += step
-        w, h = self.r.half_width, self.r.height
-        x, y = s.x, s.y
-        blk = self._blocking
-        collide = False
-        if ya > 0:
-            if (
-                blk(s, x + xa - w, y + ya, 0.0)
-                or blk(s, x + xa + w, y + ya, 0.0)
-                or blk(s, x + xa - w, y + ya + 1, ya)
-                or blk(s, x + xa + w, y + ya + 1, ya)
-            ):
-                collide = True
-        if ya < 0:
-            if (
-                blk(s, x + xa, y + ya - h, ya)
-                or blk(s, x + xa - w, y + ya - h, ya)
-                or blk(s, x + xa + w, y + ya - h, ya)
-            ):
-                collide = True
-        if xa > 0:
-            if (
-                blk(s, x + xa + w, y + ya - h, ya)
-                or blk(s, x + xa + w, y + ya - h / 2, ya)
-                or blk(s, x + xa + w, y + ya, ya)
-            ):
-                collide = True
-        if xa < 0:
-            if (
-                blk(s, x + xa - w, y + ya - h, ya)
-                or blk(s, x + xa - w, y + ya - h / 2, ya)
-                or blk(s, x + xa - w, y + ya, ya)
-            ):
-                collide = True
-        if collide:
-            px = self.r.tile_px
-            if xa < 0:
-                s.x = int((x - w) / px) * px + w
-                s.xa = 0.0
-            if xa > 0:
-                s.x = int((x + w) / px + 1) * px - w - 1
-                s.xa = 0.0
-            if ya < 0:
-                s.y = int((y - h) / px) * px + h
-                s.jump_time = 0
-                s.ya = 0.0
-            if ya > 0:
-                s.y = int((y - 1) / px + 1) * px - 1
-                s.on_ground = True
-            return False
+        if xa != 0.0:
+            return self._step_x(s, xa) if ya == 0.0 else _reference_move(self, s, xa, ya)
+        if ya != 0.0:
+            return self._step_y(s, ya)
         s.x += xa
         s.y += ya
         return True
+
+    def _step_x(self, s: TickState, xa: float) -> bool:
+        """One horizontal step (``ya`` = 0): the leading side at the head, the middle and
+        the feet."""
+        w = self.world
+        size, hgt, wid, flags = w.px, w.h, w.w, w.flags
+        r = self.r
+        x, y = s.x, s.y
+        fx, fy = int(x / size), int(y / size)
+        px = x + xa + r.half_width if xa > 0 else x + xa - r.half_width
+        cx0 = int(px / size)
+        for py in (y - r.height, y - r.height / 2, y):
+            cy = int(py / size)
+            if cy < 0 or cy >= hgt or (cx0 == fx and cy == fy):
+                continue
+            cx = 0 if cx0 < 0 else wid - 1 if cx0 >= wid else cx0
+            if flags[cy][cx] == BLOCK_ALL:  # ya = 0: a one-way tile never blocks sideways
+                tile = r.tile_px
+                if xa < 0:
+                    s.x = int((x - r.half_width) / tile) * tile + r.half_width
+                else:
+                    s.x = int((x + r.half_width) / tile + 1) * tile - r.half_width - 1
+                s.xa = 0.0
+                return False
+        s.x = x + xa
+        return True
+
+    def _step_y(self, s: TickState, ya: float) -> bool:
+        """One vertical step (``xa`` = 0): falling, the feet's corners (and one pixel
+        below them, where a one-way tile blocks); rising, the head's centre and corners."""
+        w = self.world
+        size, hgt, wid, flags = w.px, w.h, w.w, w.flags
+        r = self.r
+        x, y = s.x, s.y
+        fx, fy = int(x / size), int(y / size)
+        hw = r.half_width
+        hit = False
+        if ya > 0:
+            # the feet's corners in the row below (solid only), then one pixel lower (a
+            # one-way tile too), in the framework's order
+            cl, cr = int((x - hw) / size), int((x + hw) / size)
+            kl = 0 if cl < 0 else wid - 1 if cl >= wid else cl
+            kr = 0 if cr < 0 else wid - 1 if cr >= wid else cr
+            for cy, upper in ((int((y + ya) / size), False), (int((y + ya + 1) / size), True)):
+                if cy < 0 or cy >= hgt:
+                    continue
+                row = flags[cy]
+                if not (cl == fx and cy == fy):
+                    f = row[kl]
+                    if f == BLOCK_ALL or (upper and f == BLOCK_UPPER):
+                        hit = True
+                        break
+                if not (cr == fx and cy == fy):
+                    f = row[kr]
+                    if f == BLOCK_ALL or (upper and f == BLOCK_UPPER):
+                        hit = True
+                        break
+        else:
+            cy = int((y + ya - r.height) / size)
+            if 0 <= cy < hgt:
+                row = flags[cy]
+                for px in (x, x - hw, x + hw):
+                    cx = int(px / size)
+                    if cx == fx and cy == fy:
+                        continue
+                    if row[0 if cx < 0 else wid - 1 if cx >= wid else cx] == BLOCK_ALL:
+                        hit = True
+                        break
+        if hit:
+            tile = r.tile_px
+            if ya < 0:
+                s.y = int((y - r.height) / tile) * tile + r.height
+                s.jump_time = 0
+                s.ya = 0.0
+            else:
+                s.y = int((y - 1) / tile + 1) * tile - 1
+                s.on_ground = True
+            return False
+        s.y = y + ya
+        return True
+
+
+class ReferenceTickSim(TickSim):
+    """:class:`TickSim` with ``move`` written as the framework's code reads (one
+    ``isBlocking`` call per corner point, recursion for the split): the simple version the
+    fast one is tested against."""
+
+    _direct = False
+
+    def _move(self, s: TickState, xa: float, ya: float) -> bool:
+        return _reference_move(self, s, xa, ya)
+
+
+def _reference_move(self: TickSim, s: TickState, xa: float, ya: float) -> bool:
+    step = self.r.max_step
+    while xa > step:
+        if not self._move(s, step, 0.0):
+            return False
+        xa -= step
+    while xa < -step:
+        if not self._move(s, -step, 0.0):
+            return False
+        xa += step
+    while ya > step:
+        if not self._move(s, 0.0, step):
+            return False
+        ya -= step
+    while ya < -step:
+        if not self._move(s, 0.0, -step):
+            return False
+        ya += step
+    w, h = self.r.half_width, self.r.height
+    x, y = s.x, s.y
+    blk = self._blocking
+    collide = False
+    if ya > 0:
+        if (
+            blk(s, x + xa - w, y + ya, 0.0)
+            or blk(s, x + xa + w, y + ya, 0.0)
+            or blk(s, x + xa - w, y + ya + 1, ya)
+            or blk(s, x + xa + w, y + ya + 1, ya)
+        ):
+            collide = True
+    if ya < 0:
+        if (
+            blk(s, x + xa, y + ya - h, ya)
+            or blk(s, x + xa - w, y + ya - h, ya)
+            or blk(s, x + xa + w, y + ya - h, ya)
+        ):
+            collide = True
+    if xa > 0:
+        if (
+            blk(s, x + xa + w, y + ya - h, ya)
+            or blk(s, x + xa + w, y + ya - h / 2, ya)
+            or blk(s, x + xa + w, y + ya, ya)
+        ):
+            collide = True
+    if xa < 0:
+        if (
+            blk(s, x + xa - w, y + ya - h, ya)
+            or blk(s, x + xa - w, y + ya - h / 2, ya)
+            or blk(s, x + xa - w, y + ya, ya)
+        ):
+            collide = True
+    if collide:
+        px = self.r.tile_px
+        if xa < 0:
+            s.x = int((x - w) / px) * px + w
+            s.xa = 0.0
+        if xa > 0:
+            s.x = int((x + w) / px + 1) * px - w - 1
+            s.xa = 0.0
+        if ya < 0:
+            s.y = int((y - h) / px) * px + h
+            s.jump_time = 0
+            s.ya = 0.0
+        if ya > 0:
+            s.y = int((y - 1) / px + 1) * px - 1
+            s.on_ground = True
+        return False
+    s.x += xa
+    s.y += ya
+    return True
 
 
 # Tables -----------------------------------------------------------------------------------
@@ -352,13 +489,36 @@ def platforms(level: Level) -> list[Platform]:
     return out
 
 
+@dataclass(frozen=True)
+class Program:
+    """An input program that the graph played: from Mario at rest with his feet's centre at
+    ``start_x`` px on the row ``row`` (or, for a fall-in, at the spawn), the ``(move, jump)``
+    of every tick (``move`` in {-1, 0, 1} with the run button held) up to the tick it lands
+    (or reaches the goal). ``was_jump`` of a tick is the previous tick's ``jump``."""
+
+    start_x: float
+    row: int
+    ticks: tuple[tuple[int, bool], ...]
+
+
+PROGRAMS_PER_EDGE = 4  # programs kept per platform pair, for routes (paths need only one)
+
+
 @dataclass
 class SteppedGraph:
     """The ground graph of a stepped profile, built lazily: a platform's out-edges are
-    computed the first time a search leaves it."""
+    computed the first time a search leaves it.
+
+    ``goal`` (optional, a boolean ``[y, x]`` grid of file cells): the flights and walks
+    from a platform that pass through it are recorded (:attr:`hits`); the point tested is
+    the game's own reference point, the feet's centre, in the cell ``(int(x / 16),
+    int(y / 16))``, with a point above the map in row 0 and beyond a side in the edge
+    column (so ``column:X`` is the framework's win: passing the left edge of column X at
+    any height)."""
 
     level: Level
     rules: TickRules
+    goal: np.ndarray | None = None
     platforms: list[Platform] = field(init=False)
     edges: dict[int, set[int]] = field(init=False, default_factory=dict)
     ticks: int = 0  # ticks simulated
@@ -369,6 +529,53 @@ class SteppedGraph:
         self.by_cell = {
             (x, p.y): p.index for p in self.platforms for x in range(p.x0, p.x1 + 1)
         }
+        # (p, q) -> programs from p that land on q; p -> a program from p reaching the goal
+        self.programs: dict[tuple[int, int], list[Program]] = {}
+        self.hits: dict[int, Program] = {}
+        self._goal_rows = None if self.goal is None else cast("list[list[bool]]", self.goal.tolist())
+        self._from: Platform | None = None
+        self._origin: tuple[float, int, int] = (0.0, 0, 0)
+
+    def in_goal(self, x: float, y: float) -> bool:
+        """Whether the feet's centre at ``(x, y)`` px is in the goal region."""
+        g = self._goal_rows
+        if g is None:
+            return False
+        px = self.rules.tile_px
+        cy = int(y / px) if y > 0 else 0
+        cx = int(x / px) if x > 0 else 0
+        if cy >= len(g):
+            return False
+        row = g[cy]
+        return row[cx if cx < len(row) else len(row) - 1]
+
+    def platform_in_goal(self, p: Platform) -> bool:
+        """Some cell Mario stands in on ``p`` is in the goal region."""
+        if self._goal_rows is None:
+            return False
+        row = self._goal_rows[max(p.y, 0)]
+        return any(row[x] for x in range(p.x0, p.x1 + 1))
+
+    def fall_in(self, cell: tuple[int, int]) -> tuple[set[int], Program | None, dict[int, Program]]:
+        """Where Mario placed in mid-air at ``cell`` (a spawn above the floor, or in row -1:
+        falling in from above the map) lands, steering left, right or not at all: the
+        platforms, a program reaching the goal on the way (or None), and one program per
+        platform landed on."""
+        px = self.rules.tile_px
+        x0, y0 = cell[0] * px + px / 2.0, cell[1] * px + px - 1.0
+        landed: set[int] = set()
+        before = dict(self.hits)
+        saved = dict(self.programs)
+        self._from = Platform(-1, cell[1], cell[0], cell[0])
+        self._origin = (x0, 0, 0)
+        for d in (1, -1):
+            for moves in [[0] * FLIGHT, *_air_inputs(d)]:
+                self._fly(TickState(x0, y0), moves, 0, landed, walked=True)
+        got = {q: progs[0] for (p, q), progs in self.programs.items() if p == -1}
+        hit = self.hits.get(-1)
+        self.hits, self.programs = before, saved
+        self._from = None
+        return landed, hit, got
 
     def platform_of(self, cell: tuple[int, int]) -> Platform | None:
         i = self.by_cell.get((cell[0], cell[1]))
@@ -403,6 +610,13 @@ class SteppedGraph:
     # The program family (module docstring) ------------------------------------------------
 
     def _out_edges(self, p: Platform, stop: int | None) -> set[int]:
+        self._from = p
+        try:
+            return self._family(p, stop)
+        finally:
+            self._from = None
+
+    def _family(self, p: Platform, stop: int | None) -> set[int]:
         sim, r = self.sim, self.rules
         px = r.tile_px
         landed: set[int] = set()
@@ -415,15 +629,17 @@ class SteppedGraph:
                 s0 = _standing(sim, c, p.y)
                 # B: from standing on each tile, the whole family, and jumps after a
                 # short run-up (the first ticks of running)
+                self._origin = (s0.x, d, 0)
                 for hold in HOLDS:
                     for moves in _air_inputs(d):
                         self._fly(s0.copy(), moves, hold, landed)
                 s = s0.copy()
-                for _ in range(4):
+                for k in range(4):
                     sim.step(s, d, False)
                     self.ticks += 1
                     if not s.on_ground or not s.alive:
                         break
+                    self._origin = (s0.x, d, k + 1)
                     self._fly(s.copy(), [d] * FLIGHT, full, landed)
                 if stop in landed:
                     return landed
@@ -436,9 +652,11 @@ class SteppedGraph:
                 s.x += offset - px // 2
                 if not _fits(sim, s):
                     continue
+                start_x = s.x
                 t = 0
                 while s.alive and t < 8 * (p.x1 - p.x0 + 2) * px:
                     if s.on_ground and t and (abs(edge - s.x) < near_edge or t % 4 == 0):
+                        self._origin = (start_x, d, t)
                         self._fly(s.copy(), [d] * FLIGHT, full, landed)
                         self._fly(s.copy(), [d] * FLIGHT, 1, landed)
                     prev_x = s.x
@@ -446,6 +664,7 @@ class SteppedGraph:
                     t += 1
                     self.ticks += 1
                     if not s.on_ground:
+                        self._origin = (start_x, d, t)
                         for moves in _air_inputs(d):
                             self._fly(s.copy(), moves, 0, landed, walked=True)
                         break
@@ -461,11 +680,16 @@ class SteppedGraph:
         sim, px = self.sim, self.rules.tile_px
         airborne = walked
         bottom = (self.sim.world.h + 1) * px
+        watch = self._goal_rows is not None and self._from is not None and self._from.index not in self.hits
         for t, move in enumerate(moves):
             sim.step(s, move, t < hold, was_jump=0 < t < hold + 1 and t > 0)
             self.ticks += 1
             if not s.alive or s.y > bottom:
                 return
+            if watch and self.in_goal(s.x, s.y):
+                assert self._from is not None
+                self.hits[self._from.index] = self._program(moves, hold, t)
+                watch = False
             if not s.on_ground:
                 airborne = True
             elif airborne:
@@ -475,10 +699,23 @@ class SteppedGraph:
                     q = self.by_cell.get((sim.world.cell(x), row))
                     if q is not None:
                         landed.add(q)
+                        if self._from is not None:
+                            kept = self.programs.setdefault((self._from.index, q), [])
+                            if len(kept) < PROGRAMS_PER_EDGE:
+                                kept.append(self._program(moves, hold, t))
                         break
                 return
             elif t > 1:
                 return  # the jump never left the ground (a ceiling on the head)
+
+
+    def _program(self, moves: list[int], hold: int, last: int) -> Program:
+        """The program of the current origin's run-up and a flight of ``moves`` (jump
+        held ``hold`` ticks) up to tick ``last`` of the flight."""
+        start_x, d, run = self._origin
+        assert self._from is not None
+        ticks = ((d, False),) * run + tuple((moves[i], i < hold) for i in range(last + 1))
+        return Program(start_x, self._from.y, ticks)
 
 
 FLIGHT = 240  # ticks (7.2 s of game time) before an air time is abandoned
@@ -496,9 +733,10 @@ def _air_inputs(d: int) -> list[list[int]]:
     return out
 
 
-def ground_graph(level: Level, r: TickRules) -> SteppedGraph:
-    """The (lazy) ground graph of ``level`` under the stepped rules ``r``."""
-    return SteppedGraph(level, r)
+def ground_graph(level: Level, r: TickRules, goal: np.ndarray | None = None) -> SteppedGraph:
+    """The (lazy) ground graph of ``level`` under the stepped rules ``r`` (``goal``: a
+    boolean grid of the goal region's file cells, whose crossings are recorded)."""
+    return SteppedGraph(level, r, goal)
 
 
 def _fits(sim: TickSim, s: TickState) -> bool:
@@ -528,7 +766,9 @@ __all__ = [
     "MARIO_AI_SMALL",
     "RULES",
     "Platform",
+    "Program",
     "SteppedGraph",
+    "ReferenceTickSim",
     "TickRules",
     "TickSim",
     "TickState",
