@@ -25,7 +25,7 @@ from typing import Any
 from . import presets
 from .analysis.diff import LevelDiff, diff_reports
 from .analysis.engines import make_engine
-from .analysis.levelcheck import CheckReport, check_level, with_fail_on
+from .analysis.levelcheck import CheckReport, check_level, with_fail_on, with_profile
 from .analysis.route import RouteReport, analyse_route
 from .analysis.rules import DEFAULT_FAIL_ON
 from .config import CommandLine, Resolver, Settings, show
@@ -438,6 +438,10 @@ class FileResult:
     # ``--html``: the level's annotated picture (PNG bytes), rendered where it was checked
     # (a ``--jobs`` process or a Dask worker) so the site needs no level files afterwards.
     picture: bytes | None = None
+    # The profile of this check when the run checks the file under several (``--profile``
+    # repeated, ``profile = [...]``): one result per profile, in the order given. None in a
+    # run under one profile, whose output is then what it always was.
+    profile: str | None = None
 
     @property
     def failing(self) -> bool:
@@ -450,28 +454,75 @@ def check_file(
     options: CheckOptions,
     image: Path | None = None,
     progress: Progress | None = None,
+    profile: str | None = None,
 ) -> FileResult:
-    """Check one file. Never raises for bad input: the error is this file's result."""
+    """Check one file. Never raises for bad input: the error is this file's result.
+    ``profile``: the check is one of several profiles' (:func:`check_file_profiles`); the
+    result and its findings are stamped with it."""
     try:
         # A bad configuration is this file's error, like a bad level.
         settings = resolver(options.config, options.no_config).resolve(path, options.cli)
         loaded = prepare(path, settings, options.trajectory, options.margin)
-        report = check_loaded(loaded, options, image, progress)
+        report = check_loaded(loaded, options, image, progress, profile)
         picture = check_picture_png(loaded, report) if options.picture else None
-        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on, picture=picture)
+        return FileResult(
+            str(path), report, None, loaded.level.warnings, settings.fail_on, picture=picture,
+            profile=profile,
+        )
     except PaastarError as exc:
         from .analysis.messages import xy_text
 
-        return FileResult(str(path), None, xy_text(str(exc)))
+        return FileResult(str(path), None, xy_text(str(exc)), profile=profile)
     except MemoryError:  # past --max-memory's address-space cap: this file only, never a kill
-        return FileResult(str(path), None, out_of_memory(path))
+        return FileResult(str(path), None, out_of_memory(path), profile=profile)
     except Exception as exc:  # noqa: BLE001 - a bug in one file never stops the others
         import traceback
 
         return FileResult(
             str(path), None, internal_error_line(exc, f"checking {path}"), internal=True,
-            traceback="".join(traceback.format_exception(exc)),
+            traceback="".join(traceback.format_exception(exc)), profile=profile,
         )
+
+
+def check_file_profiles(
+    path: Path,
+    options: CheckOptions,
+    image: Path | None = None,
+    progress: Progress | None = None,
+) -> list[FileResult]:
+    """Check one file under every profile the run names for it (``--profile`` repeated, or
+    ``profile = [...]`` in its configuration or a matching override): one result per
+    profile, in that order, each stamped with its profile; a run under one profile gives
+    the one :func:`check_file` result, unchanged. Each profile is resolved as if
+    ``--profile NAME`` alone had been given (the other flags apply to every profile)."""
+    try:
+        names = resolver(options.config, options.no_config).profiles(path, options.cli)
+    except PaastarError as exc:
+        from .analysis.messages import xy_text
+
+        return [FileResult(str(path), None, xy_text(str(exc)))]
+    if names is None:
+        return [check_file(path, options, image, progress)]
+    out = []
+    for name in names:
+        cli = replace(options.cli or CommandLine(), profile=name, profiles=None)
+        out.append(
+            check_file(path, replace(options, cli=cli), profile_image(image, name), progress, name)
+        )
+    return out
+
+
+def profile_image(image: Path | None, profile: str) -> Path | None:
+    """Where a level's picture goes under one of several profiles: ``name.PROFILE.png``
+    beside the one a run under one profile writes (``--image``, ``--image-dir``).
+
+    >>> profile_image(Path("out/level.png"), "big").as_posix()
+    'out/level.big.png'
+    """
+    if image is None:
+        return None
+    safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in profile)
+    return image.with_name(f"{image.stem}.{safe}{image.suffix}")
 
 
 def check_loaded(
@@ -479,6 +530,7 @@ def check_loaded(
     options: CheckOptions,
     image: Path | None = None,
     progress: Progress | None = None,
+    profile: str | None = None,
 ) -> CheckReport:
     """The check of a prepared level (:func:`prepare` / :func:`prepare_level`): engine,
     findings under the settings' ``fail_on``, ``--verify`` replays, the picture. Raises
@@ -507,6 +559,8 @@ def check_loaded(
         found = replay_findings(report.platforms, report.goal, verification.replays)
         report = replace(report, verify=verification, findings=[*report.findings, *found])
     report = with_fail_on(report, settings.fail_on)
+    if profile is not None:
+        report = with_profile(report, profile)
     if options.suggest or options.suggest_unreachable:
         report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options))
     if image is not None:

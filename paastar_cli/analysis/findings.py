@@ -65,6 +65,9 @@ class Finding:
     jump: ImpossibleJump | None = None
     replay: Any = None  # PAA006: the :class:`~paastar_cli.sim.verify.Replay` that failed
     about: str = ""  # the --fail-on category this finding counts for (defaults to the rule's)
+    # the profile the level was checked under, when a run checks several (``--profile``
+    # repeated); stamped by the pipeline (:func:`~paastar_cli.analysis.levelcheck.with_profile`)
+    profile: str | None = None
 
     @property
     def category(self) -> str:

@@ -70,6 +70,9 @@ class CheckReport:
     # --suggest: one :class:`~paastar_cli.repair.RepairResult` (or None: not searched) per
     # finding, in the order of ``findings``; empty without --suggest.
     repairs: tuple = ()
+    # The profile this check ran under when the run checks several (--profile repeated,
+    # profile = [...]); None in a run under one profile (its output is then unchanged).
+    profile: str | None = None
 
     @property
     def ledges(self) -> list[Cell]:
@@ -215,6 +218,15 @@ def with_fail_on(report: CheckReport, fail_on: Sequence[str]) -> CheckReport:
     return replace(report, failing=fails(report, fail_on))
 
 
+def with_profile(report: CheckReport, profile: str) -> CheckReport:
+    """``report`` and each of its findings stamped with the profile it was checked under (the
+    engine stamps, the findings stay plain: DESIGN.md, example 2)."""
+    return replace(
+        report, profile=profile, findings=[replace(f, profile=profile) for f in report.findings]
+    )
+
+
 __all__ = [
     "ENGINES", "CheckReport", "Explanation", "Finding", "PlatformStatus", "check_level", "fails", "with_fail_on",
+    "with_profile",
 ]

@@ -34,7 +34,7 @@ from .common import (
     MaxFallSpeed,
     MaxStates,
     NoConfig,
-    Profile,
+    Profiles,
     RunSpeed,
     SpawnSpec,
     SpringHeight,
@@ -78,9 +78,17 @@ class _Job:
 
 
 def _check_one(job: _Job, progress=None) -> FileResult:
+    """One file's check under one profile."""
     from ..pipeline import check_file
 
     return check_file(job.path, job.options, job.image, progress)
+
+
+def _check_each(job: _Job, progress=None) -> list[FileResult]:
+    """One file's results: one, or one per profile when the run checks it under several."""
+    from ..pipeline import check_file_profiles
+
+    return check_file_profiles(job.path, job.options, job.image, progress)
 
 
 def _image_paths(files: list[Path], image: Path | None, image_dir: Path | None) -> dict[Path, Path]:
@@ -136,7 +144,7 @@ def check(
             help="Findings that fail the run: goal, softlock, unreachable, replay (--verify), none [default: goal,softlock,replay].",
         ),
     ] = None,
-    profile: Profile = None,
+    profile: Profiles = None,
     legend: LegendName = None,
     agent: Agent = None,
     jump_height: JumpHeight = None,
@@ -258,32 +266,33 @@ def check(
     work = [_Job(f, options, images.get(f)) for f in level_files]
     results: list[FileResult] = []
     with _progress_bar(enabled=all_pairs or spawn is None or len(work) > 1) as progress:
-        outcomes: Iterable[FileResult]
+        outcomes: Iterable[list[FileResult]]
         if scheduler is not None:
             from ..cluster import run_on_cluster
 
             try:
-                outcomes = list(run_on_cluster(_check_one, work, scheduler, progress=progress("levels (dask)")))
+                outcomes = list(run_on_cluster(_check_each, work, scheduler, progress=progress("levels (dask)")))
             except PaastarError as exc:
                 raise fail(exc) from None
         elif jobs > 1 and len(work) > 1:
             overall = progress("levels")
-            done: list[FileResult] = []
-            for i, outcome in enumerate(run_all(_check_one, work, jobs)):
-                done.append(outcome)
+            done: list[list[FileResult]] = []
+            for i, each in enumerate(run_all(_check_each, work, jobs)):
+                done.append(each)
                 if overall:
                     overall(i + 1, len(work))
             outcomes = done
         else:
-            outcomes = (_check_one(job, progress(str(job.path))) for job in work)
-        for outcome in outcomes:
+            outcomes = (_check_each(job, progress(str(job.path))) for job in work)
+        for outcome in (one for each_file in outcomes for one in each_file):
             echo_warnings(outcome.warnings)
             if outcome.internal:
                 if debug_enabled() and outcome.traceback:
                     typer.echo(outcome.traceback.rstrip(), err=True)
                 typer.echo(outcome.error, err=True)
             elif outcome.error is not None:
-                typer.echo(f"error: {outcome.error}", err=True)
+                under = f" (under profile {outcome.profile})" if outcome.profile is not None else ""
+                typer.echo(f"error: {outcome.error}{under}", err=True)
             results.append(outcome)
     summary = Summary(
         command="check",

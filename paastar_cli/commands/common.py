@@ -216,6 +216,16 @@ Profile = Annotated[
         f"{', '.join(presets.PROFILES)} [default: the configuration's [physics]].",
     ),
 ]
+Profiles = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--profile", metavar="NAME",
+        help="Physics profile: a [profiles.NAME] of the configuration, 'default' (the "
+        f"configuration's [physics]), or built in: {', '.join(presets.PROFILES)}. Repeat it to "
+        "check every level under each profile (findings name their profile; failing under "
+        "any fails the run) [default: the configuration's profile, else [physics]].",
+    ),
+]
 LegendName = Annotated[
     str | None,
     typer.Option(
@@ -302,7 +312,7 @@ def shared_options(params: dict[str, Any], **extra: Any) -> CommandLine:
 
 def command_line(
     *,
-    profile: str | None = None,
+    profile: str | list[str] | None = None,
     legend: str | None = None,
     fail_on: tuple[str, ...] | None = None,
     spawn: Any = None,
@@ -359,8 +369,17 @@ def command_line(
         )
     if isinstance(goal, list):
         goal = goal[0] if len(goal) == 1 else tuple(goal)
+    profiles = None
+    if isinstance(profile, list):  # check's --profile, repeatable
+        if len(set(profile)) != len(profile):
+            raise UsageError(f"--profile: a profile is named twice ({', '.join(profile)})")
+        if len(profile) > 1:
+            profiles, profile = tuple(profile), None
+        else:
+            profile = profile[0] if profile else None
     return CommandLine.from_flags(
-        profile=profile, legend=legend, fail_on=fail_on, spawn=spawn, goal=goal, **physics
+        profile=profile, legend=legend, fail_on=fail_on, spawn=spawn, goal=goal, profiles=profiles,
+        **physics
     )
 
 

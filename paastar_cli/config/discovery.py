@@ -11,7 +11,7 @@ import os
 from pathlib import Path
 
 from ..errors import UsageError
-from .merge import CommandLine, Settings, resolve
+from .merge import CommandLine, Settings, profile_names, resolve
 from .reader import ConfigFile, load_config
 from .schema import CONFIG_FILE, PYPROJECT
 
@@ -79,3 +79,8 @@ class Resolver:
         """The :class:`Settings` of ``level``: defaults, its configuration file and the command
         line merged."""
         return resolve(level, self.config_for(level), cli)
+
+    def profiles(self, level: str | Path, cli: CommandLine | None = None) -> tuple[str, ...] | None:
+        """The profiles ``check`` runs ``level`` under when there are several, else ``None``
+        (:func:`~paastar_cli.config.merge.profile_names`)."""
+        return profile_names(level, self.config_for(level), cli)

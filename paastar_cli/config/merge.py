@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -51,6 +51,9 @@ class CommandLine:
     fail_on: tuple[str, ...] | None = None
     spawn: Any = None  # a spawn spec (--spawn), None: not given
     goal: Any = None  # a goal spec (--goal; repeated: a tuple, any of them)
+    # --profile repeated (check only): every level is checked under each of these; the
+    # check of one of them runs with ``profile`` set to it (see :func:`profile_names`)
+    profiles: tuple[str, ...] | None = None
 
     @classmethod
     def from_flags(
@@ -61,6 +64,7 @@ class CommandLine:
         fail_on: tuple[str, ...] | None = None,
         spawn: Any = None,
         goal: Any = None,
+        profiles: tuple[str, ...] | None = None,
         **physics: Any,
     ) -> CommandLine:
         """The command line's flags as sourced values (only those the user gave)."""
@@ -68,7 +72,8 @@ class CommandLine:
         if unknown:
             raise TypeError(f"not physics keys: {', '.join(sorted(unknown))}")
         return cls(
-            {k: v for k, v in physics.items() if v is not None}, profile, legend, fail_on, spawn, goal
+            {k: v for k, v in physics.items() if v is not None}, profile, legend, fail_on, spawn, goal,
+            profiles,
         )
 
 
@@ -220,33 +225,68 @@ class Settings:
         )
 
 
-def resolve(
-    level: str | Path, config: ConfigFile | None, cli: CommandLine | None = None
-) -> Settings:
-    """Merge defaults, ``config`` and the command line into the settings for ``level``."""
-    cli = cli or CommandLine()
+def _matching(level: str | Path, config: ConfigFile | None) -> list[Override]:
+    """The overrides of ``config`` whose globs match ``level``, in file order."""
     from ..levels import split_level_name
 
+    if config is None:
+        return []
     level_path = split_level_name(level)[0]  # world.ldtk#Level_0: overrides match world.ldtk
-    overrides: list[Override] = []
-    if config is not None:
-        try:
-            relative: str | None = (
-                Path(os.path.abspath(level_path)).relative_to(config.folder).as_posix()
-            )
-        except ValueError:
-            relative = None
-        overrides = [o for o in config.overrides if o.matches(relative, level_path.name)]
+    try:
+        relative: str | None = (
+            Path(os.path.abspath(level_path)).relative_to(config.folder).as_posix()
+        )
+    except ValueError:
+        relative = None
+    return [o for o in config.overrides if o.matches(relative, level_path.name)]
 
-    # Which profile.
+
+def _chosen_profile(config: ConfigFile | None, overrides: list[Override], cli: CommandLine) -> Sourced:
+    """The profile setting that wins: ``--profile`` (one, or repeated: a tuple), else the last
+    matching override's ``profile``, else the top-level ``profile`` (a name or a tuple of
+    names), else ``default`` (the ``[physics]`` table)."""
     chosen = Sourced(DEFAULT_PROFILE, "default")
     if config is not None and config.profile is not None:
         chosen = config.profile
     for o in overrides:
         if o.profile is not None:
             chosen = o.profile
+    if cli.profiles is not None:
+        chosen = Sourced(cli.profiles, "command line (--profile)")
     if cli.profile is not None:
         chosen = Sourced(cli.profile, "command line (--profile)")
+    return chosen
+
+
+def profile_names(
+    level: str | Path, config: ConfigFile | None, cli: CommandLine | None = None
+) -> tuple[str, ...] | None:
+    """The profiles ``check`` runs ``level`` under when there are several (``--profile``
+    repeated, or ``profile = [...]`` / ``profiles = [...]`` in the configuration or an
+    override), in the order given; ``None`` for the usual run under one profile. Each name
+    is then resolved by :func:`resolve` with ``CommandLine.profile`` set to it."""
+    chosen = _chosen_profile(config, _matching(level, config), cli or CommandLine())
+    if isinstance(chosen.value, tuple) and len(chosen.value) > 1:
+        return tuple(chosen.value)
+    return None
+
+
+def resolve(
+    level: str | Path, config: ConfigFile | None, cli: CommandLine | None = None
+) -> Settings:
+    """Merge defaults, ``config`` and the command line into the settings for ``level``."""
+    cli = cli or CommandLine()
+    overrides = _matching(level, config)
+
+    # Which profile.
+    chosen = _chosen_profile(config, overrides, cli)
+    if isinstance(chosen.value, tuple):
+        if len(chosen.value) != 1:
+            raise UsageError(
+                f"{level}: {chosen.source} lists {len(chosen.value)} profiles "
+                f"({', '.join(chosen.value)}); only check runs several: give --profile NAME"
+            )
+        chosen = replace(chosen, value=chosen.value[0])
     profiles = config.profiles if config is not None else {}
     name = chosen.value
     if name != DEFAULT_PROFILE and name not in profiles and name not in presets.PROFILES:

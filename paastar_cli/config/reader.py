@@ -171,6 +171,15 @@ class _Reader:
                 kw["scheduler"] = self.sourced(v.strip(), "", k)
             elif c == "physics":
                 kw["physics"] = self.physics_table(v, k)
+            elif c == "profiles" and isinstance(v, list):
+                # profiles = ["a", "b"]: the profiles to check every level under. TOML cannot
+                # also hold [profiles.NAME] tables then; a file that defines its own profiles
+                # lists them as profile = ["a", "b"].
+                if "profile" in top:
+                    raise self.error(
+                        self.key(k), f"give {top['profile'][0]} or {k} = [...], not both"
+                    )
+                kw["profile"] = self.sourced(self.profile_name(v, self.key(k), top), "", k)
             elif c == "profiles":
                 kw["profiles"] = self.profiles(v, k)
             elif c == "legend":
@@ -200,14 +209,24 @@ class _Reader:
         except ValueError as exc:
             raise self.error(keypath, str(exc)) from None
 
-    def profile_name(self, value: Any, keypath: str, top: dict[str, tuple[str, Any]]) -> str:
+    def profile_name(
+        self, value: Any, keypath: str, top: dict[str, tuple[str, Any]]
+    ) -> str | tuple[str, ...]:
+        """A profile name, or a list of them (each level is then checked under every one:
+        ``check`` only; the other commands ask for ``--profile NAME``), kept as a tuple."""
         known = [DEFAULT_PROFILE]
         if "profiles" in top and isinstance(top["profiles"][1], dict):
             known += list(top["profiles"][1])
         known += [p for p in presets.PROFILES if p not in known]
-        if not isinstance(value, str) or value not in known:
-            raise self.error(keypath, f"unknown profile {value!r} (known: {', '.join(known)})")
-        return value
+        names = value if isinstance(value, list) else [value]
+        if isinstance(value, list) and not value:
+            raise self.error(keypath, "must name at least one profile, got []")
+        for name in names:
+            if not isinstance(name, str) or name not in known:
+                raise self.error(keypath, f"unknown profile {name!r} (known: {', '.join(known)})")
+        if len(set(names)) != len(names):
+            raise self.error(keypath, f"names a profile twice: {show(tuple(names))}")
+        return tuple(names) if isinstance(value, list) else value
 
     def physics_values(
         self, entries: Mapping[str, tuple[str, Any]], table: str, source: str | None = None
@@ -246,7 +265,8 @@ class _Reader:
         if not isinstance(value, dict):
             raise self.error(
                 self.key(table),
-                f"must be a table of profiles ([{self.key(table)}.NAME]), got {value!r}",
+                f"must be a table of profiles ([{self.key(table)}.NAME]) or a list of profile "
+                f"names to check every level under, got {value!r}",
             )
         out: dict[str, PhysicsTable] = {}
         for name, body in value.items():

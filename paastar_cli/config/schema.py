@@ -13,7 +13,10 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     fail-on = ["goal", "softlock"]    # or "goal,softlock"
     goal = "edge:right"               # the goal for every level, over the legend's (a goal
     spawn = "leftmost"                # or spawn spec, as in [legend]); overrides may set them
-    profile = "swim"                  # the profile for every level (default: [physics])
+    profile = "swim"                  # the profile for every level (default: [physics]);
+                                      # a list ["swim", "default"]: check runs every level
+                                      # under each (profiles = [...] too, in a file without
+                                      # [profiles.NAME] tables); overrides may set either
     legend = "vglc-smb"               # a built-in legend, or a [legend] table
     scheduler = "tcp://host:8786"     # check --scheduler: a Dask scheduler, or "local"; a
                                       # run-level key, read from --config or the first level's

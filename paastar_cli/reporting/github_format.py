@@ -123,19 +123,22 @@ def check(results, summary, out: TextIO) -> None:
         file, ident, cells_are_lines = level_location(r.source)
         for i, f in enumerate(r.findings):
             message = f"{ident}: {f.message}" if ident else f.message
+            profile = getattr(f, "profile", None)
+            if profile is not None:  # several profiles: the message and the title say which
+                message = f"[profile {profile}] {message}"
             lines.append((summary.position(r.source), annotation(
                 f.rule.level, file, message + suggested_change(r.repair_of(i)),
                 line=f.cell[1] + 1 if cells_are_lines else None, col=f.cell[0] + 1,
-                title=f"{f.rule.id} {f.rule.name}",
+                title=f"{f.rule.id} {f.rule.name}" + (f" ({profile})" if profile is not None else ""),
             )))
     for res in results:
         if res.report is None:
             line, col, text = split_error(res.path, res.error)
             file, ident, _ = level_location(res.path)
-            lines.append((summary.position(res.path), annotation(
-                "error", file, f"{ident}: {text}" if ident and not text.startswith(ident) else text,
-                line=line, col=col,
-            )))
+            text = f"{ident}: {text}" if ident and not text.startswith(ident) else text
+            if getattr(res, "profile", None) is not None:
+                text = f"[profile {res.profile}] {text}"
+            lines.append((summary.position(res.path), annotation("error", file, text, line=line, col=col)))
     lines.sort(key=lambda item: item[0])  # stable: the user's file order, findings in order
     for _, text in lines:
         out.write(text + "\n")

@@ -62,6 +62,8 @@ def finding(f, repair=None) -> dict[str, Any]:
         "message": f.message,
         "cell": _cell(f.cell),
     }
+    if getattr(f, "profile", None) is not None:  # a run under several profiles
+        out["profile"] = f.profile
     if f.platform is not None:
         out["platform"] = {"y": f.platform.y, "x0": f.platform.x0, "x1": f.platform.x1}
     if f.explanation is not None:
@@ -160,8 +162,10 @@ def check_file_dict(r, timings: bool = True) -> dict[str, Any]:
             if key not in seen:
                 seen.add(key)
                 jumps.append(impossible_jump(f.jump))
-    out: dict[str, Any] = {
-        "path": r.source,
+    out: dict[str, Any] = {"path": r.source}
+    if getattr(r, "profile", None) is not None:  # several profiles: one object per profile
+        out["profile"] = r.profile
+    out.update({
         "ok": not r.failing,
         "width": r.width,
         "height": r.height,
@@ -187,7 +191,7 @@ def check_file_dict(r, timings: bool = True) -> dict[str, Any]:
             for k, v in r.stats.items()
             if timings or not is_timing(k)
         },
-    }
+    })
     if r.verify is not None:
         out["verify"] = r.verify.to_json()
     if r.reachable_pairs is not None:
@@ -200,11 +204,16 @@ def check_dict(results, summary) -> dict[str, Any]:
     files = [
         check_file_dict(r.report, getattr(summary, "timings", True))
         if r.report is not None
-        else {"path": r.path, "ok": False, "error": r.error}
+        else {
+            "path": r.path,
+            **({"profile": r.profile} if getattr(r, "profile", None) is not None else {}),
+            "ok": False,
+            "error": r.error,
+        }
         for r in results
     ]
     reports = [r.report for r in results if r.report is not None]
-    return {
+    doc: dict[str, Any] = {
         "files": files,
         "summary": {
             "files": len(files),
@@ -214,6 +223,10 @@ def check_dict(results, summary) -> dict[str, Any]:
             "fail_on": list(summary.fail_on),
         },
     }
+    profiles = list(dict.fromkeys(r.profile for r in results if getattr(r, "profile", None) is not None))
+    if profiles:  # several profiles: "files" has one object per file and profile
+        doc["summary"]["profiles"] = profiles
+    return doc
 
 
 def _change(c) -> dict[str, Any]:

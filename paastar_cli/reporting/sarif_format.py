@@ -194,6 +194,11 @@ def _check_result(r, i: int, f) -> dict[str, Any]:
     """One finding of ``check``: its explanation as related locations, and its repair
     suggestions (``--suggest``) as SARIF fixes."""
     out = _finding_result(r.source, f)
+    profile = getattr(f, "profile", None)
+    if profile is not None:
+        # several profiles: the message says which (a code-scanning UI shows only the
+        # message), and the property carries it for scripts
+        out["message"] = {"text": f"[profile {profile}] {f.message}"}
     repair = r.repair_of(i)
     if repair is not None:
         fx = fixes(r.source, repair)
@@ -203,6 +208,8 @@ def _check_result(r, i: int, f) -> dict[str, Any]:
             "repair": repair.message,
             "suggestions": [s.to_json() for s in repair.suggestions],
         }
+    if profile is not None:
+        out.setdefault("properties", {})["profile"] = profile
     return out
 
 
@@ -214,9 +221,11 @@ def check(results, summary) -> dict[str, Any]:
     for res in results:
         if res.report is None:
             line, col, _ = split_error(res.path, res.error)
-            notifications.append(
-                {"level": "error", "message": {"text": res.error}, "locations": [_location(res.path, line, col)]}
-            )
+            note = {"level": "error", "message": {"text": res.error}, "locations": [_location(res.path, line, col)]}
+            if getattr(res, "profile", None) is not None:
+                note["message"] = {"text": f"{res.error} (under profile {res.profile})"}
+                note["properties"] = {"profile": res.profile}
+            notifications.append(note)
     return _log(out, summary.exit_code, notifications)
 
 

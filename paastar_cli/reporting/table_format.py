@@ -117,11 +117,17 @@ def check(results, summary, out: TextIO) -> None:
     """``paastar check``: one summary row per file, then each file's findings and replays."""
     con = console_for(out)
     reports = [r.report for r in results if r.report is not None]
-    errors = [(r.path, r.error) for r in results if r.report is None]
+    errors = [(r.path, r.error, getattr(r, "profile", None)) for r in results if r.report is None]
+    # Several profiles (--profile repeated): a profile column, and each title names it. A run
+    # under one profile has neither, so its output is what it always was.
+    several = any(getattr(r, "profile", None) is not None for r in results)
     table = Table(title="paastar check", title_justify="left")
+    columns = [("file", "left"), ("size", "right"), ("ledges", "right"), ("reachable", "right"),
+               ("unreachable", "right"), ("soft-locks", "right"), ("goal", "left"), ("time", "right")]
+    if several:
+        columns.insert(1, ("profile", "left"))
     # The file name never folds or truncates: it is what a person searches for.
-    for col, justify in (("file", "left"), ("size", "right"), ("ledges", "right"), ("reachable", "right"),
-                         ("unreachable", "right"), ("soft-locks", "right"), ("goal", "left"), ("time", "right")):
+    for col, justify in columns:
         table.add_column(col, justify=justify, no_wrap=col == "file", overflow="fold")  # type: ignore[arg-type]
     for r in reports:
         assessed = [ps for ps in r.platforms if ps.assessed]
@@ -130,6 +136,7 @@ def check(results, summary, out: TextIO) -> None:
         soft = sum(1 for ps in assessed if ps.softlock)
         table.add_row(
             r.source,
+            *([escape(r.profile or "")] if several else []),
             f"{r.width}x{r.height}",
             str(len(r.ledges)),
             f"{reach}/{len(assessed)}",
@@ -138,13 +145,15 @@ def check(results, summary, out: TextIO) -> None:
             _goal_text(r),
             f"{r.stats.get('engine_ms', 0.0):.0f} ms" if getattr(summary, "timings", True) else "",
         )
-    for path, _message in errors:
-        table.add_row(path, "", "", "", "", "", "[red]error[/]", "")
+    for path, _message, profile in errors:
+        table.add_row(path, *([escape(profile or "")] if several else []), "", "", "", "", "", "[red]error[/]", "")
     con.print(table)  # load errors went to stderr as they happened, one line each
+    if several:
+        _by_profile(con, reports)
     for r in reports:
         if not r.findings:
             continue
-        t = Table(title=f"findings in {r.source}", title_justify="left")
+        t = Table(title=f"findings in {r.source}{_under(r)}", title_justify="left")
         t.add_column("rule")
         t.add_column("cell")
         t.add_column("message")
@@ -154,7 +163,7 @@ def check(results, summary, out: TextIO) -> None:
         con.print(t)
     for r in reports:
         if r.reachable_pairs is not None:
-            con.print(pairs_line(r.reachable_pairs, len(r.ledges), r.source), soft_wrap=True)
+            con.print(pairs_line(r.reachable_pairs, len(r.ledges), r.source + _under(r)), soft_wrap=True)
     for r in reports:
         _suggestions(con, r)
     for r in reports:
@@ -163,7 +172,7 @@ def check(results, summary, out: TextIO) -> None:
             continue
         ok = v.executed == v.paths
         style = "green" if ok else "red"
-        con.print(f"[{style}]{r.source}: the simulator executes {v.executed} of {v.paths} path(s) behind the verdicts[/]"
+        con.print(f"[{style}]{r.source}{_under(r)}: the simulator executes {v.executed} of {v.paths} path(s) behind the verdicts[/]"
                   + (f" ({v.skipped} not replayed)" if v.skipped else "")
                   + "".join(f"; {n} not replayed: they use {m}, which the simulator does not model yet"
                             for m, n in getattr(v, "unsimulated", ())))
@@ -172,11 +181,56 @@ def check(results, summary, out: TextIO) -> None:
             con.print(f"  {f.start[0]},{f.start[1]} -> {f.goal[0]},{f.goal[1]}: {why}")
     failed = sum(1 for r in reports if r.failing)
     fail_on = ",".join(summary.fail_on) or "none"
+    what = "check(s) of a file under a profile" if several else "file(s)"
     if failed or errors:
-        con.print(f"[bold red]{failed} of {len(reports) + len(errors)} file(s) fail "
+        con.print(f"[bold red]{failed} of {len(reports) + len(errors)} {what} fail "
                   f"(--fail-on {fail_on}); {len(errors)} could not be checked[/]")
     else:
-        con.print(f"[bold green]all {len(reports)} file(s) pass (--fail-on {fail_on})[/]")
+        con.print(f"[bold green]all {len(reports)} {what} pass (--fail-on {fail_on})[/]")
+
+
+def _under(r) -> str:
+    """`` under profile big`` for a report of a run under several profiles, else ``""``."""
+    return f" under profile {escape(r.profile)}" if getattr(r, "profile", None) is not None else ""
+
+
+def _by_profile(con: Console, reports) -> None:
+    """Several profiles: per file, the goal and every platform (of every profile's body) whose
+    verdict differs between the profiles, with the profiles that reach it and those that do
+    not."""
+    by_file: dict[str, list] = {}
+    for r in reports:
+        by_file.setdefault(r.source, []).append(r)
+    t = Table(title="what each profile reaches (where they differ)", title_justify="left")
+    for c in ("file", "target", "reached by", "not reached by"):
+        t.add_column(c, no_wrap=c == "file")
+    rows = 0
+    for source, rs in by_file.items():
+        if len(rs) < 2:
+            continue
+        targets: dict[str, dict[str, str]] = {}  # target -> profile -> verdict
+        for r in rs:
+            if r.goal_status != "no-goal":
+                targets.setdefault(f"goal {r.goal_label}", {})[r.profile] = r.goal_status
+            for ps in r.platforms:
+                if not ps.assessed:
+                    continue
+                p = ps.platform
+                verdict = "reachable" if ps.reachable else "unknown" if ps.reachable is None else "unreachable"
+                targets.setdefault(f"platform {p.x0}..{p.x1},{p.y}", {})[r.profile] = verdict
+        for target, verdicts in targets.items():
+            # a platform is where the body stands, so a larger body has other platforms:
+            # compare only the targets every profile has (the goal always)
+            if len(set(verdicts.values())) < 2 or len(verdicts) < len(rs):
+                continue
+            yes = [p for p, v in verdicts.items() if v == "reachable"]
+            no = [f"{p}" + ("" if v == "unreachable" else f" ({v})") for p, v in verdicts.items() if v != "reachable"]
+            t.add_row(source, target, escape(", ".join(yes) or "none"), f"[red]{escape(', '.join(no))}[/]")
+            rows += 1
+    if rows:
+        con.print(t)
+    else:
+        con.print("every profile reaches the same targets")
 
 
 def _route_text(route) -> str:

@@ -20,7 +20,10 @@ def write(results: Sequence, summary, out: Path, inputs: Sequence[Path] = ()) ->
     """The reporter protocol's ``write(results, summary, out)`` for a site: ``results`` are
     ``check``'s :class:`~paastar_cli.pipeline.FileResult` records (with ``picture`` when the
     run rendered them), ``out`` the folder. Returns the index's path."""
-    pages = [LevelPage(r.path, r.report, r.picture, r.error, r.warnings) for r in results]
+    pages = [
+        LevelPage(r.path, r.report, r.picture, r.error, r.warnings, getattr(r, "profile", None))
+        for r in results
+    ]
     return write_site(pages, out, summary.fail_on, inputs=inputs)
 
 

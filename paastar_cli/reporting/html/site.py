@@ -60,6 +60,12 @@ class LevelPage:
     picture: bytes | None = None
     error: str | None = None
     warnings: tuple[str, ...] = ()
+    profile: str | None = None  # a run under several profiles: one page per level and profile
+
+    @property
+    def name(self) -> str:
+        """The level as a page names it: its source, and the profile in a run of several."""
+        return self.source if self.profile is None else f"{self.source} — profile {self.profile}"
 
 
 # Small helpers --------------------------------------------------------------------------
@@ -137,7 +143,7 @@ def _index(pages: Sequence[LevelPage], slugs: list[str], thumbs: dict[int, tuple
             w, h = thumbs[i]
             thumb = (
                 f"<a href=\"{link}\"><img src=\"img/{slug}.thumb.png\" width=\"{w}\" "
-                f"height=\"{h}\" alt=\"picture of {_e(page.source)}\"></a>"
+                f"height=\"{h}\" alt=\"picture of {_e(page.name)}\"></a>"
             )
         else:
             thumb = ""
@@ -149,7 +155,7 @@ def _index(pages: Sequence[LevelPage], slugs: list[str], thumbs: dict[int, tuple
                 f"<td class=\"n{' zero' if c[r] == 0 else ''}\">{c[r]}</td>" for r in RULES
             )
         rows.append(
-            f"<tr><td class=\"file\"><a href=\"{link}\">{_e(page.source)}</a></td>"
+            f"<tr><td class=\"file\"><a href=\"{link}\">{_e(page.name)}</a></td>"
             f"<td><span class=\"badge {cls}\">{_e(text)}</span></td>{counts}"
             f"<td class=\"thumb\">{thumb}</td></tr>"
         )
@@ -203,9 +209,15 @@ def _finding_rows(report) -> str:
             f"<tr class=\"{_e(f.rule.level)}\"><td><b>{_e(f.rule.id)}</b><br>"
             f"<span class=\"name\">{_e(f.rule.name)}</span></td>"
             f"<td>{_e(f.rule.level)}</td><td>{_cell(f.cell)}</td>"
-            f"<td>{_e(f.message)}{detail}</td></tr>"
+            f"<td>{_profile_tag(f)}{_e(f.message)}{detail}</td></tr>"
         )
     return "\n".join(rows)
+
+
+def _profile_tag(f) -> str:
+    """A finding of a run under several profiles names its profile."""
+    profile = getattr(f, "profile", None)
+    return "" if profile is None else f"<b class=\"profile\">[profile {_e(profile)}]</b> "
 
 
 def _verify_section(v: dict | None) -> str:
@@ -234,7 +246,7 @@ def _level(page: LevelPage, slug: str, index: int, total: int, slugs: list[str],
         nav.append(f"<a href=\"{slugs[index + 1]}.html\" rel=\"next\">next</a>")
     parts = [
         f"<nav>{' · '.join(nav)}</nav>",
-        f"<header><h1>{_e(page.source)}</h1><p><span class=\"badge {cls}\">{_e(text)}</span></p></header>",
+        f"<header><h1>{_e(page.name)}</h1><p><span class=\"badge {cls}\">{_e(text)}</span></p></header>",
         "<main>",
     ]
     for w in page.warnings:
@@ -288,7 +300,7 @@ def _level(page: LevelPage, slug: str, index: int, total: int, slugs: list[str],
                 f"<th>reaches</th></tr></thead><tbody>{pairs}</tbody></table>"
             )
     parts.append("</main>")
-    return _page(f"{page.source} — paastar check", "\n".join(parts), "../style.css")
+    return _page(f"{page.name} — paastar check", "\n".join(parts), "../style.css")
 
 
 _STYLE = """\
@@ -329,7 +341,7 @@ ul.rules { padding-left: 1.2rem; }
 
 def build_site(pages: Sequence[LevelPage], folder: Path, fail_on: Sequence[str] = ()) -> None:
     """Write the site's files into the existing, empty ``folder``."""
-    slugs = [_slug(p.source, i) for i, p in enumerate(pages)]
+    slugs = [_slug(p.source if p.profile is None else f"{p.source}-{p.profile}", i) for i, p in enumerate(pages)]
     (folder / "levels").mkdir()
     (folder / "img").mkdir()
     thumbs: dict[int, tuple[int, int]] = {}
