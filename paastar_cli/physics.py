@@ -39,8 +39,16 @@ Mechanics beyond the paper's (issue 10), each a setting with a unit, its default
   that steer (a path found with ``steer`` exists with ``full``).
 * ``max_fall_speed`` (cells/s, unset = none): terminal velocity. Falls are a parabola until
   the downward speed reaches it, then uniform.
-* ``coyote_time`` (s, default 0): a jump may still start after walking off a ledge. Not
-  modelled yet: only 0 is accepted (an error otherwise, never silently ignored).
+* ``coyote_time`` (s, default 0): a jump may still start up to this long after walking off
+  a ledge (the grace many platformers give: Celeste's is 0.1 s, ``JumpGraceTime = 0.1f``
+  in the ``Player.cs`` its makers published, github.com/NoelFB/Celeste; Super Mario Bros.
+  has none, so 0 keeps the paper's and that game's rule). The search tries the jump every :data:`COYOTE_STEP` (a frame of a 60 Hz game)
+  after leaving the ledge and at the window's end ``c`` (every take-off speed of a variable
+  jump at each), the way ballistic air control tries a few take-off speeds: every coyote
+  jump it accepts is a real one, one pressed between those instants may be missed, and a
+  longer window only adds instants (so raising ``coyote_time`` never takes a target away).
+  At most :data:`MAX_COYOTE_TIME`. It needs ``--trajectory exact`` (the paper's grid-line
+  arcs have no such jump: an error in paper mode, never silently ignored).
 
 Units: speeds in cells/s, accelerations in cells/s², times in seconds.
 """
@@ -57,6 +65,8 @@ DEFAULT_JUMP_HEIGHT_MIN = 1.0  # cells; the command line's default profile (see 
 AIR_CONTROLS = ("none", "steer", "full")
 DEFAULT_AIR_CONTROL = "steer"
 BALLISTIC_SPEEDS = 8  # air_control "none": take-off speeds tried, v0x * k / 8 for k = 0..8
+COYOTE_STEP = 1.0 / 60.0  # s: a late jump is tried every frame of a 60 Hz game, and at c
+MAX_COYOTE_TIME = 1.0  # s: a longer grace is no platformer's (Celeste's: 0.1 s)
 
 EPS = 1e-9  # slack for float comparisons of distances in cells
 
@@ -108,12 +118,11 @@ class PhysicsProfile:
             raise ValueError(
                 f"air_control must be one of {', '.join(AIR_CONTROLS)}, got {self.air_control!r}"
             )
-        if not (math.isfinite(self.coyote_time) and self.coyote_time >= 0):
-            raise ValueError(f"coyote_time must be a number of seconds >= 0, got {self.coyote_time!r}")
-        if self.coyote_time > 0:
-            # refused rather than ignored: the search, the simulator and the ground truth do
-            # not model it yet, and a setting that changes nothing would mislead
-            raise ValueError("coyote_time > 0 is not modelled yet (only 0 is accepted)")
+        if not (math.isfinite(self.coyote_time) and 0 <= self.coyote_time <= MAX_COYOTE_TIME):
+            raise ValueError(
+                f"coyote_time must be a number of seconds from 0 to {MAX_COYOTE_TIME:g}, got "
+                f"{self.coyote_time!r}"
+            )
 
     @classmethod
     def from_jump(
@@ -192,6 +201,30 @@ class PhysicsProfile:
             k -= 1
         apexes.append(lo)
         return tuple(math.sqrt(2.0 * self.gravity * a) for a in apexes)
+
+    @property
+    def coyote_delays(self) -> tuple[float, ...]:
+        """The instants after walking off a ledge at which the search tries a late (coyote)
+        jump, seconds; empty without coyote time.
+
+        >>> [round(t, 4) for t in PhysicsProfile(50.0, 7.5, 20.0, coyote_time=0.05).coyote_delays]
+        [0.0167, 0.0333, 0.05]
+        """
+        c = self.coyote_time
+        if c <= 0:
+            return ()
+        out = [k * COYOTE_STEP for k in range(1, int(c / COYOTE_STEP + 1e-9) + 1)]
+        if not out or c - out[-1] > 1e-9:
+            out.append(c)  # the end of the window (a longer window only adds instants)
+        return tuple(out)
+
+    def fall_distance(self, t: float) -> float:
+        """Cells fallen from rest in ``t`` seconds (terminal velocity included)."""
+        g, vmax = self.gravity, self.max_fall_speed
+        if vmax is not None and g * t > vmax:
+            t_c = vmax / g
+            return 0.5 * g * t_c * t_c + vmax * (t - t_c)
+        return 0.5 * g * t * t
 
     @property
     def air_speeds(self) -> tuple[float, ...]:

@@ -132,7 +132,7 @@ CoyoteTime = Annotated[
     typer.Option(
         "--coyote-time",
         show_default=False,
-        help="Seconds a jump may still start after walking off a ledge. Not modelled yet: only 0 is accepted [default: 0].",
+        help="Seconds a jump may still start after walking off a ledge (coyote time; needs --trajectory exact) [default: 0].",
     ),
 ]
 ClimbSpeed = Annotated[

@@ -281,8 +281,10 @@ def check_physics_value(key: str, value: Any) -> Any:
             or value < 0
         ):
             raise ValueError(f"must be a number of seconds >= 0, got {value!r}")
-        if value > 0:
-            raise ValueError("is not modelled yet: only 0 is accepted")
+        from ..physics import MAX_COYOTE_TIME
+
+        if value > MAX_COYOTE_TIME:
+            raise ValueError(f"must be at most {MAX_COYOTE_TIME:g} seconds, got {value!r}")
         return float(value)
     if key == "climb_speed":
         return _positive(value, "cells/s")

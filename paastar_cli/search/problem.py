@@ -88,7 +88,8 @@ def expanded_moves(chains: ChainSet, ctx: FilterContext) -> tuple:
     ``allows_move`` pruning, by the filters that apply in ``ctx``), each with the take-off
     speed of the candidate it builds: ``(dx, dy, cost, v0y)``, ``v0y`` None to keep the
     state's. From the ground an upward move is one entry per take-off speed of the profile
-    (``physics.jump_speeds``)."""
+    (``physics.jump_speeds``), and with coyote time so is a sideways one (a late jump off
+    the ledge)."""
     physics = ctx.physics
     out = []
     for mode, chain in enumerate(chains.chains):
@@ -102,6 +103,10 @@ def expanded_moves(chains: ChainSet, ctx: FilterContext) -> tuple:
                     entries.extend((dx, dy, cost, -v) for v in physics.jump_speeds)
                 else:
                     entries.append((dx, dy, cost, None))
+                    if mode == GROUNDED and dy == 0 and dx and physics.coyote_time > 0:
+                        # coyote time: stepping off a ledge may start a late jump (one
+                        # candidate per take-off speed; grounded-movement decides)
+                        entries.extend((dx, dy, cost, -v) for v in physics.jump_speeds)
             sides.append(tuple(entries))
         out.append(tuple(sides))
     return tuple(out)
@@ -131,6 +136,11 @@ class Problem:
             raise UsageError(f"--factor must be a whole number >= 1, got {factor}")
         if bottom not in BottomEdge.ALL:
             raise UsageError(f"--bottom must be one of {', '.join(BottomEdge.ALL)}, got {bottom!r}")
+        if physics.coyote_time > 0 and not any(
+            f.id == "jump-trajectory-exact" for chain in chains.chains for f in chain
+        ):
+            # the paper's grid-line arcs have no late jump: refused, never silently ignored
+            raise UsageError("--coyote-time needs --trajectory exact (the paper's arcs have no coyote jump)")
         self.level = level
         self.physics = physics
         self.agent = agent

@@ -77,6 +77,9 @@ class Air:
     waypoints: tuple[Waypoint, ...]
     index: int  # position of the take-off state on the path
     speed: float | None = None  # a jump's take-off speed |v0y| (search cells/s), from the path
+    # a coyote jump: the path's first air cell is level with the take-off (the jump starts
+    # after walking off the ledge); its replay tries the late presses first
+    coyote: bool = False
 
 
 @dataclass
@@ -194,7 +197,8 @@ def plan(states: list[State]) -> list[Walk | Air]:
         wps = tuple(Waypoint(st.x, st.y, st.mode == JUMPING) for st in states[i + 1 : j])
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
         speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0) else None
-        out.append(Air(kind, (s.x, s.y), land, wps, i, speed))
+        coyote = kind == "jump" and n.mode == JUMPING and n.y == s.y
+        out.append(Air(kind, (s.x, s.y), land, wps, i, speed, coyote))
         i = j
     return out
 
@@ -279,11 +283,12 @@ class Replayer:
 
     # air times
     def fly(
-        self, s: SimState, air: Air, policy
+        self, s: SimState, air: Air, policy, delay: float | None = None
     ) -> tuple[SimState, list[Event], list[tuple[float, float, float]], list[tuple[float, bool | float]]]:
         """Simulate one air time from ``s`` (aligned at the take-off, or just walked off)
         under ``policy(state, ctx) -> move``; returns the end state, events, trajectory and
-        the inputs of its steps."""
+        the inputs of its steps. ``delay`` (a jump, coyote time): run off the ledge toward
+        the path's side first and press jump ``delay`` seconds after leaving it."""
         sim = self.sim
         st = s.copy()
         events: list[Event] = []
@@ -295,26 +300,52 @@ class Replayer:
         reverse = sim.physics.air_control == "full"
         press = True if air.speed is None else air.speed
         airborne = not st.grounded
+        coyote = delay is not None
+        side = _sign((air.waypoints[0].x if air.waypoints else air.landing[0]) - air.take_off[0]) or 1
+        left_at: float | None = None  # coyote: when the box left the ledge
+        pressed = False
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
-            move = policy(st, ctx)
+            move = float(side) if coyote and left_at is None else policy(st, ctx)
             if ctx["dir"] == 0 and abs(move) > 1e-12:
                 ctx["dir"] = 1 if move > 0 else -1
             if ctx["dir"] and move * ctx["dir"] < 0 and not reverse:
                 move = 0.0
-            jump = first and air.kind == "jump"
+            if coyote:
+                assert delay is not None
+                jump = not pressed and left_at is not None and st.t - left_at >= delay - 1e-9
+            else:
+                jump = first and air.kind == "jump"
             ev = sim.step(st, move, press if jump else False)
             # a variable jump's press carries its take-off speed (search cells/s)
             inputs.append((move, press if jump else False))
             first = False
+            pressed = pressed or jump
             events.extend(ev)
+            if coyote and left_at is None and any(e.kind == "leave" for e in ev):
+                left_at = st.t
             traj.append((st.t, st.x / n, st.y / n - self.top_rows))
             if not st.grounded:
                 airborne = True
-            elif airborne or (not jump and air.kind != "fall"):
+            elif airborne or (not jump and air.kind != "fall" and not coyote):
                 break
             elif st.t - ctx["t0"] > 2.0:  # a (ballistic) walk-off that never left the ground
                 break
         return st, events, traj, inputs
+
+    def attempts(self, air: Air):
+        """``(name, policy, delay)``: the strategies of :meth:`strategies`, and with coyote
+        time (a jump) each again pressed at each of the search's late instants — first for
+        a coyote jump of the path, after the plain jump otherwise (the search's jump from a
+        ledge includes the late ones)."""
+        p = self.sim.physics
+        late = () if air.kind != "jump" else p.coyote_delays
+        plain = [(name, policy, None) for name, policy in self.strategies(air)]
+        coyote = [
+            (f"coyote {delay:g} s {name}", policy, delay)
+            for delay in late
+            for name, policy in self.strategies(air)
+        ]
+        yield from (coyote + plain) if air.coyote else (plain + coyote)
 
     def tracking_policy(self, air: Air, eager: bool = False):
         """Steer toward the next waypoint: arriving as its row is crossed (``eager`` False:
@@ -520,8 +551,8 @@ class Replayer:
             jumps.append(report)
             tracked = None
             edge = None  # the first landing that overhangs the edge, kept if none is aligned
-            for name, policy in self.strategies(air):
-                st, events, traj, ins = self.fly(s, air, policy)
+            for name, policy, delay in self.attempts(air):
+                st, events, traj, ins = self.fly(s, air, policy, delay)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
                 if tracked is None:
                     tracked = (st, events, traj, ins)

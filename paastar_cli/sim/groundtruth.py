@@ -253,15 +253,21 @@ class GroundTruth:
         shift = 0.0 if frac is None else step * frac
         pit = self.world.bottom == "pit"
         height = self.world.height
-        todo = [(base, v, d, _normalise(list(intervals)))]
+        # coyote time: a walk-off may still jump at the start of any step within the window
+        # (the simulator's rule), each take-off speed a branch of its own
+        window = self.physics.coyote_time if walked else 0.0
+        todo = [(base, v, d, _normalise(list(intervals)), window)]
         launched: dict[tuple[float, int], list[tuple[float, float]]] = {}
         while todo:
-            b, v0, dd, ivs = todo.pop()
+            b, v0, dd, ivs, coyote = todo.pop()
             self.stats["branches"] += 1
             k = 0
             y = b
             vy = v0
             while ivs:
+                if coyote > 0 and k * dt <= coyote + 1e-9:
+                    for vj in self.jump_speeds():
+                        todo.append((y, -vj, dd, list(ivs), 0.0))
                 # x-move at the current height: each interval widens toward dd, cut by walls
                 nxt = []
                 for lo, hi in ivs:
@@ -305,7 +311,7 @@ class GroundTruth:
                                 prev = launched.setdefault(key, [])
                                 if not _covered(prev, plo, phi):
                                     prev.append((plo, phi))
-                                    todo.append((outcome[1], 0.0, dd, [(plo, phi)]))
+                                    todo.append((outcome[1], 0.0, dd, [(plo, phi)], 0.0))
                     ivs = _normalise(cont)
                 y, vy = y_new, vy_new
                 self.stats["steps"] += 1

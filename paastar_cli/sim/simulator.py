@@ -12,7 +12,8 @@ are the keyboard) and ``jump`` (pressed or not), and does, in this order:
    in what the model allows the input to do (no reversal), not in the simulator.
 2. A grounded agent that presses jump gets ``vy = -jump_speed`` and leaves the ground. A
    variable jump's press carries the take-off speed (``jump`` a number of cells/s, clamped
-   to ``[jump_speed_min, jump_speed]``).
+   to ``[jump_speed_min, jump_speed]``). With ``coyote_time`` c, so does an agent that
+   walked off a ledge (not one that jumped) at most c seconds ago — one jump per air time.
 3. x-move by ``vx * dt``, swept against the cells beside the box: a solid cell stops it
    flush against the cell (*wall stop*), a hazard kills it, one-way cells do not block.
 4. Grounded: if nothing is under the box any more it leaves the ground (walked off a
@@ -64,6 +65,9 @@ class SimState:
     alive: bool = True
     t: float = 0.0
     steps: int = 0
+    # coyote time: until when (simulated seconds) a jump may still start after walking off
+    # a ledge; -inf once it jumped, or on the ground
+    coyote_until: float = -math.inf
 
     def copy(self) -> SimState:
         """An independent copy (steps mutate states in place)."""
@@ -113,7 +117,8 @@ class Simulator:
         move = -1.0 if move < -1.0 else 1.0 if move > 1.0 else float(move)
         if s.grounded or p.air_control != "none":
             s.vx = move * p.run_speed
-        if jump and s.grounded:
+        if jump and (s.grounded or s.t <= s.coyote_until + 1e-9):
+            s.coyote_until = -math.inf
             speed = p.jump_speed
             if jump is not True:
                 lo = p.jump_speed if p.jump_speed_min is None else p.jump_speed_min
@@ -134,6 +139,8 @@ class Simulator:
                 elif sup not in (SOLID, ONE_WAY):
                     s.grounded = False
                     s.vy = 0.0
+                    if p.coyote_time > 0:  # walked off: a jump may still start for a while
+                        s.coyote_until = s.t + dt + p.coyote_time
                     ev.append(Event("leave", s.t + dt, s.x, s.y))
             else:
                 dy, s.vy = fall_step(s.vy, dt, p.gravity, p.max_fall_speed)
@@ -212,6 +219,7 @@ class Simulator:
                     ev.append(Event("hazard", s.t + self.dt, s.x, s.y, (c, j)))
                 else:
                     s.grounded = True
+                    s.coyote_until = -math.inf
                     ev.append(Event("land", s.t + self.dt, s.x, s.y, (c, j)))
                 return
             j += 1

@@ -178,3 +178,23 @@ def test_mid_air_spawn_with_a_region_goal_agrees(mode: str) -> None:
     pair = check_level(problem, level.spawn, row, engine="pairwise")
     assert _summary(fast) == _summary(pair) and fast.goal_status == "reachable"
     assert [(ps.platform.label, ps.softlock) for ps in fast.platforms] == [("0..4,3", False), ("5..9,7", True)]
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+@pytest.mark.parametrize("factor", [1, 2])
+def test_coyote_time_fast_equals_pairwise_and_batch_equals_scalar(path: Path, factor: int) -> None:
+    """Coyote time (exact mode only) adds late jumps off every ledge: the ground graph's two
+    builders and the two engines still agree, on every example and at factor 2."""
+    from paastar_cli.search.chains import EXACT
+
+    level = load_level(path)
+    physics = resolve_profile(coyote_time=0.1)
+    problem = Problem(level, physics, factor=factor, chains=EXACT, top="open")
+    a, b = jumpgraph.build_scalar(problem), jumpgraph.build_batch(problem)
+    assert a.edge_set() == b.edge_set()
+    plain = jumpgraph.build_scalar(Problem(level, resolve_profile(), factor=factor, chains=EXACT, top="open"))
+    assert plain.edge_set() < a.edge_set()  # a late jump only adds edges, and here it does
+    runs = [
+        check_level(problem, level.spawn, level.goal, all_pairs=True, engine=e) for e in ("fast", "pairwise")
+    ]
+    assert _summary(runs[0]) == _summary(runs[1])

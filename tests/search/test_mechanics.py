@@ -30,6 +30,9 @@ MECHANICS = {
     "air-none": ({"air_control": "none"}, "solid"),
     "max-fall-speed": ({"max_fall_speed": 12.0}, "solid"),
     "top-open": ({}, "open"),
+    # coyote time (exact mode only: the paper's arcs have none), with and without the others
+    "coyote": ({"coyote_time": 0.1}, "solid"),
+    "coyote-all": ({"coyote_time": 0.08, "jump_speed_min": LOW, "air_control": "full"}, "open"),
     "all": ({"jump_speed_min": LOW, "air_control": "full", "max_fall_speed": 14.0}, "open"),
 }
 PROFILES = [(4.0, 6.0), (3.5, 6.5), (5.0, 5.0)]
@@ -52,6 +55,8 @@ def pairs(problem: Problem) -> set:
 @pytest.mark.parametrize("mechanic", sorted(MECHANICS))
 @pytest.mark.parametrize("chains", [EXACT, PAPER], ids=["exact", "paper"])
 def test_batch_and_scalar_graphs_are_identical(mechanic, chains):
+    if mechanic.startswith("coyote") and chains is PAPER:
+        pytest.skip("coyote time needs --trajectory exact (Problem refuses it in paper mode)")
     for i in range(3):
         level, physics, agent, bottom, top = case(i, mechanic)
 

@@ -65,6 +65,11 @@ def reach(physics: PhysicsProfile, dx: int, dy: int, v0y: float) -> Reject | Non
     times = physics.times_at_drop(v0y, float(dy))
     assert times is not None  # guaranteed by the height test above
     run = float(adjusted_run(dx, v0y))
+    if v0y < 0 and physics.coyote_time > 0:
+        # A coyote jump starts up to 1 + v0x c cells out (off the ledge, then up to c s of
+        # the walk-off) and lower, which only shortens its time to any height: a bound
+        # that keeps every arc the exact filter's coyote jumps can fly.
+        run = max(run - 1.0 - physics.run_speed * physics.coyote_time, 0.0)
     covered = physics.run_speed * times[1]
     if run > covered + EPS:
         where = "above" if dy < 0 else "below" if dy > 0 else "level with"

@@ -284,7 +284,53 @@ class _Exact:
                 while pieces:
                     level, t0, v, piece = pieces.pop()
                     self._piece(level, t0, v, piece, dd, gx, gy, cells, near, pieces)
+            if v0y < 0 and p.coyote_time > 0 and self.is_ground(gx, gy) and not self.hang[gy][gx]:
+                self._coyote(gx, gy, -v0y, d, cells, near)
         return cells, near
+
+    def _coyote(self, gx: int, gy: int, speed: float, d: int, cells, near) -> None:
+        """Coyote time: the jump (take-off speed ``speed``) started ``tau`` seconds after
+        walking off the ledge at ``(gx, gy)``, for each ``tau`` of ``coyote_delays``. The
+        walk-off is flown as a fall (its x set grows, it narrows at each row it passes and
+        the part over ground lands) until ``tau``; from the bottom edge's height then, the
+        rise back to the row's grid line is one more stretch of the same band, and from that
+        line on it is a rising piece like any jump's."""
+        p = self.physics
+        g, v0x = p.gravity, self._v0x
+        for side in ((1, -1) if d == 0 else (d,)):
+            x0 = gx + side
+            if not (self.is_valid(x0, gy) and not self.is_ground(x0, gy)):
+                continue
+            for tau in p.coyote_delays:
+                ivs: list[Interval] = [(float(x0), float(x0))]
+                prev = None  # (time, band runs, row) of the stretch being flown
+                for t, row, _phase in self._instants(gy, 0.0, 0.0):
+                    if t > tau:
+                        break
+                    if prev is not None:
+                        ivs = _expand(ivs, prev[1], v0x * (t - prev[0]), d, self._shift)
+                    ivs = _merge(self.down_runs(row).intersect(ivs))  # the rest has landed
+                    if not ivs:
+                        break
+                    prev = (t, self.pair_runs(row), row)
+                if not ivs or prev is None:
+                    continue
+                ivs = _expand(ivs, prev[1], v0x * (tau - prev[0]), d, self._shift)
+                row = prev[2]
+                off = gy + p.fall_distance(tau) - row  # the bottom edge is this far below row
+                disc = speed * speed - 2.0 * g * off
+                if disc <= 0.0:
+                    continue  # never rises back to the line: a fall, which the walk-off has
+                t1 = (speed - math.sqrt(disc)) / g
+                ivs = _expand(ivs, prev[1], v0x * t1, d, self._shift)
+                for lo, hi in ivs:  # the stretch before and after the press, rows row, row + 1
+                    for c in range(math.floor(lo - 1 + EPS) + 1, math.ceil(hi + 1 - EPS)):
+                        near.add((c - gx, row - gy))
+                        near.add((c - gx, row + 1 - gy))
+                pieces = [(row, tau + t1, -math.sqrt(disc), ivs)]
+                while pieces:
+                    level, t0, v, piece = pieces.pop()
+                    self._piece(level, t0, v, piece, d, gx, gy, cells, near, pieces)
 
     _shift = False
 
