@@ -190,3 +190,29 @@ def test_bad_profile_lists_in_the_configuration_and_on_the_command_line(cli, tmp
     (tmp_path / "paastar.toml").write_text(PROFILES)
     r = cli("check", level, "--profile", "big", "--profile", "big")
     assert r.exit_code == EXIT_ERROR and "named twice" in r.stderr
+
+
+# The examples' verdicts under the default profile, as they were before profiles could be
+# repeated and coyote time was modelled (issue 10): neither may change a default result.
+EXAMPLE_VERDICTS = {
+    "clean.txt": ("reachable", 0, 0, []),
+    "detour.txt": ("reachable", 0, 0, []),
+    "softlock_pit.txt": ("reachable", 0, 1, ["PAA002"]),
+    "too_high.txt": ("unreachable", 2, 0, ["PAA001", "PAA003", "PAA003", "PAA004"]),
+    "unreachable_platform.txt": ("reachable", 2, 0, ["PAA003", "PAA004"]),
+}
+
+
+def test_the_examples_default_verdicts_are_unchanged(cli) -> None:
+    files = sorted(EXAMPLES.glob("*.txt"))
+    assert [f.name for f in files] == sorted(EXAMPLE_VERDICTS)
+    for args in ((), ("--coyote-time", "0")):
+        doc, _ = _json(cli, *files, *args)
+        got = {
+            Path(f["path"]).name: (
+                f["goal_status"], len(f["unreachable_ledges"]), len(f["softlocks"]),
+                sorted(x["rule"] for x in f["findings"]),
+            )
+            for f in doc["files"]
+        }
+        assert got == EXAMPLE_VERDICTS, args

@@ -65,22 +65,25 @@ def reach(physics: PhysicsProfile, dx: int, dy: int, v0y: float) -> Reject | Non
     times = physics.times_at_drop(v0y, float(dy))
     assert times is not None  # guaranteed by the height test above
     run = float(adjusted_run(dx, v0y))
+    late = 0.0
     if v0y < 0 and physics.coyote_time > 0:
         # A coyote jump starts up to 1 + v0x c cells out (off the ledge, then up to c s of
         # the walk-off) and lower, which only shortens its time to any height: a bound
         # that keeps every arc the exact filter's coyote jumps can fly.
-        run = max(run - 1.0 - physics.run_speed * physics.coyote_time, 0.0)
+        late = 1.0 + physics.run_speed * physics.coyote_time
     covered = physics.run_speed * times[1]
-    if run > covered + EPS:
+    if run > covered + late + EPS:
         where = "above" if dy < 0 else "below" if dy > 0 else "level with"
         return Reject(
             "needs {need:.1f} cells of horizontal travel, a {kind} covers {covered:.1f} "
-            "by the time it is {height:.1f} cells {where} the take-off",
+            "by the time it is {height:.1f} cells {where} the take-off"
+            + (" (a late jump off the ledge at most {late:.1f} more)" if late else ""),
             need=run,
             covered=covered,
             height=float(abs(dy)),
             where=where,
             kind="jump" if v0y < 0 else "fall",
+            **({"late": late} if late else {}),
         )
     return None
 
