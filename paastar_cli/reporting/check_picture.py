@@ -290,7 +290,9 @@ def check_canvas(
         )
     return finish_picture(
         canvas,
-        [report.source or "<level>", check_summary(report)],
+        # a run under several profiles: each picture says whose it is
+        [(report.source or "<level>") + (f", profile {report.profile}" if getattr(report, "profile", None) else ""),
+         check_summary(report)],
         _check_legend_entries(level, report, stats, len([e for e in shown if e.route])),
         _draw_swatch,
         stats.captions,
