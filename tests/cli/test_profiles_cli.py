@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
+
 from paastar_cli.exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_OK
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -216,3 +218,20 @@ def test_the_examples_default_verdicts_are_unchanged(cli) -> None:
             for f in doc["files"]
         }
         assert got == EXAMPLE_VERDICTS, args
+
+
+def test_a_stepped_profile_composes_with_a_closed_form_one(cli) -> None:
+    """The profiles are resolved one by one, so a stepped built-in (``mario-ai-small``, its own
+    engine) runs beside a closed-form one. Runs once that profile is selectable with
+    ``--profile`` and its example level is in the tree (the stepped engine's branch)."""
+    from paastar_cli import presets
+
+    level = EXAMPLES / "mario-ai" / "gaps.txt"
+    if "mario-ai-small" not in presets.PROFILES or not level.exists():
+        pytest.skip("mario-ai-small is not selectable with --profile in this tree yet")
+    doc, code = _json(cli, level, "--profile", "smb-small-mario", "--profile", "mario-ai-small")
+    assert code == EXIT_OK
+    assert [(f["profile"], f["engine"]) for f in doc["files"]] == [
+        ("smb-small-mario", "fast"), ("mario-ai-small", "stepped"),
+    ]
+    assert all(f["goal_status"] == "reachable" for f in doc["files"])
