@@ -50,6 +50,18 @@ Mechanics beyond the paper's (issue 10), each a setting with a unit, its default
   At most :data:`MAX_COYOTE_TIME`. It needs ``--trajectory exact`` (the paper's grid-line
   arcs have no such jump: an error in paper mode, never silently ignored).
 
+* ``run_acceleration`` (cells/s², unset = instant top speed, the paper's): on the ground the
+  agent speeds up from rest at this rate to the run speed (it may stop at once). A jump,
+  or a walk-off, leaves at most at the speed its run-up gives, ``min(v0x, sqrt(2 a s))``,
+  where the run-up ``s`` is the flat ground behind the take-off: the cells of its row's
+  run of ground positions from the far end to the take-off (the agent can always walk
+  back there first); speed carried in from a landing is not counted. Under ``steer`` and
+  ``none`` the air speed never exceeds the take-off speed (a jump from a short run-up is
+  shorter); under ``full`` the air speed changes at once (no air acceleration is
+  modelled), so the run-up does not limit it. Unset by default: most of paastar's
+  profiles, and the paper's model, run at top speed at once. It needs ``--trajectory
+  exact`` (an error in paper mode).
+
 Units: speeds in cells/s, accelerations in cells/s², times in seconds.
 """
 
@@ -92,6 +104,7 @@ class PhysicsProfile:
     air_control: str = DEFAULT_AIR_CONTROL  # none | steer | full
     max_fall_speed: float | None = None  # cells / s; None: no terminal velocity
     coyote_time: float = 0.0  # s
+    run_acceleration: float | None = None  # cells / s^2; None: instant top speed
     # the variable jump's apexes are tried every ``apex_step`` cells (whole cells of the
     # level file: ``scaled`` keeps the step in file cells, so a finer --factor does not
     # multiply the jumps tried)
@@ -105,7 +118,7 @@ class PhysicsProfile:
         problem = derived_error(self.gravity, self.run_speed, self.jump_speed)
         if problem is not None:
             raise ValueError(problem)
-        for name in ("jump_speed_min", "max_fall_speed"):
+        for name in ("jump_speed_min", "max_fall_speed", "run_acceleration"):
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number of cells/s, got {value!r}")
@@ -218,6 +231,19 @@ class PhysicsProfile:
             out.append(c)  # the end of the window (a longer window only adds instants)
         return tuple(out)
 
+    def run_up_speed(self, cells: float) -> float:
+        """The horizontal speed after a run-up of ``cells`` from rest (cells/s): the run
+        speed without ``run_acceleration``.
+
+        >>> p = PhysicsProfile(50.0, 8.0, 20.0, run_acceleration=32.0)
+        >>> p.run_up_speed(0.25), p.run_up_speed(1.0), p.run_up_speed(5.0)
+        (4.0, 8.0, 8.0)
+        """
+        a = self.run_acceleration
+        if a is None:
+            return self.run_speed
+        return min(self.run_speed, math.sqrt(2.0 * a * max(cells, 0.0)))
+
     def fall_distance(self, t: float) -> float:
         """Cells fallen from rest in ``t`` seconds (terminal velocity included)."""
         g, vmax = self.gravity, self.max_fall_speed
@@ -241,6 +267,7 @@ class PhysicsProfile:
             air_control=self.air_control,
             max_fall_speed=None if self.max_fall_speed is None else self.max_fall_speed * factor,
             coyote_time=self.coyote_time,
+            run_acceleration=None if self.run_acceleration is None else self.run_acceleration * factor,
             apex_step=self.apex_step * factor,
         )
 
@@ -310,6 +337,8 @@ class PhysicsProfile:
             extra += f", max fall speed {self.max_fall_speed:.3g} cells/s"
         if self.coyote_time:
             extra += f", coyote time {self.coyote_time:g} s"
+        if self.run_acceleration is not None:
+            extra += f", run acceleration {self.run_acceleration:g} cells/s²"
         return (
             f"jump height {self.jump_height:.2f} cells, jump distance "
             f"{self.jump_distance:.2f} cells (g {self.gravity:g} cells/s², run "
@@ -327,6 +356,7 @@ def resolve_profile(
     air_control: str | None = None,
     max_fall_speed: float | None = None,
     coyote_time: float | None = None,
+    run_acceleration: float | None = None,
 ) -> PhysicsProfile:
     """Combine the designer flags and the advanced flags into one profile.
 
@@ -375,6 +405,7 @@ def resolve_profile(
         air_control=DEFAULT_AIR_CONTROL if air_control is None else air_control,
         max_fall_speed=max_fall_speed,
         coyote_time=0.0 if coyote_time is None else coyote_time,
+        run_acceleration=run_acceleration,
     )
 
 

@@ -35,6 +35,7 @@ from .common import (
     MaxStates,
     NoConfig,
     Profile,
+    RunAcceleration,
     RunSpeed,
     TileSize,
     Top,
@@ -99,6 +100,7 @@ def bench(
     air_control: AirControl = None,
     max_fall_speed: MaxFallSpeed = None,
     coyote_time: CoyoteTime = None,
+    run_acceleration: RunAcceleration = None,
     tile_size: TileSize = None,
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     config: ConfigFileOpt = None,
@@ -134,6 +136,7 @@ def bench(
             "jump_speed": jump_speed, "bottom": bottom, "tile_size": tile_size,
             "top": top, "jump_height_min": jump_height_min, "air_control": air_control,
             "max_fall_speed": max_fall_speed, "coyote_time": coyote_time,
+            "run_acceleration": run_acceleration,
         }
         command_line(**flags)  # the shared options, checked once before any file is read
         settings_for = resolver(config, no_config)
@@ -147,7 +150,7 @@ def bench(
                 # terminal velocity, the map's top edge a ceiling (issue 10 keeps it reproducible)
                 file_flags.update(
                     jump_height_min=file_flags["jump_height"], air_control="steer",
-                    max_fall_speed="none", coyote_time=0.0, top="solid",
+                    max_fall_speed="none", coyote_time=0.0, run_acceleration="none", top="solid",
                 )
             settings = settings_for.resolve(f, command_line(**file_flags))
             level = load_configured(f, settings)

@@ -135,6 +135,14 @@ CoyoteTime = Annotated[
         help="Seconds a jump may still start after walking off a ledge (coyote time; needs --trajectory exact) [default: 0].",
     ),
 ]
+RunAcceleration = Annotated[
+    float | None,
+    typer.Option(
+        "--run-acceleration",
+        show_default=False,
+        help="Cells/s² the agent speeds up at on the ground: a jump from a short run-up is shorter (needs --trajectory exact) [default: none, instant top speed].",
+    ),
+]
 ClimbSpeed = Annotated[
     float | None,
     typer.Option(
@@ -297,7 +305,7 @@ def build_problem(
 SHARED_OPTIONS = (
     "profile", "legend", "agent", "jump_height", "jump_distance", "gravity", "run_speed",
     "jump_speed", "factor", "bottom", "tile_size",
-    "top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time",
+    "top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time", "run_acceleration",
 )
 # The moves' settings (search/moves.py): commands without them pass None (not given).
 MOVE_OPTIONS = ("climb_speed", "drop_through", "wrap", "spring_height")
@@ -353,7 +361,7 @@ def command_line(
         from ..config.schema import FLAGS as _FLAGS
         from ..config.schema import check_physics_value
 
-        for key in ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time"):
+        for key in ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time", "run_acceleration"):
             if physics.get(key) is not None:
                 try:
                     check_physics_value(key, physics[key])

@@ -77,7 +77,7 @@ class CommandLine:
         )
 
 
-_MECHANIC_KEYS = ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time")
+_MECHANIC_KEYS = ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time", "run_acceleration")
 
 
 class _Physics:
@@ -125,6 +125,7 @@ class Settings:
             air_control=v("air_control"),
             max_fall_speed=v("max_fall_speed"),
             coyote_time=v("coyote_time"),
+            run_acceleration=v("run_acceleration"),
         )
 
     @property

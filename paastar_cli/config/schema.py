@@ -35,6 +35,7 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     air_control = "steer"             # none | steer | full
     max_fall_speed = "none"           # cells/s, or "none"
     coyote_time = 0.0                 # s a jump may start after walking off a ledge
+    run_acceleration = "none"         # cells/s² on the ground ("none": instant top speed)
     climb_speed = 4.0                 # cells/s up and down a ladder (the simulator's clock)
     drop_through = false              # down + jump falls through a one-way platform
     spring_height = 7.0               # cells a spring tile throws the agent up
@@ -138,6 +139,7 @@ PHYSICS_KEYS = (
     "air_control",
     "max_fall_speed",
     "coyote_time",
+    "run_acceleration",
     "top",
     *MOVE_KEYS,
 )
@@ -157,6 +159,7 @@ PHYSICS_DEFAULTS: dict[str, Any] = {
     "air_control": DEFAULT_AIR_CONTROL,
     "max_fall_speed": None,  # no terminal velocity (the paper's parabola)
     "coyote_time": 0.0,
+    "run_acceleration": None,  # instant top speed (the paper's)
     # The rows above a level are sky, as in most platformers (Super Mario Bros. among them);
     # a level that wants a ceiling draws it, or says top = "solid" (the paper's reading).
     "top": TopEdge.OPEN,
@@ -273,6 +276,10 @@ def check_physics_value(key: str, value: Any) -> Any:
         if value is None or value == "none":
             return None
         return _positive(value, "cells/s")
+    if key == "run_acceleration":
+        if value is None or value == "none":
+            return None
+        return _positive(value, "cells/s²")
     if key == "coyote_time":
         if (
             isinstance(value, bool)

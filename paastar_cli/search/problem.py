@@ -136,11 +136,12 @@ class Problem:
             raise UsageError(f"--factor must be a whole number >= 1, got {factor}")
         if bottom not in BottomEdge.ALL:
             raise UsageError(f"--bottom must be one of {', '.join(BottomEdge.ALL)}, got {bottom!r}")
-        if physics.coyote_time > 0 and not any(
-            f.id == "jump-trajectory-exact" for chain in chains.chains for f in chain
-        ):
-            # the paper's grid-line arcs have no late jump: refused, never silently ignored
+        exact = any(f.id == "jump-trajectory-exact" for chain in chains.chains for f in chain)
+        # the paper's grid-line arcs have no late jump and no run-up: refused, never ignored
+        if physics.coyote_time > 0 and not exact:
             raise UsageError("--coyote-time needs --trajectory exact (the paper's arcs have no coyote jump)")
+        if physics.run_acceleration is not None and not exact:
+            raise UsageError("--run-acceleration needs --trajectory exact (the paper's arcs have no run-up)")
         self.level = level
         self.physics = physics
         self.agent = agent

@@ -281,6 +281,34 @@ class Replayer:
                 return "timed out walking"
         return None
 
+    def run_up(self, s: SimState, x: int, side: int, off: bool = False) -> str | None:
+        """``run_acceleration``: walk back to the far end of the platform behind column ``x``
+        (away from ``side``), then run toward ``side`` at full input and stop stepping at the
+        first step that starts at or past ``x`` (``off``: at the step that leaves the ledge),
+        so the agent takes off with all the speed its run-up gives. None on success."""
+        sim = self.sim
+        row = round(s.y) - 1
+        p = self.platform_at((x, row))
+        back = x if p is None else (p.x0 if side > 0 else p.x1)
+        why = self.walk_to(s, back)
+        if why is not None:
+            return why
+        t_end = s.t + 60.0
+        while (s.x - x) * side < -1e-9 or off:
+            if not s.grounded:
+                return None if off else f"walked off the ground at {self.describe_cell(s)}"
+            ev = sim.step(s, float(side), False)
+            self.inputs.append((float(side), False))
+            self._record(s)
+            for e in ev:
+                if e.kind in ("hazard", "pit"):
+                    return _death(e, self)
+                if e.kind == "wall":
+                    return f"blocked at {self.describe_cell(s)} running toward column {x // self.factor}"
+            if s.t > t_end:
+                return "timed out running"
+        return None
+
     # air times
     def fly(
         self, s: SimState, air: Air, policy, delay: float | None = None
@@ -332,18 +360,30 @@ class Replayer:
                 break
         return st, events, traj, inputs
 
-    def attempts(self, air: Air):
+    def run_up_fractions(self, s: SimState) -> list[float]:
+        """Ballistic with ``run_acceleration``: the model's take-off speeds are eighths of the
+        run-up's speed (at the take-off, and one cell on for a walk-off), as fractions of
+        the run speed."""
+        p = self.sim.physics
+        if p.run_acceleration is None or p.air_control != "none":
+            return []
+        v0x = p.run_speed
+        caps = {abs(s.vx), min(v0x, math.sqrt(s.vx * s.vx + 2.0 * p.run_acceleration))}
+        return sorted({c / v0x * k / BALLISTIC_SPEEDS for c in caps for k in range(BALLISTIC_SPEEDS + 1)}, reverse=True)
+
+    def attempts(self, air: Air, fractions: list[float] | None = None):
         """``(name, policy, delay)``: the strategies of :meth:`strategies`, and with coyote
         time (a jump) each again pressed at each of the search's late instants — first for
         a coyote jump of the path, after the plain jump otherwise (the search's jump from a
         ledge includes the late ones)."""
         p = self.sim.physics
         late = () if air.kind != "jump" else p.coyote_delays
-        plain = [(name, policy, None) for name, policy in self.strategies(air)]
+        extra = [("run-up", self.even_policy(air, f)) for f in fractions or ()]
+        plain = [(name, policy, None) for name, policy in [*extra, *self.strategies(air)]]
         coyote = [
             (f"coyote {delay:g} s {name}", policy, delay)
             for delay in late
-            for name, policy in self.strategies(air)
+            for name, policy in [*extra, *self.strategies(air)]
         ]
         yield from (coyote + plain) if air.coyote else (plain + coyote)
 
@@ -532,17 +572,26 @@ class Replayer:
                 continue
             air = item
             gx, _gy = air.take_off
+            first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
+            side = _sign(first.x - gx) or _sign(air.landing[0] - gx) or 1
+            # run_acceleration: the air speed is what the run-up gives (steer, none)
+            run_up = sim.physics.run_acceleration is not None and sim.physics.air_control != "full"
             if air.kind == "jump":
-                why = self.walk_to(s, gx)
+                why = self.run_up(s, gx, side) if run_up else self.walk_to(s, gx)
                 if why is not None:
                     return fail(why)
             elif air.kind == "fall":
-                first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
-                side = _sign(first.x - gx) or 1
-                why = self.walk_to(s, gx)
-                if why is None and sim.physics.air_control != "none":
-                    # (ballistic: the walk-off speed is the air speed, so the policy walks it)
-                    why = self.walk_to(s, gx + side)
+                if run_up and sim.physics.air_control == "none":
+                    # ballistic: the walk-off speed is the air speed, a fraction of what the
+                    # run-up gives; the policy walks it off (fractions: strategies())
+                    why = self.run_up(s, gx, side)
+                elif run_up:
+                    why = self.run_up(s, gx, side, off=True)
+                else:
+                    why = self.walk_to(s, gx)
+                    if why is None and sim.physics.air_control != "none":
+                        # (ballistic: the walk-off speed is the air speed, so the policy walks it)
+                        why = self.walk_to(s, gx + side)
                 if why is not None:
                     return fail(why)
             report = JumpReplay(
@@ -551,7 +600,7 @@ class Replayer:
             jumps.append(report)
             tracked = None
             edge = None  # the first landing that overhangs the edge, kept if none is aligned
-            for name, policy, delay in self.attempts(air):
+            for name, policy, delay in self.attempts(air, self.run_up_fractions(s)):
                 st, events, traj, ins = self.fly(s, air, policy, delay)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
                 if tracked is None:

@@ -9,7 +9,10 @@ are the keyboard) and ``jump`` (pressed or not), and does, in this order:
 1. ``vx = move * v0x`` — the horizontal speed is instant, no acceleration (as in the model:
    uniform motion at up to ``v0x``). With ``air_control = "none"`` an airborne agent keeps
    the ``vx`` it had when it left the ground (ballistic); ``steer`` and ``full`` differ only
-   in what the model allows the input to do (no reversal), not in the simulator.
+   in what the model allows the input to do (no reversal), not in the simulator. With
+   ``run_acceleration`` a, a grounded agent's speed toward ``move * v0x`` grows by at most
+   ``a dt`` a step (it slows down or turns at once), and under ``steer`` an airborne one
+   moves at ``move`` times the speed it left the ground with (``full``: ``move * v0x``).
 2. A grounded agent that presses jump gets ``vy = -jump_speed`` and leaves the ground. A
    variable jump's press carries the take-off speed (``jump`` a number of cells/s, clamped
    to ``[jump_speed_min, jump_speed]``). With ``coyote_time`` c, so does an agent that
@@ -68,6 +71,8 @@ class SimState:
     # coyote time: until when (simulated seconds) a jump may still start after walking off
     # a ledge; -inf once it jumped, or on the ground
     coyote_until: float = -math.inf
+    # run_acceleration: the horizontal speed it left the ground with (steer's air speed cap)
+    air_cap: float = math.inf
 
     def copy(self) -> SimState:
         """An independent copy (steps mutate states in place)."""
@@ -115,7 +120,18 @@ class Simulator:
         w, _h = self.agent
         p, dt, world = self.physics, self.dt, self.world
         move = -1.0 if move < -1.0 else 1.0 if move > 1.0 else float(move)
-        if s.grounded or p.air_control != "none":
+        if p.run_acceleration is None:
+            if s.grounded or p.air_control != "none":
+                s.vx = move * p.run_speed
+        elif s.grounded:
+            target = move * p.run_speed
+            if target * s.vx <= 0 or abs(target) <= abs(s.vx):
+                s.vx = target  # slows down or turns at once
+            else:
+                s.vx = math.copysign(min(abs(target), abs(s.vx) + p.run_acceleration * dt), target)
+        elif p.air_control == "steer":
+            s.vx = move * min(p.run_speed, s.air_cap)
+        elif p.air_control == "full":
             s.vx = move * p.run_speed
         if jump and (s.grounded or s.t <= s.coyote_until + 1e-9):
             s.coyote_until = -math.inf
@@ -124,6 +140,8 @@ class Simulator:
                 lo = p.jump_speed if p.jump_speed_min is None else p.jump_speed_min
                 speed = min(max(float(jump), lo), p.jump_speed)
             s.vy = -speed
+            if s.grounded:
+                s.air_cap = abs(s.vx)
             s.grounded = False
             ev.append(Event("jump", s.t, s.x, s.y))
         # x-move, swept against the columns beside the box
@@ -139,6 +157,7 @@ class Simulator:
                 elif sup not in (SOLID, ONE_WAY):
                     s.grounded = False
                     s.vy = 0.0
+                    s.air_cap = abs(s.vx)
                     if p.coyote_time > 0:  # walked off: a jump may still start for a while
                         s.coyote_until = s.t + dt + p.coyote_time
                     ev.append(Event("leave", s.t + dt, s.x, s.y))

@@ -33,6 +33,10 @@ MECHANICS = {
     # coyote time (exact mode only: the paper's arcs have none), with and without the others
     "coyote": ({"coyote_time": 0.1}, "solid"),
     "coyote-all": ({"coyote_time": 0.08, "jump_speed_min": LOW, "air_control": "full"}, "open"),
+    # run acceleration (exact mode only); the ground truth runs at top speed at once, so for
+    # it the truth test is a bound, and the replay (which runs up) is the real check
+    "run-acceleration": ({"run_acceleration": 15.0}, "solid"),
+    "run-acceleration-none": ({"run_acceleration": 20.0, "air_control": "none", "coyote_time": 0.05}, "solid"),
     "all": ({"jump_speed_min": LOW, "air_control": "full", "max_fall_speed": 14.0}, "open"),
 }
 PROFILES = [(4.0, 6.0), (3.5, 6.5), (5.0, 5.0)]
@@ -55,8 +59,8 @@ def pairs(problem: Problem) -> set:
 @pytest.mark.parametrize("mechanic", sorted(MECHANICS))
 @pytest.mark.parametrize("chains", [EXACT, PAPER], ids=["exact", "paper"])
 def test_batch_and_scalar_graphs_are_identical(mechanic, chains):
-    if mechanic.startswith("coyote") and chains is PAPER:
-        pytest.skip("coyote time needs --trajectory exact (Problem refuses it in paper mode)")
+    if mechanic.startswith(("coyote", "run-")) and chains is PAPER:
+        pytest.skip("coyote time and run acceleration need --trajectory exact (Problem refuses them in paper mode)")
     for i in range(3):
         level, physics, agent, bottom, top = case(i, mechanic)
 

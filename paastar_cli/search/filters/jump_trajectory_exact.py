@@ -256,13 +256,20 @@ class _Exact:
         # The horizontal motion: ``steer`` (any speed up to v0x, one way: the x set grows
         # toward the air direction ``d``), ``full`` (either way: it grows both ways, d = 0),
         # ``none`` (a constant take-off speed: the x set shifts, once per speed tried).
+        # ``run_acceleration``: under steer and none the air speed is at most the take-off
+        # speed, which the run-up behind the take-off gives (a walk-off has one cell more).
+        caps = {1: top, -1: top}
+        if p.run_acceleration is not None and run_speed is None and p.air_control != "full":
+            if self.is_ground(gx, gy) and not self.hang[gy][gx]:
+                extra = 0 if v0y < 0 else 1
+                caps = {d: p.run_up_speed(self.run_up(gx, gy, d) + extra) for d in (1, -1)}
         if p.air_control == "none":
             self._shift = True
             n = BALLISTIC_SPEEDS
-            plans = [(d, top * k / n) for d in (1, -1) for k in range(n, -1, -1)]
+            plans = [(d, caps[d] * k / n) for d in (1, -1) for k in range(n, -1, -1)]
         else:
             self._shift = False
-            plans = [(d, top) for d in ((0,) if p.air_control == "full" else (1, -1))]
+            plans = [(d, caps[d] if d else top) for d in ((0,) if p.air_control == "full" else (1, -1))]
         for d, speed in plans:
             self._v0x = speed
             starts: list[tuple[int, list[Interval]]] = []
@@ -333,6 +340,14 @@ class _Exact:
                     self._piece(level, t0, v, piece, d, gx, gy, cells, near, pieces)
 
     _shift = False
+
+    def run_up(self, gx: int, gy: int, d: int) -> int:
+        """Cells of flat run-up behind ``(gx, gy)`` for an air time toward ``d``: from the far
+        end of the row's run of (supported) ground positions containing it, to it."""
+        x = gx
+        while self.is_ground(x - d, gy) and not self.hang[gy][x - d]:
+            x -= d
+        return abs(gx - x)
 
     def _instants(self, level: int, t0: float, v: float):
         """(time, row, phase) of every grid-line instant from ``level`` on: phase "up" when
