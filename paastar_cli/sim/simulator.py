@@ -125,8 +125,10 @@ class Simulator:
                 s.vx = move * p.run_speed
         elif s.grounded:
             target = move * p.run_speed
-            if target * s.vx <= 0 or abs(target) <= abs(s.vx):
-                s.vx = target  # slows down or turns at once
+            if target * s.vx < 0:  # turning: it stops, then speeds up the other way
+                s.vx = 0.0
+            if abs(target) <= abs(s.vx):
+                s.vx = target  # slows down or stops at once
             else:
                 s.vx = math.copysign(min(abs(target), abs(s.vx) + p.run_acceleration * dt), target)
         elif p.air_control == "steer":

@@ -182,18 +182,23 @@ def test_mid_air_spawn_with_a_region_goal_agrees(mode: str) -> None:
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
 @pytest.mark.parametrize("factor", [1, 2])
-def test_coyote_time_fast_equals_pairwise_and_batch_equals_scalar(path: Path, factor: int) -> None:
-    """Coyote time (exact mode only) adds late jumps off every ledge: the ground graph's two
-    builders and the two engines still agree, on every example and at factor 2."""
+@pytest.mark.parametrize("mechanic", ["coyote_time", "run_acceleration"])
+def test_late_jumps_and_run_ups_fast_equals_pairwise_and_batch_equals_scalar(path: Path, factor: int, mechanic: str) -> None:
+    """Coyote time adds late jumps off every ledge, run acceleration takes speed from short
+    run-ups (exact mode only): the ground graph's two builders and the two engines still
+    agree, on every example and at factor 2, and each mechanic really changes the graph."""
     from paastar_cli.search.chains import EXACT
 
     level = load_level(path)
-    physics = resolve_profile(coyote_time=0.1)
+    physics = resolve_profile(**{mechanic: 0.1 if mechanic == "coyote_time" else 6.0})
     problem = Problem(level, physics, factor=factor, chains=EXACT, top="open")
     a, b = jumpgraph.build_scalar(problem), jumpgraph.build_batch(problem)
     assert a.edge_set() == b.edge_set()
     plain = jumpgraph.build_scalar(Problem(level, resolve_profile(), factor=factor, chains=EXACT, top="open"))
-    assert plain.edge_set() < a.edge_set()  # a late jump only adds edges, and here it does
+    if mechanic == "coyote_time":
+        assert plain.edge_set() < a.edge_set()  # a late jump only adds edges, and here it does
+    else:
+        assert a.edge_set() < plain.edge_set()  # a short run-up only takes edges away
     runs = [
         check_level(problem, level.spawn, level.goal, all_pairs=True, engine=e) for e in ("fast", "pairwise")
     ]
