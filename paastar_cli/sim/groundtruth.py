@@ -58,6 +58,7 @@ from .world import EPS, World
 
 DELTA = 1e-7  # an open end of an x interval is stored this far inside its bound
 READINGS = ("strict", "lenient")
+RUN_UP_PART = 0.25  # run_acceleration: take-off intervals are cut in parts this long (cells)
 AIR_CONTROL = ("no-reverse", "free", "ballistic")
 _FROM_PROFILE = {"steer": "no-reverse", "full": "free", "none": "ballistic"}
 BALLISTIC_TRUTH = 16  # air_control "none": take-off speed fractions k / 16 tried
@@ -135,14 +136,18 @@ class GroundTruth:
             if self.air_control == "ballistic"
             else [None]
         )
+        phys = self.physics
+        accel = phys.run_acceleration if self.air_control != "free" else None
         for vj in self.jump_speeds():
             for d in dirs:
-                for f in fracs:
-                    self._fly(base, -vj, d, take_off, reading, landed, frac=f)
-        step = self.physics.run_speed * self.dt
+                for part, cap in self._run_ups(take_off[0], d, accel):
+                    for f in fracs:
+                        self._fly(base, -vj, d, [part], reading, landed, frac=f, cap=cap)
         for f in fracs:
-            sp = step if f is None else step * f
+            back = (p.x0, p.x1) if reading == "strict" else (p.lo, p.hi)
             if p.walk_right:
+                cap = self._cap(p.x1 + 1.0 - back[0], accel)
+                sp = min(phys.run_speed, cap) * self.dt * (1.0 if f is None else f)
                 hi = self._probe_x(p.x1 + 1.0, base, sp)
                 self._fly(
                     base,
@@ -153,8 +158,11 @@ class GroundTruth:
                     landed,
                     walked=True,
                     frac=f,
+                    cap=cap,
                 )
             if p.walk_left:
+                cap = self._cap(back[1] - (p.x0 - 1.0), accel)
+                sp = min(phys.run_speed, cap) * self.dt * (1.0 if f is None else f)
                 lo = self._probe_x(p.x0 - 1.0, base, -sp)
                 self._fly(
                     base,
@@ -165,10 +173,31 @@ class GroundTruth:
                     landed,
                     walked=True,
                     frac=f,
+                    cap=cap,
                 )
         landed.discard(p.index)
         cache[p.index] = landed
         return landed
+
+    def _cap(self, run: float, accel: float | None) -> float:
+        """The air speed cap after ``run`` cells of run-up from rest (``run_acceleration``:
+        ``sqrt(2 a s)`` and one more step of it, the press's), else unbounded."""
+        if accel is None:
+            return math.inf
+        return math.sqrt(2.0 * accel * max(run, 0.0)) + accel * self.dt
+
+    def _run_ups(self, interval: tuple[float, float], d: int, accel: float | None):
+        """The take-off interval with the air speed cap of each part: one part, uncapped,
+        without ``run_acceleration``; else parts of :data:`RUN_UP_PART` cells, each with the
+        cap of its far end's run-up from the platform's back end (a bound on every x in it)."""
+        lo, hi = interval
+        if accel is None or d == 0:
+            yield (lo, hi), math.inf
+            return
+        n = max(1, math.ceil((hi - lo) / RUN_UP_PART - 1e-9))
+        for k in range(n):
+            a, b = lo + (hi - lo) * k / n, lo + (hi - lo) * (k + 1) / n
+            yield (a, b), self._cap(b - lo if d > 0 else hi - a, accel)
 
     def jump_speeds(self) -> list[float]:
         """Take-off speeds tried: the model's, and every quarter-cell apex between."""
@@ -241,6 +270,7 @@ class GroundTruth:
         landed: set[int],
         walked: bool = False,
         frac: float | None = None,
+        cap: float = math.inf,
     ) -> None:
         """Every step of one air time: from height ``base`` (bottom edge) with vertical
         speed ``v``, air direction ``d`` (+1 right, -1 left, 0 either way), ``x`` in
@@ -249,7 +279,7 @@ class GroundTruth:
         ``d``, instead of anywhere up to it."""
         _sim, g, dt = self.sim, self.physics.gravity, self.dt
         vmax = self.physics.max_fall_speed
-        step = self.physics.run_speed * dt
+        step = min(self.physics.run_speed, cap) * dt  # run_acceleration: the take-off speed
         shift = 0.0 if frac is None else step * frac
         pit = self.world.bottom == "pit"
         height = self.world.height

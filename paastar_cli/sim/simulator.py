@@ -120,6 +120,7 @@ class Simulator:
         w, _h = self.agent
         p, dt, world = self.physics, self.dt, self.world
         move = -1.0 if move < -1.0 else 1.0 if move > 1.0 else float(move)
+        v_from = None  # speeding up on the ground: the speed the step starts from
         if p.run_acceleration is None:
             if s.grounded or p.air_control != "none":
                 s.vx = move * p.run_speed
@@ -130,6 +131,7 @@ class Simulator:
             if abs(target) <= abs(s.vx):
                 s.vx = target  # slows down or stops at once
             else:
+                v_from = s.vx
                 s.vx = math.copysign(min(abs(target), abs(s.vx) + p.run_acceleration * dt), target)
         elif p.air_control == "steer":
             s.vx = move * min(p.run_speed, s.air_cap)
@@ -146,8 +148,9 @@ class Simulator:
                 s.air_cap = abs(s.vx)
             s.grounded = False
             ev.append(Event("jump", s.t, s.x, s.y))
-        # x-move, swept against the columns beside the box
-        dx = s.vx * dt
+        # x-move, swept against the columns beside the box; speeding up on the ground it is
+        # the mean speed of the step (exact under constant acceleration: v^2 = 2 a d from rest)
+        dx = s.vx * dt if v_from is None else 0.5 * (v_from + s.vx) * dt
         if dx:
             self._move_x(s, dx, ev)
         if s.alive:
