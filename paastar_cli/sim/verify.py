@@ -127,8 +127,8 @@ class CheckVerification:
 
     replays: tuple[Replay, ...]
     skipped: int = 0  # paths not replayed because of ``limit``
-    # Paths not replayed because they use a move the simulator does not model yet (issue 11:
-    # ladders, drop-through, wrap-around maps), by move.
+    # Paths not replayed because they use a move the simulator does not model yet (air
+    # jumps, wall kicks and slides), by move.
     unsimulated: tuple[tuple[str, int], ...] = ()
 
     @property
@@ -164,25 +164,13 @@ class CheckVerification:
 
 
 def unsimulated_move(problem, result) -> str | None:
-    """The move of ``result``'s path the simulator does not model yet, or ``None``: a climb
-    (a state on a ladder position), a bounce off a spring, a drop through a one-way platform,
-    or any path on a map that wraps. Replaying such a path would report a failure the model does not have."""
-    if getattr(problem.ctx, "wrap", None) is not None:
-        return "wrap"
-    climb = getattr(problem.body, "climb", None)
-    states = result.fine_path
-    if climb is not None and climb.any() and any(climb[s[1], s[0]] for s in states):
-        return "ladder"
-    springs = getattr(problem.body, "spring_below", None)
-    if springs is not None and springs.any() and any(springs[s[1], s[0]] for s in states):
-        return "spring"
-    drop = any(f.id == "drop-through" for chain in problem.chains.chains for f in chain)
-    if drop:
-        below = problem.body.one_way_below
-        for a, b in zip(states, states[1:], strict=False):
-            if b[0] == a[0] and b[1] == a[1] + 1 and below[a[1], a[0]] and problem.ctx.is_ground(a[0], a[1]):
-                return "drop-through"
-    return None
+    """The move of ``result``'s path the simulator does not model yet, or ``None``: an air
+    jump, a wall kick or a wall slide (ladders, springs, drop-through and wrap are flown by
+    :mod:`paastar_cli.sim.moves`). Replaying such a path would report a failure the model
+    does not have."""
+    from .air_moves import air_move
+
+    return air_move(problem, result.fine_path)
 
 
 def verify_route(
