@@ -113,7 +113,10 @@ class BaseGraph:
         self.problem = problem
         self.watch = watch
         # A graph the caller built (the check's) is used when it watches the same cells.
-        if graph is not None and sorted(graph.watched) != _watch_flats(problem, watch):
+        # (Another engine's graph, a stepped profile's, is not the ground graph: not used.)
+        if graph is not None and (
+            not isinstance(graph, jumpgraph.GroundGraph) or sorted(graph.watched) != _watch_flats(problem, watch)
+        ):
             graph = None
         self._graph: jumpgraph.GroundGraph | None = graph
         self.usable = type(problem) is Problem and jumpgraph.batchable(problem)

@@ -221,3 +221,10 @@ def test_fix_honours_the_move_flags(cli, tmp_path) -> None:
     r = cli.expect(0, "fix", around, "--write", tmp_path / "a.txt", "--jump-height", "0.5", "--wrap", "horizontal")
     assert "nothing to repair" in r.stdout
     cli.expect(0, "fix", around, "--write", tmp_path / "a.txt", "--jump-height", "0.5")
+
+
+def test_suggest_under_a_stepped_profile_is_no_internal_error(cli) -> None:
+    # The stepped engine's graph is not the ground graph the incremental re-check starts from.
+    r = cli("check", EXAMPLES / "too_high.txt", "--suggest", "--profile", "mario-ai-small")
+    assert r.exit_code in (0, 1), r.output
+    assert "internal error" not in r.output
