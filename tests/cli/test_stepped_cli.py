@@ -184,3 +184,15 @@ def test_diff_under_the_stepped_profile(tmp_path: Path, cli):
     r = cli("diff", old, new, "--profile", "mario-ai-small", "--format", "json")
     assert r.exit_code == EXIT_FAIL, r.output
     assert "unknown" in r.stdout
+
+
+def test_all_pairs_under_the_stepped_profile(tmp_path: Path, cli):
+    """--all-pairs asks the stepped engine every ledge pair: across the 11-column gap from
+    the long run-up, yes; back from the 8-tile landing (too short a run-up), not found."""
+    level = write(tmp_path, "gap.txt", gap_text(11))
+    r, f = check_json(cli, level, "--all-pairs", "--pairs", "full")
+    assert r.exit_code in (EXIT_OK, EXIT_FAIL), r.output
+    assert f["engine"] == "stepped" and f["mode"] == "all-pairs"
+    pairs = {(tuple(a), tuple(b)) for a, b in f["reachable_pairs"]}
+    assert ((RUN_UP - 1, 10), (RUN_UP + 11, 10)) in pairs
+    assert ((RUN_UP + 11, 10), (RUN_UP - 1, 10)) not in pairs
