@@ -120,7 +120,7 @@ def as_falls(problem: Problem, jumps: Sequence[ImpossibleJump], kinds: Sequence[
     for j, kind in zip(jumps, kinds, strict=False):
         if kind == "fall":
             v = fall_verdict(problem, j.take_off, j.landing)
-            j = replace(j, miss=None if v is None else v.render(problem.factor, getattr(problem, "top_rows", 0)),
+            j = replace(j, miss=None if v is None else problem.render_reject(v),
                         miss_filter=None if v is None else v.filter)
         out.append(j)
     return out

@@ -25,6 +25,7 @@ from . import astar as core
 from .chains import MOVES, PAPER, ChainSet
 from .context import FilterContext, SearchCaches
 from .filters import Reject
+from .filters.base import scale_values
 from .filters.jump_reachability import reach
 from .filters.jump_trajectory import bonk, plan, trajectory
 from .filters.jump_trajectory_exact import exact_verdict
@@ -215,6 +216,16 @@ class Problem:
         """A search cell -> the file cell holding it."""
         n = self.factor
         return (fine[0] // n, fine[1] // n - self.top_rows)
+
+    def render_reject(self, rej: Reject) -> str:
+        """``rej``'s message in the file's cells: its cells mapped by :meth:`to_coarse` (so a
+        map that wraps names the level's own cells, not the repeated grid's), its lengths
+        scaled by the factor."""
+        values = scale_values(rej.values, self.factor, self.top_rows)
+        for key, value in rej.values.items():
+            if isinstance(value, tuple) and len(value) == 2:
+                values[key] = self.to_coarse(value)
+        return rej.template.format(**values)
 
     def check_cell(self, cell: Cell, what: str) -> None:
         """Raise a one-line UsageError if the agent cannot stand at ``cell``."""
@@ -443,9 +454,9 @@ class Problem:
                     take_off=self.to_coarse((state.gx, state.gy)),
                     landing=self.to_coarse(fine_cells[land]),
                     filter=rej.filter,
-                    reason=rej.render(self.factor, self.top_rows),
+                    reason=self.render_reject(rej),
                     at=self.to_coarse((x1, y1)),
-                    miss=None if miss is None else miss.render(self.factor, self.top_rows),
+                    miss=None if miss is None else self.render_reject(miss),
                     miss_filter=None if miss is None else miss.filter,
                 )
             )

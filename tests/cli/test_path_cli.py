@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -175,3 +176,35 @@ def test_real_subprocess_on_shipped_example() -> None:
     assert doc["found"] is True
     # The example is built so that plain A*'s shortest route is not executable.
     assert doc["astar"]["impossible_jumps"], doc["astar"]
+
+
+# A 5-high wall a 4-cell jump cannot clear: the goal is reached round the map's edge, and plain
+# A*'s route over the wall is refused on its way down.
+WRAPPED_WALL = """\
+..........#.........
+..........#.........
+..........#.........
+..........#.........
+......S...#.......G.
+####################
+"""
+
+
+def test_wrapped_map_rejections_name_the_levels_own_cells(cli, tmp_path: Path) -> None:
+    # The search runs on the map repeated around itself; a rejection's cells were once printed
+    # in that repeated grid ("cannot move sideways from 33,2 to 34,2" on a 20-wide map).
+    level = tmp_path / "wrapped.txt"
+    level.write_text(WRAPPED_WALL)
+    r = cli("path", str(level), "--wrap", "horizontal", "--format", "json")
+    assert r.exit_code == EXIT_OK, r.output
+    doc = json.loads(r.stdout)
+    jumps = doc["astar"]["impossible_jumps"]
+    assert jumps, "plain A*'s route over the wall should be refused"
+
+
+    for j in jumps:
+        for text in (j["reason"], j["miss"] or ""):
+            for x, _y in re.findall(r"(-?\d+),(-?\d+)", text):
+                assert 0 <= int(x) < 20, text
+    falling = [j for j in jumps if j["filter"] == "downward-only"]
+    assert falling and f"to {falling[0]['at'][0]},{falling[0]['at'][1]} " in falling[0]["reason"]
