@@ -227,6 +227,10 @@ def check(results, summary, out: TextIO) -> None:
         style = "green" if ok else "red"
         con.print(f"[{style}]{r.source}{_under(r)}: the simulator executes {v.executed} of {v.paths} path(s) behind the verdicts[/]"
                   + (f" ({v.skipped} not replayed)" if v.skipped else ""))
+        # Paths left out because they use a move the simulator lacks: said, not hidden (JSON's
+        # verify.unsimulated), so "1 of 1" is not read as every verdict flown.
+        for move, count in v.unsimulated:
+            con.print(f"  {count} not replayed: they use {move}, which the simulator does not model yet")
         for f in v.failed[:10]:
             why = f.divergence.reason if f.divergence is not None else f.reason
             con.print(f"  {f.start[0]},{f.start[1]} -> {f.goal[0]},{f.goal[1]}: {why}")

@@ -104,3 +104,16 @@ def test_the_miss_of_an_impossible_jump_uses_the_mode_that_judged_it(cli, tmp_pa
     assert exact["goal_status"] == "unreachable"
     misses = [j["miss_filter"] for j in exact["impossible_jumps"]]
     assert "jump-trajectory-exact" in misses, exact["impossible_jumps"]
+
+
+def test_check_verify_table_says_how_many_paths_were_not_replayed(cli) -> None:
+    # Paths that use a move the simulator does not fly (ballistic air jumps) are left out of
+    # the replays; the table says so, as JSON's verify.unsimulated does, so "1 of 1 path(s)"
+    # is not read as every verdict flown.
+    args = ("check", str(EXAMPLES / "too_high.txt"), "--air-jumps", "1", "--air-control", "none", "--verify")
+    doc = json.loads(cli(*args, "--format", "json").stdout)
+    left_out = doc["files"][0]["verify"]["unsimulated"]
+    assert left_out, "the air jumps' paths should be left out of the replays"
+    table = cli(*args).stdout
+    for move, count in left_out.items():
+        assert f"{count} not replayed: they use {move}, which the simulator does not model yet" in table
