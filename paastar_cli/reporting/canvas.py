@@ -341,7 +341,8 @@ def draw_axes(image: Image.Image, canvas: Canvas) -> None:
 
 
 def tile_legend_entries(level: Level) -> list[tuple[str, str]]:
-    """Legend entries for the tile classes the level has (solid, one-way, hazard)."""
+    """Legend entries for the tile classes the level has (solid, one-way, hazard, ladder,
+    spring): every tile the picture draws in a colour of its own is named."""
     present = set(np.unique(level.tiles).tolist())
     out = []
     if Tile.SOLID in present:
@@ -350,6 +351,10 @@ def tile_legend_entries(level: Level) -> list[tuple[str, str]]:
         out.append(("tile_one_way", "one-way platform (=)"))
     if Tile.HAZARD in present:
         out.append(("tile_hazard", "hazard (^)"))
+    if Tile.LADDER in present:
+        out.append(("tile_ladder", "ladder (|)"))
+    if Tile.SPRING in present:
+        out.append(("tile_spring", "spring"))
     return out
 
 
@@ -495,7 +500,7 @@ Swatch = Callable[[Image.Image, str, int, int], None]
 
 def draw_common_swatch(image: Image.Image, kind: str, x: int, y: int) -> bool:
     """Draw a swatch both pictures share (``start``, ``goal``, ``tile_solid``,
-    ``tile_one_way``, ``tile_hazard``) in a ``2 * SWATCH_CELL`` x ``SWATCH_CELL`` box at
+    ``tile_one_way``, ``tile_hazard``, ``tile_ladder``, ``tile_spring``) in a ``2 * SWATCH_CELL`` x ``SWATCH_CELL`` box at
     (x, y); False for any other kind (the picture draws its own)."""
     s = SWATCH_CELL
     mid = (x + s, y + s // 2)
@@ -505,7 +510,10 @@ def draw_common_swatch(image: Image.Image, kind: str, x: int, y: int) -> bool:
     elif kind == "goal":
         mark_goal(draw, mid, s)
     elif kind.startswith("tile_"):
-        tile = {"tile_solid": Tile.SOLID, "tile_one_way": Tile.ONE_WAY, "tile_hazard": Tile.HAZARD}[kind]
+        tile = {
+            "tile_solid": Tile.SOLID, "tile_one_way": Tile.ONE_WAY, "tile_hazard": Tile.HAZARD,
+            "tile_ladder": Tile.LADDER, "tile_spring": Tile.SPRING,
+        }[kind]
         sample = Level(tiles=np.full((1, 2), tile, dtype=np.uint8))
         patch = Image.fromarray(tile_pixels(sample, s), "RGB")
         image.paste(patch, (x, y))

@@ -419,3 +419,34 @@ def test_write_png_atomic_failure_leaves_old_file_and_no_temp(tmp_path, monkeypa
         write_png_atomic(image, out)
     assert os.listdir(tmp_path) == ["route.png"]
     assert out.read_bytes() == b"previous picture"
+
+
+def test_ladders_and_springs_are_in_the_legend():
+    # Every tile drawn in a colour of its own is named in the legend: a ladder's tan rails and
+    # a spring's green were drawn on the level but missing from the legend strip.
+    from dataclasses import replace
+
+    from paastar_cli.levels.model import Tile
+    from paastar_cli.reporting.canvas import LADDER_RGB, SPRING_RGB
+
+    level = parse_text(
+        "..........\n"
+        "...####|..\n"
+        ".......|..\n"
+        ".S.....|.G\n"
+        "##########\n"
+    )
+    tiles = level.tiles.copy()
+    tiles[3, 4] = Tile.SPRING
+    level = replace(level, tiles=tiles)
+    report = analyse_route(Problem(level, PHYSICS), level.spawn, level.goal)
+    canvas = route_canvas(level, report)
+    legend_box = (0, canvas.level_bottom, canvas.image.width - 1, canvas.image.height - 1)
+    assert count_colour(canvas.image, LADDER_RGB, legend_box) > 0
+    assert count_colour(canvas.image, SPRING_RGB, legend_box) > 0
+    # A level without them keeps its legend as it was.
+    plain_level, plain_report = report_for(SMALL)
+    plain = route_canvas(plain_level, plain_report)
+    plain_box = (0, plain.level_bottom, plain.image.width - 1, plain.image.height - 1)
+    assert count_colour(plain.image, LADDER_RGB, plain_box) == 0
+    assert count_colour(plain.image, SPRING_RGB, plain_box) == 0
