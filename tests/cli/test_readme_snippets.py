@@ -74,3 +74,15 @@ def test_the_local_hook_runs_as_written(tmp_path: Path) -> None:
     git("commit", "-qm", "fixed")
     r = run()
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_the_readme_pictures_can_be_regenerated_as_it_says() -> None:
+    # "regenerate with `paastar check examples/NAME.txt --image docs/images/NAME.check.png`":
+    # paastar replaces only pictures it wrote (their Software text chunk), so every shipped
+    # picture must carry it, or the command the README gives refuses to run.
+    from paastar_cli.pipeline import written_by_paastar
+
+    assert "--image\ndocs/images/NAME.check.png" in README or "--image docs/images/NAME.check.png" in README
+    pictures = sorted((ROOT / "docs" / "images").glob("*.png"))
+    assert pictures
+    assert [p.name for p in pictures if not written_by_paastar(p)] == []
