@@ -200,6 +200,10 @@ def _check_legend_entries(level: Level, report: CheckReport, stats: OverlayStats
         label = f"goal {report.goal_label}"
         if report.goal_status == "unreachable":
             entries.append(("goal_x", label + " (unreachable)"))
+        elif report.goal_status == "unknown":
+            # Neither proved reachable nor unreachable (a search limit, or a stepped profile's
+            # programs): the legend says so rather than show a plain goal.
+            entries.append(("goal", label + " (unknown)"))
         else:
             entries.append(("goal", label))
     return entries

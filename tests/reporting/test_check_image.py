@@ -452,3 +452,26 @@ def test_the_header_names_failed_replays() -> None:
     assert check_summary(failed.report).endswith(f"{n} replay{'' if n == 1 else 's'} failed (PAA006)")
     flown = pipeline.check_file(tiled, pipeline.CheckOptions(no_config=True, verify=True))
     assert flown.report is not None and "replay" not in check_summary(flown.report)
+
+
+def test_an_unknown_goal_says_so_in_the_legend(monkeypatch):
+    # A goal neither proved reachable nor unreachable (a search limit; a stepped profile's
+    # input programs) was labelled like a reached one.
+    from paastar_cli.reporting import check_picture
+
+    level, report = checked("clean")
+    seen: list = []
+    original = check_picture._check_legend_entries
+
+    def spy(*args):
+        out = original(*args)
+        seen.append(out)
+        return out
+
+    monkeypatch.setattr(check_picture, "_check_legend_entries", spy)
+    check_canvas(level, report, SCALE)
+    unknown = dataclasses.replace(report, goal_status="unknown", goal_reachable=None)
+    check_canvas(level, unknown, SCALE)
+    known, undecided = (dict(entries)["goal"] for entries in seen)
+    assert not known.endswith("(unknown)")
+    assert undecided == known + " (unknown)"
