@@ -123,8 +123,74 @@ def air_time(problem: Problem, start: State, watch: frozenset[int] | set[int] = 
     return landings, passed, len(seen) - 1
 
 
+class Segments:
+    """Air times cut where a new one starts in mid-air (an air jump, a wall kick or slide, a
+    spring's bounce, a drop through a platform: an air state whose take-off differs from
+    its parent's). What follows such a *root* state depends on that state alone, not on
+    the ground cell the agent first left, so each root's segment is searched once and
+    shared by every take-off that reaches it (:meth:`landings`): the same landings as one
+    search per take-off over all its air states, without searching a double jump's second
+    arc again for every take-off cell."""
+
+    def __init__(self, problem: Problem, watch: set[int]) -> None:
+        self.problem = problem
+        self.watch = watch
+        self.w = problem.ctx.width
+        self.memo: dict[State, tuple[set[int], set[State], set[int]]] = {}
+
+    def segment(self, root: State) -> tuple[set[int], set[State], set[int]]:
+        """The landings, child roots and watched cells of the air states that follow
+        ``root`` with its own take-off (breadth-first, memoised)."""
+        got = self.memo.get(root)
+        if got is not None:
+            return got
+        w, watch = self.w, self.watch
+        origin = (root.gx, root.gy) if root.mode != GROUNDED else (root.x, root.y)
+        landings: set[int] = set()
+        children: set[State] = set()
+        passed: set[int] = set()
+        if root.mode != GROUNDED and root.y * w + root.x in watch:
+            passed.add(root.y * w + root.x)
+        seen = {root}
+        todo = deque([root])
+        successors = self.problem.successors
+        while todo:
+            s = todo.popleft()
+            for nxt, _ in successors(s):
+                if nxt.mode == GROUNDED:
+                    landings.add(nxt.y * w + nxt.x)
+                elif (nxt.gx, nxt.gy) != origin:
+                    children.add(nxt)
+                elif nxt not in seen:
+                    seen.add(nxt)
+                    todo.append(nxt)
+                    c = nxt.y * w + nxt.x
+                    if c in watch:
+                        passed.add(c)
+        got = (landings, children, passed)
+        self.memo[root] = got
+        return got
+
+    def landings(self, start: State) -> tuple[set[int], set[int]]:
+        """Every landing and watched cell of the air time(s) that follow ``start``."""
+        landings, children, passed = self.segment(start)
+        landings, passed = set(landings), set(passed)
+        seen = set(children)
+        todo = deque(children)
+        while todo:
+            more, kids, cells = self.segment(todo.popleft())
+            landings |= more
+            passed |= cells
+            for k in kids:
+                if k not in seen:
+                    seen.add(k)
+                    todo.append(k)
+        return landings, passed
+
+
 def build_scalar(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
-    """One search per take-off cell, through the scalar filter chains."""
+    """One search per take-off cell, through the scalar filter chains (air times that start
+    in mid-air searched once each: :class:`Segments`)."""
     t0 = time.perf_counter()
     ctx = problem.ctx
     w = ctx.width
@@ -132,9 +198,10 @@ def build_scalar(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     watch_set = {int(c) for c in watch}
     pairs: set[tuple[int, int]] = set()
     watched: dict[int, set[int]] = {c: set() for c in watch_set}
+    segments = Segments(problem, watch_set)
     for o in ground.tolist():
         y, x = divmod(o, w)
-        landings, passed, _ = air_time(problem, State(x, y, GROUNDED, x, y, 0.0), watch_set)
+        landings, passed = segments.landings(State(x, y, GROUNDED, x, y, 0.0))
         pairs.update((o, d) for d in landings)
         for c in passed:
             watched[c].add(o)

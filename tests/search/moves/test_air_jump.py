@@ -108,3 +108,21 @@ def test_bad_settings_are_errors() -> None:
         Moves(air_jumps=9)
     with pytest.raises(ValueError, match="air_jump_height"):
         Moves(air_jumps=1, air_jump_height=-1.0)
+
+
+@pytest.mark.parametrize("moves", [Moves(air_jumps=2), Moves(wall_jump=True, wall_slide_speed=2.0, air_jumps=1)])
+def test_the_segmented_graph_equals_one_search_per_take_off(moves: Moves) -> None:
+    """build_scalar searches an air time that starts in mid-air once (jumpgraph.Segments);
+    the edges are those of a breadth-first search over every air state of every take-off."""
+    from paastar_cli.search import jumpgraph
+
+    for text in (STAIRS, HIGH):
+        p = problem(text, H=2.0, D=3.0, moves=moves)
+        w = p.ctx.width
+        edges = set()
+        for o in jumpgraph.take_offs(p).tolist():
+            y, x = divmod(o, w)
+            landings, _, _ = jumpgraph.air_time(p, State(x, y, 0, x, y, 0.0))
+            edges |= {(o, d) for d in landings}
+        graph = jumpgraph.build_scalar(p)
+        assert graph.edge_set() == edges and len(edges) >= 20
