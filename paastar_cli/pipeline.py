@@ -24,7 +24,7 @@ from typing import Any
 
 from . import presets
 from .analysis.diff import LevelDiff, diff_reports
-from .analysis.engines import make_engine
+from .analysis.engines import STEPPED, make_engine
 from .analysis.levelcheck import CheckReport, check_level, with_fail_on
 from .analysis.route import RouteReport, analyse_route
 from .analysis.rules import DEFAULT_FAIL_ON
@@ -33,7 +33,6 @@ from .errors import LevelError, PaastarError, UsageError, internal_error_line
 from .exitcodes import EXIT_ERROR, EXIT_FAIL, EXIT_INTERNAL, EXIT_OK
 from .goals import GoalError, Region, Site, point, resolve_goal, resolve_spawn
 from .levels import Level, load_level
-from .levels.image import PNG_SIGNATURE, load_png
 from .levels.model import Cell
 from .physics import PhysicsProfile
 from .search.context import FilterContext
@@ -49,6 +48,11 @@ def resolver(config: Path | None, no_config: bool) -> Resolver:
     """The configuration resolver: ``config`` for every level, none with ``no_config``,
     else the nearest ``paastar.toml`` / ``pyproject.toml [tool.paastar]`` above each level."""
     return Resolver(config=config, isolated=no_config)
+
+
+# The PNG signature (as paastar_cli/levels/image.py has it): the image loader and Pillow are
+# imported only for a PNG level (issue 13: nothing imported that the command does not use).
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def is_png(path: Path) -> bool:
@@ -90,6 +94,8 @@ def load(path: Path, settings: Settings) -> Level:
     colour legend and tile size; for the level editors' formats their ``[ldtk]``,
     ``[godot]``, ``[ogmo]`` names), markers as the file gives them."""
     if is_png(path):
+        from .levels.image import load_png
+
         try:
             return load_png(path, settings.tile_size, settings.png_legend())
         except LevelError as exc:
@@ -111,13 +117,17 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
     """The search problem for ``level`` under ``settings``, with the ``--trajectory`` mode's
     chains and the physics shrunk by ``--margin`` cells."""
     from .search.filters import chains_for
-    from .sim.margins import with_margin
 
     try:
-        physics = with_margin(settings.physics, margin)
+        physics = settings.physics
+        if margin != 0:  # the simulator package is imported only for --margin
+            from .sim.margins import with_margin
+
+            physics = with_margin(physics, margin)
         chains = chains_for(trajectory)
     except (ValueError, KeyError) as exc:
         raise UsageError(str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)) from None
+    check_stepped(settings)
     check_physics_fits(level, settings)
     check_memory(level, settings.factor)
     from .search.moves import make_problem
@@ -129,6 +139,31 @@ def problem_for(level: Level, settings: Settings, trajectory: str = "paper", mar
         )
     except ValueError as exc:
         raise LevelError(f"{level.source}: {exc}") from None
+
+
+# The settings a stepped profile's own rules decide: a value for one of them from anywhere
+# but the profile (a flag, an override, a legend's wrap) would be silently ignored, so it is
+# an error instead.
+STEPPED_FIXED = (
+    "jump_height", "jump_distance", "gravity", "run_speed", "jump_speed", "jump_height_min",
+    "air_control", "max_fall_speed", "coyote_time", "agent", "factor", "bottom", "top",
+    "wrap", "drop_through", "spring_height", "climb_speed",
+)
+
+
+def check_stepped(settings: Settings) -> None:
+    """Refuse a physics value a stepped profile cannot take (see :data:`STEPPED_FIXED`)."""
+    if settings.stepped is None:
+        return
+    name = settings["profile"]
+    for key in STEPPED_FIXED:
+        s = settings.values.get(f"physics.{key}")
+        if s is None or s.source == "default" or s.source.startswith("preset:") or s.value is None:
+            continue
+        raise UsageError(
+            f"{key} = {show(s.value)} ({s.source}): profile {name!r} is stepped like the game, "
+            f"its own per-tick rules fix {key}; drop the setting, or choose a closed-form profile"
+        )
 
 
 def check_physics_fits(level: Level, settings: Settings) -> None:
@@ -489,14 +524,20 @@ def check_loaded(
     if options.goal is not None:
         goal = point(options.goal, level.width, level.height)
     target = goal.cell if goal is not None and goal.cell is not None else goal
-    if options.engine == "fast":
-        check_graph_memory(Path(level.source), problem)
-    engine = make_engine(options.engine, problem, [target] if target is not None else [], options.max_states)
+    engine = engine_for(loaded, options.engine, [target] if target is not None else [], options.max_states)
     report = check_level(
         problem, spawn, goal, all_pairs=options.all_pairs, engine=engine,
-        max_expansions=options.max_states, progress=progress,
+        max_expansions=options.max_states, progress=progress, explain=engine.name != STEPPED,
     )
-    if options.verify:
+    if options.verify and engine.name == STEPPED:
+        from .analysis.findings import replay_findings
+        from .sim.stepped_route import verify_check
+
+        # The routes behind the verdicts, played as input programs and replayed alone.
+        verification = verify_check(engine, report)
+        found = replay_findings(report.platforms, report.goal, verification.replays)
+        report = replace(report, verify=verification, findings=[*report.findings, *found])
+    elif options.verify:
         from .analysis.findings import replay_findings
         from .sim.verify import verify_paths
 
@@ -508,12 +549,32 @@ def check_loaded(
         report = replace(report, verify=verification, findings=[*report.findings, *found])
     report = with_fail_on(report, settings.fail_on)
     if options.suggest or options.suggest_unreachable:
-        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options))
+        graph = getattr(engine, "graph", None)  # the fast engine's: re-checks start from it
+        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options, graph))
     if image is not None:
         from .reporting.image import render_check
 
         write_image(render_check(level, report, physics=problem.physics, agent=problem.agent), image)
     return report
+
+
+def engine_for(loaded: Loaded, name: str, watch: Sequence[Any], max_states: int | None = DEFAULT_MAX_EXPANSIONS):
+    """The engine for one level: the stepped engine when the profile is stepped like the
+    game (whatever ``--engine`` says, except ``pairwise``, which is refused: it searches the
+    closed-form model the stepped profile replaces), else ``--engine``'s."""
+    rules = loaded.settings.stepped
+    if rules is not None:
+        if name == "pairwise":
+            raise UsageError(
+                f"--engine pairwise: profile {loaded.settings['profile']!r} is stepped like the game; "
+                "its verdicts come from the stepped engine (drop --engine)"
+            )
+        from .analysis.engines import SteppedEngine
+
+        return SteppedEngine(loaded.problem, rules, watch)
+    if name == "fast":
+        check_graph_memory(Path(loaded.level.source), loaded.problem)
+    return make_engine(name, loaded.problem, watch, max_states)
 
 
 def check_picture_png(loaded: Loaded, report: CheckReport) -> bytes:
@@ -548,20 +609,20 @@ def repair_categories(settings_fail_on: Sequence[str], unreachable: bool) -> tup
     return (*cats, "unreachable") if unreachable and "unreachable" not in cats else cats
 
 
-def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: CheckOptions) -> tuple:
+def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: CheckOptions, graph=None) -> tuple:
     """``--suggest``: one repair search per finding that fails the run (and per unreachable
     platform with ``--suggest-unreachable``), None for the others, in finding order. The
-    re-checks use the fast engine and this file's settings; the replays the real profile."""
-    from .repair import Repairer, repairable
+    re-checks use the fast engine and this file's settings (incrementally from ``graph``,
+    the check's ground graph, when given); the replays the real profile."""
+    from .repair import Repairer, edited_problem, repairable
 
     settings, problem = loaded.settings, loaded.problem
     replay = None
     if options.margin:
         def replay(level: Level) -> Problem:
-            edited = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains, top=problem.top)
-            return with_physics(edited, settings.physics)
+            return with_physics(edited_problem(problem, level), settings.physics)
 
-    repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay)
+    repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay, graph=graph)
     wanted = repairable(report, repair_categories(settings.fail_on, options.suggest_unreachable))
     return tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
 
@@ -612,6 +673,8 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
     goal = options.goal or level.goal
     if start is None:
         raise UsageError(f"{path}: no spawn{marker_label(path, settings, 'spawn')} in the level; give --from X,Y")
+    if settings.stepped is not None:
+        return route_stepped(loaded, start, options, image)
     if goal is None and loaded.goal is not None:
         # A goal region: the route goes to the first of its cells PAA* reaches (or, when
         # none is reachable, to the region's cell nearest the start, for the explanation).
@@ -632,6 +695,57 @@ def route_file(path: Path, options: RouteOptions, image: Path | None = None) -> 
             real = with_physics(loaded.problem, loaded.settings.physics)
             script = synthesize(real, report.paastar, controls=route_controls(loaded)).script
     return RouteResult(str(path), report, level.warnings, script)
+
+
+def route_stepped(loaded: Loaded, start: Cell, options: RouteOptions, image: Path | None = None) -> RouteResult:
+    """``path`` under a stepped profile: the stepped route (cells of its flights), plain
+    A*'s route for comparison, ``--verify``'s replay of the route's input script, and the
+    script for ``--inputs`` (the same one the replay judged)."""
+    from .analysis.engines import SteppedEngine
+    from .sim.stepped_route import replay, route, script
+
+    level, problem, rules = loaded.level, loaded.problem, loaded.settings.stepped
+    target: Cell | Region
+    if options.goal is not None:
+        target = options.goal
+    elif loaded.goal is not None:
+        target = loaded.goal.cell if loaded.goal.cell is not None else loaded.goal
+    else:
+        raise UsageError(f"{level.source}: no goal{marker_label(Path(level.source), loaded.settings, 'goal')} in the level; give --to X,Y")
+    problem.check_cell(start, "start")
+    if not isinstance(target, Region):
+        problem.check_cell(target, "goal")
+    engine = SteppedEngine(problem, rules, [target])
+    rt = route(engine, start, target)
+    if rt.path.found:
+        goal = (rt.path.steps[-1].x, rt.path.steps[-1].y) if isinstance(target, Region) else target
+    else:
+        goal = target.anchor(start) if isinstance(target, Region) else target
+    from .search.problem import PathResult
+
+    try:  # plain A* for comparison (a region's anchor may be a cell the body cannot be in)
+        plain = problem.plain_astar(start, goal, options.max_states)
+    except PaastarError:
+        plain = PathResult("unknown")
+    report = RouteReport(
+        source=level.source, start=start, goal=goal, paastar=rt.path, astar=plain,
+        precompute_ms=problem.precompute_ms, factor=problem.factor, agent=problem.agent,
+        physics={}, stepped=rules.name, stepped_reason=rt.reason,
+    )
+    sc = script(rt, rules, start, goal, level.source) if rt.path.found else None
+    if options.verify:
+        from .sim.verify import PathVerification
+
+        verification: Any = (
+            replay(engine, rt, start, target, sc, trajectory=image is not None) if sc is not None
+            else PathVerification(None, reason=f"no route to replay ({rt.reason})")
+        )
+        report = replace(report, verify=verification)
+    if image is not None:
+        from .reporting.image import render_route
+
+        write_image(render_route(level, report), image)
+    return RouteResult(str(level.source), report, level.warnings, sc if options.inputs else None)
 
 
 def route_controls(loaded: Loaded):
@@ -709,7 +823,12 @@ def diff_files(
             continue
         loaded = prepare(p, settings, options.trajectory, options.margin)
         warnings.extend(loaded.level.warnings)
-        report = check_level(loaded.problem, loaded.level.spawn, loaded.goal, max_expansions=options.max_states)
+        target = loaded.goal.cell if loaded.goal is not None and loaded.goal.cell is not None else loaded.goal
+        engine = engine_for(loaded, options.engine, [target] if target is not None else [], options.max_states)
+        report = check_level(
+            loaded.problem, loaded.level.spawn, loaded.goal, engine=engine, max_expansions=options.max_states,
+            explain=engine.name != STEPPED,
+        )
         # Each version's own verdict ("ok" in JSON) under the categories the diff judges by.
         reports.append(with_fail_on(report, fail_on))
     old, new = reports
@@ -720,6 +839,9 @@ def diff_files(
 
 
 # The run ----------------------------------------------------------------------------------
+
+
+PAIRS_FORMS = ("groups", "full")  # ``check --pairs``
 
 
 @dataclass(frozen=True)
@@ -736,6 +858,9 @@ class Summary:
     # of an output that differs between runs and --jobs values), so the output is
     # byte-identical for the same inputs.
     timings: bool = True
+    # ``--pairs``: "groups" (the ledge groups and the DAG between them, linear in the answer)
+    # or "full" (also every reachable ordered pair, streamed by the reporter).
+    pairs: str = "groups"
 
     def position(self, path: str) -> int:
         """Where ``path`` came in the user's arguments (0 when unknown)."""
@@ -800,11 +925,18 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     edited file's bytes (None when nothing was edited). Text levels keep every other
     character and line ending; PNG levels keep every other pixel and have each edited
     tile repainted in its new class's first legend colour. Raises PaastarError."""
-    from .repair import Repairer, TextNames, apply_edits, repairable
+    from .repair import Repairer, TextNames, apply_edits, edited_problem, repairable
 
     if path.suffix.lower() in (".tmx", ".tmj"):
         raise UsageError(f"{path}: paastar fix writes text and PNG levels; Tiled maps are not written yet")
     settings = resolver(options.config, options.no_config).resolve(path, options.cli)
+    if settings.stepped is not None:
+        # The repair search screens edits on the closed-form graph and replays them in the
+        # closed-form simulator; neither is the stepped profile's game.
+        raise UsageError(
+            f"{path}: paastar fix does not repair under a stepped profile ({settings['profile']}) yet; "
+            "check it with paastar check, and edit by hand"
+        )
     loaded = prepare(path, settings, options.trajectory, options.margin)
     level, problem = loaded.level, loaded.problem
     spawn = options.spawn or level.spawn
@@ -816,13 +948,20 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     applied: list[tuple[str, Any]] = []
     unfixed: list[tuple[str, str]] = []
     skipped: set[tuple] = set()
-    report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+    def checked(problem: Problem) -> tuple[CheckReport, Any]:
+        # The fast engine kept, so the repair's re-checks start from its ground graph.
+        target = goal.cell if isinstance(goal, Region) and goal.cell is not None else goal
+        engine = make_engine("fast", problem, [target] if target is not None else [])
+        got = check_level(problem, spawn, goal, all_pairs=options.all_pairs, engine=engine)
+        return with_fail_on(got, settings.fail_on), getattr(engine, "graph", None)
+
+    report, graph = checked(problem)
     for _ in range(FIX_ROUNDS):
         todo = [f for f in repairable(report, cats) if (f.rule.id, f.cell) not in skipped]
         if not todo:
             break
         names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles) if text is not None else None
-        repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names)
+        repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names, graph=graph)
         f = todo[0]
         res = repairer.suggest(f)
         if not res.suggestions:
@@ -832,8 +971,8 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
         best = res.suggestions[0]
         applied.append((f.message, best))
         level = apply_edits(level, best.edits)
-        problem = Problem(level, problem.physics, problem.agent, problem.factor, problem.bottom, chains=problem.chains, top=problem.top)
-        report = with_fail_on(check_level(problem, spawn, goal, all_pairs=options.all_pairs), settings.fail_on)
+        problem = edited_problem(problem, level)
+        report, graph = checked(problem)
     for f in repairable(report, cats):
         if (f.rule.id, f.cell) not in skipped:
             unfixed.append((f.message, f"not repaired within {FIX_ROUNDS} rounds"))
