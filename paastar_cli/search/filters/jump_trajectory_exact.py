@@ -185,7 +185,7 @@ class _Exact:
         self.ground = ground.tolist()
         self.valid = valid.tolist()
         self.hang = hang.tolist()
-        self.cache: dict[tuple[int, int, float], tuple[frozenset, dict]] = {}
+        self.cache: dict[tuple, tuple[frozenset, dict]] = {}  # (gx, gy, v0y[, kick speed])
         self.cache_cells = 0  # relative cells held by ``cache``; bounded by REACH_CACHE_CELLS
         # v0y -> the batch index of every take-off's sets (see :func:`_build_index`)
         self.index: dict[float, _Index] = {}
