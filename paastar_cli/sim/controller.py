@@ -86,6 +86,9 @@ class Air:
     waypoints: tuple[Waypoint, ...]
     index: int  # position of the take-off state on the path
     speed: float | None = None  # a jump's take-off speed |v0y| (search cells/s), from the path
+    # mid-air launches (sim/launch.py): (waypoint index of the state launched from, kind:
+    # air-jump | wall-jump | wall-slide), in path order
+    launches: tuple[tuple[int, str], ...] = ()
 
 
 @dataclass
@@ -172,11 +175,32 @@ class VerifyResult:
 # Plans ------------------------------------------------------------------------------------
 
 
-def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
+def plan(states: list[State], on_ladder=None, launches=None) -> list[Walk | Climb | Air]:
     """Cut a PAA* path (search-cell states) into walks, climbs and air times.
     ``on_ladder(x, y)``: the box aligned with search cell ``(x, y)`` overlaps a ladder (a
     Grounded step up or down from or onto one is a climb, as the ``ladder`` filter rules:
-    straight up, or down in any direction); None on a level without ladders."""
+    straight up, or down in any direction); None on a level without ladders. ``launches``:
+    path index of the state a mid-air launch leaves -> its kind (``sim/air_moves.py``)."""
+    out = _plan(states, on_ladder)
+    if not launches:
+        return out
+    done: list[Walk | Climb | Air] = []
+    for item in out:
+        if isinstance(item, Air):
+            first = item.index + 1 if item.kind != "drop" else 1
+            mine = tuple(
+                (m - first, kind) for m, kind in sorted(launches.items())
+                if first <= m < first + len(item.waypoints)
+            )
+            if mine:
+                from dataclasses import replace
+
+                item = replace(item, launches=mine)
+        done.append(item)
+    return done
+
+
+def _plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
     out: list[Walk | Climb | Air] = []
     if not states:
         return out
@@ -385,8 +409,12 @@ class Replayer:
         lx, ly = air.landing
         grab = sim.world.has_ladders and self.hangs(lx, ly)
         release = st.climbing
+        pending = list(air.launches)  # mid-air launches still to make (sim/launch.py)
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
             move = policy(st, ctx)
+            launch = False
+            if pending and ctx["k"] > pending[0][0]:  # the box is at the launch's cell
+                move, launch = self._launch_input(st, air, pending, ctx)
             if ctx["dir"] == 0 and abs(move) > 1e-12:
                 ctx["dir"] = 1 if move > 0 else -1
             if ctx["dir"] and move * ctx["dir"] < 0 and not reverse:
@@ -394,6 +422,8 @@ class Replayer:
             jump = first and (air.kind in ("jump", "drop-through") or release)
             # a variable jump's press carries its take-off speed (search cells/s)
             pressed = press if (jump and air.kind == "jump") else bool(jump)
+            if launch:
+                pressed = True
             climb = 0
             if first and air.kind == "drop-through":
                 climb = DOWN
@@ -414,6 +444,31 @@ class Replayer:
             elif st.t - ctx["t0"] > 2.0:  # a (ballistic) walk-off that never left the ground
                 break
         return st, events, traj, inputs
+
+    def _launch_input(self, st: SimState, air: Air, pending: list, ctx) -> tuple[float, bool]:
+        """The input of a step at which the next mid-air launch is due: ``(move, press)``.
+        An air jump is a fresh press (the button is let go for a step first if held); a
+        kick first pushes the box flush against its wall, then presses and heads away; a
+        slide's release needs no button (the wall brakes the fall): the new air time only
+        frees the heading."""
+        from .launch import touching
+
+        at, kind = pending[0]
+        wps = air.waypoints
+        after = wps[at + 1] if at + 1 < len(wps) else Waypoint(air.landing[0], air.landing[1], False)
+        away = _sign(after.x - wps[at].x)
+        if kind == "wall-slide":
+            pending.pop(0)
+            ctx["dir"] = 0
+            return float(away), False
+        if kind == "wall-jump" and away and not touching(self.sim, st, -away):
+            ctx["dir"] = 0
+            return float(-away), False  # to the wall first
+        if st.jump_held:
+            return 0.0, False  # a fresh press needs the button up for a step
+        pending.pop(0)
+        ctx["dir"] = 0
+        return float(away), True
 
     # ladders
     def climb_to(self, s: SimState, y: int, limit: float = 60.0) -> str | None:
@@ -478,9 +533,10 @@ class Replayer:
         wps = list(air.waypoints)
         if not wps or (wps[-1].x, wps[-1].y) != air.landing:
             wps.append(Waypoint(air.landing[0], air.landing[1], False))
-        heading = 0 if p.air_control == "full" else _sign(air.landing[0] - air.take_off[0])
+        heading = 0 if (p.air_control == "full" or air.launches) else _sign(air.landing[0] - air.take_off[0])
 
         take_off = p.jump_speed if air.speed is None else air.speed
+        from .launch import air_run_speed
 
         def policy(st: SimState, ctx) -> float:
             vy = (
@@ -510,7 +566,8 @@ class Replayer:
             u = (w.x - st.x) / max(t_rem, dt)
             if heading and u * heading < 0:
                 u = 0.0
-            return max(-1.0, min(1.0, u / v0x))
+            top = air_run_speed(sim, st) if air.launches else v0x
+            return max(-1.0, min(1.0, u / top))
 
         return policy
 
@@ -564,6 +621,8 @@ class Replayer:
             return
         yield "track", self.tracking_policy(air)
         yield "eager", self.tracking_policy(air, eager=True)
+        if air.launches:  # the schedules below do not press a launch's button
+            return
         if p.air_control == "full":  # out round an obstacle and back: via each column first
             cols = {w.x for w in air.waypoints} | {air.take_off[0] + k for k in (-2, -1, 1, 2)}
             for c in sorted(cols - {air.landing[0]}, key=lambda c: abs(c - air.landing[0])):
@@ -626,11 +685,12 @@ class Replayer:
             return f"hit the {side} edge of the level"
         return f"hit a wall at {_fmt(cell)}"
 
-    def replay(self, states: list[State]) -> VerifyResult:
-        """Fly the PAA* path ``states`` in the simulator and say whether it executes."""
+    def replay(self, states: list[State], launches: dict[int, str] | None = None) -> VerifyResult:
+        """Fly the PAA* path ``states`` in the simulator and say whether it executes
+        (``launches``: path index -> kind of its mid-air launches, ``sim/air_moves.py``)."""
         sim = self.sim
         states = self.unfold(states)
-        steps = plan(states, self.on_ladder if sim.world.has_ladders else None)
+        steps = plan(states, self.on_ladder if sim.world.has_ladders else None, launches)
         jumps: list[JumpReplay] = []
         if not states:
             return VerifyResult(
@@ -739,8 +799,12 @@ def verify_path(problem, result, dt: float = DEFAULT_DT) -> VerifyResult:
     """Replay a PAA* ``result`` (a :class:`~paastar_cli.search.problem.PathResult`) of
     ``problem`` in the simulator. ``executed`` is False with a divergence when some air
     time of the path could not be flown onto its landing platform."""
+    from .air_moves import launches_of
+
     sim = simulator_for(problem, dt)
-    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(list(result.fine_path))
+    states = list(result.fine_path)
+    launches = dict(launches_of(problem, states))
+    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(states, launches)
 
 
 def _time_to_line(y: float, vy: float, g: float, line: float, rising: bool) -> float:

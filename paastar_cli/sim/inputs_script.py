@@ -339,14 +339,18 @@ def script_of(
         raise ValueError(f"{len(inputs)} inputs for {len(traj)} trajectory samples")
     ticks: list[Tick] = []
     n = problem.factor
+    launches = getattr(problem, "launches", ())
     for k, (move, jump, *vertical) in enumerate(inputs):
         climb = float(vertical[0]) if vertical else 0.0
         _t, x, y = traj[k + 1]
         y0 = traj[k][2]
         # Hold jump from the take-off tick while the box rises (y decreasing); not while it
-        # climbs (a ladder lets go of a fresh press only, but a script reads better so).
+        # climbs (a ladder lets go of a fresh press only, but a script reads better so), nor
+        # where mid-air launches exist: an air jump or kick is a fresh press in the air, which
+        # a held button would swallow.
         held = bool(jump) or (
             bool(ticks) and controls.jump in ticks[-1].buttons and y < y0 - 1e-12 and not climb
+            and not launches
         )
         partial = controls.analog and move not in (0.0, 1.0, -1.0)
         speed = None if jump is True or jump is False else _r(float(jump) / n)

@@ -42,7 +42,9 @@ from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 from ..physics import PhysicsProfile
+from . import launch as ln
 from . import moves as mv
+from .launch import SimLaunches
 from .moves import SimMoves
 from .world import EPS, HAZARD, SOLID, SPRING, SUPPORTED, World, cols_of, rows_of
 
@@ -75,6 +77,8 @@ class SimState:
     climbing: bool = False  # holding on to a ladder (no gravity; see sim/moves.py)
     drop_row: int | None = None  # the one-way row a drop-through is falling through
     jump_held: bool = False  # jump was pressed on the previous step (a ladder lets go on a fresh press)
+    air_used: int = 0  # air jumps spent since the last landing (sim/launch.py)
+    kick: bool = False  # the air time is a wall kick's (its horizontal speed is the kick's)
 
     def copy(self) -> SimState:
         """An independent copy (steps mutate states in place)."""
@@ -99,6 +103,7 @@ class Simulator:
     dt: float = DEFAULT_DT
     moves: SimMoves = field(default_factory=SimMoves)
     _events: list = field(default_factory=list, repr=False)
+    launches: SimLaunches = field(default_factory=SimLaunches)  # air jumps, wall jumps
 
     # Set-up -------------------------------------------------------------------------------
 
@@ -142,8 +147,11 @@ class Simulator:
             jump = False  # the press let go of the ladder; no jump from it
         if jump and climb > 0 and mv.try_drop(self, s, ev):
             jump = False
-        if s.grounded or p.air_control != "none":
-            s.vx = move * p.run_speed
+        launched = False
+        if jump and not held and not s.grounded and self.launches.any:
+            launched = ln.try_launch(self, s, s.t, ev)  # an air jump or a wall kick
+        if s.grounded or (p.air_control != "none" and not (launched and s.kick)):
+            s.vx = move * (p.run_speed if s.grounded or not s.kick else ln.air_run_speed(self, s))
         if jump and s.grounded:
             speed = p.jump_speed
             if jump is not True:
@@ -169,7 +177,8 @@ class Simulator:
                     s.vy = 0.0
                     ev.append(Event("leave", s.t + dt, s.x, s.y))
             else:
-                dy, s.vy = fall_step(s.vy, dt, p.gravity, p.max_fall_speed)
+                vmax = ln.slide_cap(self, s, p.max_fall_speed) if self.launches.wall_jump else p.max_fall_speed
+                dy, s.vy = fall_step(s.vy, dt, p.gravity, vmax)
                 if dy > 0:
                     self._move_down(s, dy, ev)
                     s.drop_row = None
@@ -179,6 +188,8 @@ class Simulator:
 
     def _end_step(self, s: SimState, ev: list[Event]) -> list[Event]:
         world, dt = self.world, self.dt
+        if (s.grounded or s.climbing or any(e.kind == "bounce" for e in ev)) and (s.air_used or s.kick):
+            ln.landed(s)
         if s.alive and world.bottom == "pit" and not world.wrap_y and s.y > world.height + EPS:
             s.alive = False
             ev.append(Event("pit", s.t + dt, s.x, s.y))
@@ -332,6 +343,7 @@ def simulator_for(problem, dt: float = DEFAULT_DT) -> Simulator:
         (problem.agent[0] * n, problem.agent[1] * n),
         dt,
         SimMoves(settings.climb_speed * n, settings.spring_height * n, settings.drop_through),
+        launches=ln.launches_of(problem),
     )
 
 

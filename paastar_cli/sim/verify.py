@@ -164,12 +164,16 @@ class CheckVerification:
 
 
 def unsimulated_move(problem, result) -> str | None:
-    """The move of ``result``'s path the simulator does not model yet, or ``None``: an air
-    jump, a wall kick or a wall slide (ladders, springs, drop-through and wrap are flown by
-    :mod:`paastar_cli.sim.moves`). Replaying such a path would report a failure the model
-    does not have."""
+    """The move of ``result``'s path the simulator does not model yet, or ``None``. Every
+    move is flown now (ladders, springs, drop-through and wrap by :mod:`paastar_cli.sim.moves`,
+    air jumps, wall kicks and slides by :mod:`paastar_cli.sim.launch`) except a mid-air
+    launch under ``air_control = "none"``: the ballistic schedules the controller tries do
+    not press a launch's button. Replaying such a path would report a failure the model does
+    not have."""
     from .air_moves import air_move
 
+    if problem.ctx.physics.air_control != "none":
+        return None
     return air_move(problem, result.fine_path)
 
 

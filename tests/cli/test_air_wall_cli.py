@@ -1,6 +1,5 @@
 """Air jumps and wall jumps end to end: the flags and their ``--no-`` pair over the
-configuration, bad values as one-line errors, and ``--verify`` saying honestly that it does
-not replay them."""
+configuration, bad values as one-line errors, and ``--verify`` flying them."""
 
 from __future__ import annotations
 
@@ -87,13 +86,18 @@ def test_bad_values_are_one_line_errors(cli, tmp_path: Path) -> None:
     assert r.exit_code == EXIT_ERROR and "air_jumps" in r.output and "paastar.toml" in r.output, r.output
 
 
-def test_verify_says_it_does_not_replay_air_and_wall_jumps(cli, tmp_path: Path) -> None:
+def test_verify_flies_air_and_wall_jumps(cli, tmp_path: Path) -> None:
     level = write(tmp_path, LEDGE)
     f = as_json(cli, level, *JUMP, "--air-jumps", "1", "--verify")
     v = f["verify"]
-    assert v["unsimulated"].get("air-jump", 0) >= 1 and v["failed"] == [], v
+    assert v["paths"] >= 1 and v["failed"] == [] and v["executed"] == v["paths"], v
+    assert not v.get("unsimulated"), v
     shaft = write(tmp_path, SHAFT, "shaft.txt")
     f = as_json(cli, shaft, "--jump-height", "2", "--jump-distance", "3", "--wall-jump", "--verify")
-    assert f["verify"]["unsimulated"].get("wall-jump", 0) >= 1, f["verify"]
-    r = cli("path", level, *JUMP, "--air-jumps", "1", "--verify")
-    assert r.exit_code in (EXIT_OK, EXIT_FAIL) and "air-jump" in r.output, r.output
+    v = f["verify"]
+    assert v["paths"] >= 1 and v["failed"] == [] and v["executed"] == v["paths"], v
+    r = cli("path", level, *JUMP, "--air-jumps", "1", "--verify", "--format", "json")
+    assert json.loads(r.stdout)["verify"]["executed"] is True, r.output
+    # ballistic air control: the controller's schedules press no launch: said, not failed
+    f = as_json(cli, level, *JUMP, "--air-jumps", "1", "--air-control", "none", "--verify")
+    assert f["verify"].get("unsimulated", {}).get("air-jump", 0) >= 1 or f["goal_status"] == "unreachable", f["verify"]

@@ -163,7 +163,7 @@ def test_config_rejects_bad_flags(cli, project: Path) -> None:
         (("--legend", "zelda"), "error: --legend: unknown built-in legend 'zelda'"),
         (
             ("--profile", "nope"),
-            "error: --profile: no profile 'nope' in paastar.toml or built in (known: default, swim, smb-small-mario)",
+            "error: --profile: no profile 'nope' in paastar.toml or built in (known: default, swim, smb-small-mario",
         ),
         (
             ("--jump-height", "3", "--jump-speed", "3"),

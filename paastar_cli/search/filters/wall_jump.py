@@ -22,7 +22,9 @@ map's own side edge is no wall to kick off; a hazard or one-way tile is no wall)
   add one. Unset (the default), the wall does not slow a fall and nothing is added.
 
 The moves are candidates of their own (:meth:`WallJump.launches`); this filter refuses a
-kick with no wall to push off and a release with no wall to slide on.
+kick with no wall to push off and a release with no wall to slide on. With air jumps too,
+the jump button while touching a wall is the kick, as in most games (and in the
+simulator): an air jump there is refused.
 
 PASS (``wall_jump``, jump height 2, a 2-column shaft 6 cells deep: A jumps, kicks off the
 right wall, then off the left one, and so on up to B)::
@@ -109,6 +111,13 @@ class WallJump(Filter):
 
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
         if state.mode == GROUNDED:
+            return cand
+        if cand.air_used > state.air_used:  # an air jump: the button kicks off a wall here
+            if touches_wall(ctx, state.x, state.y, -1) or touches_wall(ctx, state.x, state.y, 1):
+                return Reject(
+                    "the agent at {cell} touches a wall: the jump button kicks off it (no air jump there)",
+                    cell=(state.x, state.y),
+                )
             return cand
         if cand.kick and cand.v0y < 0:
             side = -(cand.x - state.x)  # the wall is opposite the kick's heading
