@@ -410,6 +410,8 @@ class Replayer:
         grab = sim.world.has_ladders and self.hangs(lx, ly)
         release = st.climbing
         pending = list(air.launches)  # mid-air launches still to make (sim/launch.py)
+        if pending:
+            ctx["limit"] = pending[0][0] + 1
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
             move = policy(st, ctx)
             launch = False
@@ -458,17 +460,23 @@ class Replayer:
         after = wps[at + 1] if at + 1 < len(wps) else Waypoint(air.landing[0], air.landing[1], False)
         away = _sign(after.x - wps[at].x)
         if kind == "wall-slide":
-            pending.pop(0)
-            ctx["dir"] = 0
+            self._launched(pending, ctx)
             return float(away), False
         if kind == "wall-jump" and away and not touching(self.sim, st, -away):
             ctx["dir"] = 0
             return float(-away), False  # to the wall first
         if st.jump_held:
             return 0.0, False  # a fresh press needs the button up for a step
+        self._launched(pending, ctx)
+        return float(away), True
+
+    @staticmethod
+    def _launched(pending: list, ctx) -> None:
+        """The next launch is made: a new air time (no heading yet); the tracker may go on
+        to the waypoint after the following one."""
         pending.pop(0)
         ctx["dir"] = 0
-        return float(away), True
+        ctx["limit"] = pending[0][0] + 1 if pending else 1 << 30
 
     # ladders
     def climb_to(self, s: SimState, y: int, limit: float = 60.0) -> str | None:
@@ -546,7 +554,10 @@ class Replayer:
             )
             ctx["fresh"] = False
             k = ctx["k"]
-            while k < len(wps):
+            # not past the waypoint after a launch still to make: the rise it starts has
+            # not begun, so its rising waypoints are not missed yet
+            limit = min(len(wps), ctx.get("limit", len(wps)))
+            while k < limit:
                 w = wps[k]
                 line = w.y + 1.0
                 if w.rising:

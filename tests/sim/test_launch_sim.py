@@ -123,3 +123,35 @@ def test_a_kick_needs_a_wall_and_a_slide_brakes_the_fall() -> None:
     s.y, s.grounded, s.vy = 6.0, False, 6.0
     sim.step(s, -1, False)
     assert s.vy == pytest.approx(1.5)
+
+
+def test_paths_with_launches_on_random_levels_fly() -> None:
+    """Every path PAA* finds from the spawn to a platform that uses a launch, on seeded
+    levels, with air jumps, wall jumps and both: nearly all fly (a rate, not a count of
+    one), and there are enough of them to say so."""
+    from paastar_cli.analysis.platforms import find_platforms
+    from paastar_cli.levels.generate import generate
+    from paastar_cli.physics import resolve_profile
+    from paastar_cli.search.chains import EXACT
+    from paastar_cli.search.moves import make_problem
+
+    physics = resolve_profile(jump_height=2.0, jump_distance=4.0)
+    flown = total = 0
+    kinds: set[str] = set()
+    for seed in range(8):
+        level = generate(18, 9, seed)
+        for moves in (Moves(air_jumps=1), Moves(wall_jump=True), Moves(wall_jump=True, air_jumps=1, wall_slide_speed=2.0)):
+            p = make_problem(level, physics, chains=EXACT, moves=moves)
+            spawn = level.spawn
+            if spawn is None or not p.coarse_body.valid[spawn[1], spawn[0]]:
+                continue
+            for pl in find_platforms(p.coarse_body):
+                r = p.paastar(spawn, (pl.x0, pl.y))
+                found = launches_of(p, list(r.fine_path)) if r.found else []
+                if not found:
+                    continue
+                total += 1
+                kinds |= {k for _, k in found}
+                flown += verify_path(p, r).executed
+    assert total >= 25 and kinds >= {"air-jump", "wall-jump"}, (total, kinds)
+    assert flown >= 0.9 * total, (flown, total)
