@@ -414,7 +414,7 @@ def test_top_level_legend_name_and_override_legend(tmp_path: Path) -> None:
         ),
         (
             "[physics]\npreset = 'luigi'\n",
-            "paastar.toml: physics.preset: unknown built-in profile 'luigi' (built-in: smb-small-mario)",
+            "paastar.toml: physics.preset: unknown built-in profile 'luigi' (built-in: smb-small-mario, mario-ai-small)",
         ),
         (
             "[physics]\njump_height = 3\njump_speed = 9\n",
@@ -431,7 +431,7 @@ def test_top_level_legend_name_and_override_legend(tmp_path: Path) -> None:
         ("fail-on = 3\n", "paastar.toml: fail-on: must be a list of categories, got 3"),
         (
             "profile = 'swim'\n",
-            "paastar.toml: profile: unknown profile 'swim' (known: default, smb-small-mario)",
+            "paastar.toml: profile: unknown profile 'swim' (known: default, smb-small-mario, mario-ai-small)",
         ),
         (
             "[profiles.default]\njump_height = 3\n",

@@ -426,7 +426,9 @@ class Problem:
                 (j for j in range(i + 1, len(fine_cells)) if self.ctx.is_ground(*fine_cells[j])),
                 len(fine_cells) - 1,
             )
-            miss = self.jump_verdict((state.gx, state.gy), fine_cells[land])
+            # A single jump's miss says nothing where air jumps or wall kicks could add to it:
+            # then only this route's own refusal is reported.
+            miss = None if self.launches else self.jump_verdict((state.gx, state.gy), fine_cells[land])
             jumps.append(
                 ImpossibleJump(
                     take_off=self.to_coarse((state.gx, state.gy)),
