@@ -68,10 +68,11 @@ S.#......
 }
 
 
+@pytest.mark.parametrize("factor", [1, 2])
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_paths_with_launches_fly_and_need_them(name: str) -> None:
+def test_paths_with_launches_fly_and_need_them(name: str, factor: int) -> None:
     text, kw, moves, kinds = CASES[name]
-    p = problem(text, moves=moves, **kw)
+    p = problem(text, moves=moves, factor=factor, **kw)
     r = p.paastar(p.level.spawn, p.level.goal)
     assert r.found
     states = list(r.fine_path)
