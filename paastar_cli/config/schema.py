@@ -13,7 +13,10 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     fail-on = ["goal", "softlock"]    # or "goal,softlock"
     goal = "edge:right"               # the goal for every level, over the legend's (a goal
     spawn = "leftmost"                # or spawn spec, as in [legend]); overrides may set them
-    profile = "swim"                  # the profile for every level (default: [physics])
+    profile = "swim"                  # the profile for every level (default: [physics]);
+                                      # a list ["swim", "default"]: check runs every level
+                                      # under each (profiles = [...] too, in a file without
+                                      # [profiles.NAME] tables); overrides may set either
     legend = "vglc-smb"               # a built-in legend, or a [legend] table
     scheduler = "tcp://host:8786"     # check --scheduler: a Dask scheduler, or "local"; a
                                       # run-level key, read from --config or the first level's
@@ -32,6 +35,7 @@ line's flag names; ``jump_height`` and ``jump-height`` are the same key::
     air_control = "steer"             # none | steer | full
     max_fall_speed = "none"           # cells/s, or "none"
     coyote_time = 0.0                 # s a jump may start after walking off a ledge
+    run_acceleration = "none"         # cells/s² on the ground ("none": instant top speed)
     climb_speed = 4.0                 # cells/s up and down a ladder (the simulator's clock)
     drop_through = false              # down + jump falls through a one-way platform
     spring_height = 7.0               # cells a spring tile throws the agent up
@@ -162,6 +166,7 @@ PHYSICS_KEYS = (
     "air_control",
     "max_fall_speed",
     "coyote_time",
+    "run_acceleration",
     "top",
     *MOVE_KEYS,
 )
@@ -181,6 +186,7 @@ PHYSICS_DEFAULTS: dict[str, Any] = {
     "air_control": DEFAULT_AIR_CONTROL,
     "max_fall_speed": None,  # no terminal velocity (the paper's parabola)
     "coyote_time": 0.0,
+    "run_acceleration": None,  # instant top speed (the paper's)
     # The rows above a level are sky, as in most platformers (Super Mario Bros. among them);
     # a level that wants a ceiling draws it, or says top = "solid" (the paper's reading).
     "top": TopEdge.OPEN,
@@ -297,6 +303,10 @@ def check_physics_value(key: str, value: Any) -> Any:
         if value is None or value == "none":
             return None
         return _positive(value, "cells/s")
+    if key == "run_acceleration":
+        if value is None or value == "none":
+            return None
+        return _positive(value, "cells/s²")
     if key == "coyote_time":
         if (
             isinstance(value, bool)
@@ -305,8 +315,10 @@ def check_physics_value(key: str, value: Any) -> Any:
             or value < 0
         ):
             raise ValueError(f"must be a number of seconds >= 0, got {value!r}")
-        if value > 0:
-            raise ValueError("is not modelled yet: only 0 is accepted")
+        from ..physics import MAX_COYOTE_TIME
+
+        if value > MAX_COYOTE_TIME:
+            raise ValueError(f"must be at most {MAX_COYOTE_TIME:g} seconds, got {value!r}")
         return float(value)
     if key == "climb_speed":
         return _positive(value, "cells/s")
