@@ -11,6 +11,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
 
+# Every script measures this checkout's package, installed or not (`python benchmarks/X.py`
+# from a fresh clone would otherwise fail to import it, or time an older installed copy).
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
 
 def machine_info() -> dict:
     import numpy
