@@ -89,6 +89,9 @@ class Air:
     # a coyote jump: the path's first air cell is level with the take-off (the jump starts
     # after walking off the ledge); its replay tries the late presses first
     coyote: bool = False
+    # mid-air launches (sim/launch.py): (waypoint index of the state launched from, kind:
+    # air-jump | wall-jump | wall-slide), in path order
+    launches: tuple[tuple[int, str], ...] = ()
 
 
 @dataclass
@@ -175,11 +178,32 @@ class VerifyResult:
 # Plans ------------------------------------------------------------------------------------
 
 
-def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
+def plan(states: list[State], on_ladder=None, launches=None) -> list[Walk | Climb | Air]:
     """Cut a PAA* path (search-cell states) into walks, climbs and air times.
     ``on_ladder(x, y)``: the box aligned with search cell ``(x, y)`` overlaps a ladder (a
     Grounded step up or down from or onto one is a climb, as the ``ladder`` filter rules:
-    straight up, or down in any direction); None on a level without ladders."""
+    straight up, or down in any direction); None on a level without ladders. ``launches``:
+    path index of the state a mid-air launch leaves -> its kind (``sim/air_moves.py``)."""
+    out = _plan(states, on_ladder)
+    if not launches:
+        return out
+    done: list[Walk | Climb | Air] = []
+    for item in out:
+        if isinstance(item, Air):
+            first = item.index + 1 if item.kind != "drop" else 1
+            mine = tuple(
+                (m - first, kind) for m, kind in sorted(launches.items())
+                if first <= m < first + len(item.waypoints)
+            )
+            if mine:
+                from dataclasses import replace
+
+                item = replace(item, launches=mine)
+        done.append(item)
+    return done
+
+
+def _plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
     out: list[Walk | Climb | Air] = []
     if not states:
         return out
@@ -419,12 +443,18 @@ class Replayer:
         lx, ly = air.landing
         grab = sim.world.has_ladders and self.hangs(lx, ly)
         release = st.climbing
+        pending = list(air.launches)  # mid-air launches still to make (sim/launch.py)
+        if pending:
+            ctx["limit"] = pending[0][0] + 1
         coyote = delay is not None
         side = _sign((air.waypoints[0].x if air.waypoints else air.landing[0]) - air.take_off[0]) or 1
         left_at: float | None = None  # coyote: when the box left the ledge
         pressed_once = False
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
             move = float(side) if coyote and left_at is None else policy(st, ctx)
+            launch = False
+            if pending and ctx["k"] > pending[0][0]:  # the box is at the launch's cell
+                move, launch = self._launch_input(st, air, pending, ctx)
             if ctx["dir"] == 0 and abs(move) > 1e-12:
                 ctx["dir"] = 1 if move > 0 else -1
             if ctx["dir"] and move * ctx["dir"] < 0 and not reverse:
@@ -436,6 +466,8 @@ class Replayer:
                 jump = first and (air.kind in ("jump", "drop-through") or release)
             # a variable jump's press carries its take-off speed (search cells/s)
             pressed = press if (jump and air.kind == "jump") else bool(jump)
+            if launch:
+                pressed = True
             climb = 0
             if first and air.kind == "drop-through":
                 climb = DOWN
@@ -459,6 +491,37 @@ class Replayer:
             elif st.t - ctx["t0"] > 2.0:  # a (ballistic) walk-off that never left the ground
                 break
         return st, events, traj, inputs
+
+    def _launch_input(self, st: SimState, air: Air, pending: list, ctx) -> tuple[float, bool]:
+        """The input of a step at which the next mid-air launch is due: ``(move, press)``.
+        An air jump is a fresh press (the button is let go for a step first if held); a
+        kick first pushes the box flush against its wall, then presses and heads away; a
+        slide's release needs no button (the wall brakes the fall): the new air time only
+        frees the heading."""
+        from .launch import touching
+
+        at, kind = pending[0]
+        wps = air.waypoints
+        after = wps[at + 1] if at + 1 < len(wps) else Waypoint(air.landing[0], air.landing[1], False)
+        away = _sign(after.x - wps[at].x)
+        if kind == "wall-slide":
+            self._launched(pending, ctx)
+            return float(away), False
+        if kind == "wall-jump" and away and not touching(self.sim, st, -away):
+            ctx["dir"] = 0
+            return float(-away), False  # to the wall first
+        if st.jump_held:
+            return 0.0, False  # a fresh press needs the button up for a step
+        self._launched(pending, ctx)
+        return float(away), True
+
+    @staticmethod
+    def _launched(pending: list, ctx) -> None:
+        """The next launch is made: a new air time (no heading yet); the tracker may go on
+        to the waypoint after the following one."""
+        pending.pop(0)
+        ctx["dir"] = 0
+        ctx["limit"] = pending[0][0] + 1 if pending else 1 << 30
 
     def run_up_fractions(self, s: SimState) -> list[float]:
         """Ballistic with ``run_acceleration``: the model's take-off speeds are eighths of the
@@ -550,9 +613,10 @@ class Replayer:
         wps = list(air.waypoints)
         if not wps or (wps[-1].x, wps[-1].y) != air.landing:
             wps.append(Waypoint(air.landing[0], air.landing[1], False))
-        heading = 0 if p.air_control == "full" else _sign(air.landing[0] - air.take_off[0])
+        heading = 0 if (p.air_control == "full" or air.launches) else _sign(air.landing[0] - air.take_off[0])
 
         take_off = p.jump_speed if air.speed is None else air.speed
+        from .launch import air_run_speed
 
         def policy(st: SimState, ctx) -> float:
             vy = (
@@ -562,7 +626,10 @@ class Replayer:
             )
             ctx["fresh"] = False
             k = ctx["k"]
-            while k < len(wps):
+            # not past the waypoint after a launch still to make: the rise it starts has
+            # not begun, so its rising waypoints are not missed yet
+            limit = min(len(wps), ctx.get("limit", len(wps)))
+            while k < limit:
                 w = wps[k]
                 line = w.y + 1.0
                 if w.rising:
@@ -582,7 +649,8 @@ class Replayer:
             u = (w.x - st.x) / max(t_rem, dt)
             if heading and u * heading < 0:
                 u = 0.0
-            return max(-1.0, min(1.0, u / v0x))
+            top = air_run_speed(sim, st) if air.launches else v0x
+            return max(-1.0, min(1.0, u / top))
 
         return policy
 
@@ -636,6 +704,8 @@ class Replayer:
             return
         yield "track", self.tracking_policy(air)
         yield "eager", self.tracking_policy(air, eager=True)
+        if air.launches:  # the schedules below do not press a launch's button
+            return
         if p.air_control == "full":  # out round an obstacle and back: via each column first
             cols = {w.x for w in air.waypoints} | {air.take_off[0] + k for k in (-2, -1, 1, 2)}
             for c in sorted(cols - {air.landing[0]}, key=lambda c: abs(c - air.landing[0])):
@@ -698,11 +768,12 @@ class Replayer:
             return f"hit the {side} edge of the level"
         return f"hit a wall at {_fmt(cell)}"
 
-    def replay(self, states: list[State]) -> VerifyResult:
-        """Fly the PAA* path ``states`` in the simulator and say whether it executes."""
+    def replay(self, states: list[State], launches: dict[int, str] | None = None) -> VerifyResult:
+        """Fly the PAA* path ``states`` in the simulator and say whether it executes
+        (``launches``: path index -> kind of its mid-air launches, ``sim/air_moves.py``)."""
         sim = self.sim
         states = self.unfold(states)
-        steps = plan(states, self.on_ladder if sim.world.has_ladders else None)
+        steps = plan(states, self.on_ladder if sim.world.has_ladders else None, launches)
         jumps: list[JumpReplay] = []
         if not states:
             return VerifyResult(
@@ -824,8 +895,12 @@ def verify_path(problem, result, dt: float = DEFAULT_DT) -> VerifyResult:
     """Replay a PAA* ``result`` (a :class:`~paastar_cli.search.problem.PathResult`) of
     ``problem`` in the simulator. ``executed`` is False with a divergence when some air
     time of the path could not be flown onto its landing platform."""
+    from .air_moves import launches_of
+
     sim = simulator_for(problem, dt)
-    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(list(result.fine_path))
+    states = list(result.fine_path)
+    launches = dict(launches_of(problem, states))
+    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(states, launches)
 
 
 def _time_to_line(y: float, vy: float, g: float, line: float, rising: bool) -> float:

@@ -46,7 +46,9 @@ from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 from ..physics import PhysicsProfile
+from . import launch as ln
 from . import moves as mv
+from .launch import SimLaunches
 from .moves import SimMoves
 from .world import EPS, HAZARD, SOLID, SPRING, SUPPORTED, World, cols_of, rows_of
 
@@ -79,6 +81,8 @@ class SimState:
     climbing: bool = False  # holding on to a ladder (no gravity; see sim/moves.py)
     drop_row: int | None = None  # the one-way row a drop-through is falling through
     jump_held: bool = False  # jump was pressed on the previous step (a ladder lets go on a fresh press)
+    air_used: int = 0  # air jumps spent since the last landing (sim/launch.py)
+    kick: bool = False  # the air time is a wall kick's (its horizontal speed is the kick's)
     # coyote time: until when (simulated seconds) a jump may still start after walking off
     # a ledge; -inf once it jumped, or on the ground
     coyote_until: float = -math.inf
@@ -108,6 +112,7 @@ class Simulator:
     dt: float = DEFAULT_DT
     moves: SimMoves = field(default_factory=SimMoves)
     _events: list = field(default_factory=list, repr=False)
+    launches: SimLaunches = field(default_factory=SimLaunches)  # air jumps, wall jumps
 
     # Set-up -------------------------------------------------------------------------------
 
@@ -151,8 +156,15 @@ class Simulator:
             jump = False  # the press let go of the ladder; no jump from it
         if jump and climb > 0 and mv.try_drop(self, s, ev):
             jump = False
+        launched = False
+        if jump and not held and not s.grounded and self.launches.any and not s.t <= s.coyote_until + 1e-9:
+            launched = ln.try_launch(self, s, s.t, ev)  # an air jump or a wall kick (sim/launch.py)
         v_from = None  # speeding up on the ground: the speed the step starts from
-        if p.run_acceleration is None:
+        if launched and s.kick:
+            pass  # the kick set vx: away from the wall at the kick's speed
+        elif not s.grounded and s.kick and p.air_control != "none":
+            s.vx = move * ln.air_run_speed(self, s)  # a kick's air time: up to the kick's speed
+        elif p.run_acceleration is None:
             if s.grounded or p.air_control != "none":
                 s.vx = move * p.run_speed
         elif s.grounded:
@@ -200,7 +212,8 @@ class Simulator:
                         s.coyote_until = s.t + dt + p.coyote_time
                     ev.append(Event("leave", s.t + dt, s.x, s.y))
             else:
-                dy, s.vy = fall_step(s.vy, dt, p.gravity, p.max_fall_speed)
+                vmax = ln.slide_cap(self, s, p.max_fall_speed) if self.launches.wall_jump else p.max_fall_speed
+                dy, s.vy = fall_step(s.vy, dt, p.gravity, vmax)
                 if dy > 0:
                     self._move_down(s, dy, ev)
                     s.drop_row = None
@@ -210,6 +223,8 @@ class Simulator:
 
     def _end_step(self, s: SimState, ev: list[Event]) -> list[Event]:
         world, dt = self.world, self.dt
+        if (s.grounded or s.climbing or any(e.kind == "bounce" for e in ev)) and (s.air_used or s.kick):
+            ln.landed(s)
         if s.alive and world.bottom == "pit" and not world.wrap_y and s.y > world.height + EPS:
             s.alive = False
             ev.append(Event("pit", s.t + dt, s.x, s.y))
@@ -364,6 +379,7 @@ def simulator_for(problem, dt: float = DEFAULT_DT) -> Simulator:
         (problem.agent[0] * n, problem.agent[1] * n),
         dt,
         SimMoves(settings.climb_speed * n, settings.spring_height * n, settings.drop_through),
+        launches=ln.launches_of(problem),
     )
 
 
