@@ -256,6 +256,11 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     ground_flat = take_offs(problem)
     watch_flat = sorted(int(c) for c in watch)
     watch_padded = grid.to_padded(np.array(watch_flat, dtype=np.int64)) if watch_flat else None
+    # watched cells as a mask of the padded grid: one look-up per origin (np.isin sorts)
+    watch_mask = None
+    if watch_padded is not None:
+        watch_mask = np.zeros(len(grid.valid), dtype=bool)
+        watch_mask[watch_padded] = True
     watched: dict[int, set[int]] = {c: set() for c in watch_flat}
 
     src_parts: list[np.ndarray] = []
@@ -271,10 +276,12 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     visited = 0
     while heap:
         _, _, _, rel = heapq.heappop(heap)
-        origins = np.unique(np.concatenate(pending.pop(rel)))
+        parts = pending.pop(rel)
+        # One parent's origins are a subset of a sorted unique array: sorted and unique already.
+        origins = parts[0] if len(parts) == 1 else np.unique(np.concatenate(parts))
         visited += 1
-        if watch_padded is not None and rel.mode != GROUNDED:
-            hits = np.isin(origins + (rel.y * pw + rel.x), watch_padded)
+        if watch_mask is not None and rel.mode != GROUNDED:
+            hits = watch_mask[origins + (rel.y * pw + rel.x)]
             if hits.any():
                 cells = grid.to_flat(origins[hits] + (rel.y * pw + rel.x)).tolist()
                 for c, o in zip(cells, grid.to_flat(origins[hits]).tolist(), strict=False):

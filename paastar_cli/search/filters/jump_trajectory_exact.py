@@ -76,6 +76,7 @@ from ...physics import BALLISTIC_SPEEDS, EPS
 from ..context import FilterContext
 from ..state import GROUNDED, State
 from .base import Filter, Reject
+from .exact_sweep import sweep_all
 
 DELTA = 1e-7  # open ends of x intervals are stored this far inside
 
@@ -85,13 +86,14 @@ Interval = tuple[float, float]
 class _Runs:
     """Closed runs of integer columns, with bisect look-ups."""
 
-    __slots__ = ("ends", "starts")
+    __slots__ = ("_np", "ends", "starts")
 
     def __init__(self, mask: np.ndarray) -> None:
         padded = np.concatenate([[False], mask, [False]]).astype(np.int8)
         diff = np.diff(padded)
         self.starts = np.flatnonzero(diff == 1).tolist()
         self.ends = (np.flatnonzero(diff == -1) - 1).tolist()
+        self._np = None  # (starts, ends) as float arrays, for exact_sweep.py
 
     def containing(self, lo: float, hi: float) -> tuple[int, int] | None:
         i = bisect.bisect_right(self.starts, lo + EPS) - 1
@@ -614,29 +616,19 @@ def _build_index(t: _Exact, grid, v0y: float) -> _Index:
     # The graph's take-offs (on a wrapped map only the middle copy's: WrapContext).
     mask = getattr(t.ctx, "take_off_mask", None)
     ground = np.flatnonzero(np.asarray(t.ctx.body.ground if mask is None else mask, dtype=bool).ravel())
-    padded = grid.to_padded(ground).tolist()
+    padded = grid.to_padded(ground)
     index = _Index(grid, np.zeros(0, np.int64), np.zeros(0, np.int64))
-    cells: list[tuple[int, int]] = []
-    cell_pad: list[int] = []
-    runs: list[tuple[int, int, int]] = []
-    run_pad: list[int] = []
-    for flat, pad in zip(ground.tolist(), padded, strict=False):
-        gy, gx = divmod(flat, t.w)
-        aligned, near = t._reach(gx, gy, v0y)
-        cells.extend(aligned)
-        cell_pad.extend([pad] * len(aligned))
-        runs.extend(near)
-        run_pad.extend([pad] * len(near))
-    if cells:
-        c = np.array(cells, dtype=np.int64)
-        index.aligned = np.unique(index.code(c[:, 0], c[:, 1]) * index.size + np.array(cell_pad, dtype=np.int64))
-    if runs:
-        r = np.array(runs, dtype=np.int64)
-        lengths = r[:, 2] - r[:, 1] + 1
-        which = np.repeat(np.arange(len(r)), lengths)
+    gy, gx = np.divmod(ground, t.w)
+    # Every take-off's sweep at once (exact_sweep.py: the scalar sweep step for step on arrays).
+    (c_take, c_dx, c_dy), (r_take, r_dy, r_a, r_b) = sweep_all(t, gx, gy, v0y)
+    if len(c_take):
+        index.aligned = np.unique(index.code(c_dx, c_dy) * index.size + padded[c_take])
+    if len(r_take):
+        lengths = r_b - r_a + 1
+        which = np.repeat(np.arange(len(r_take)), lengths)
         offsets = np.arange(len(which)) - np.repeat(np.cumsum(lengths) - lengths, lengths)
-        codes = index.code(r[which, 1] + offsets, r[which, 0])
-        index.near = np.unique(codes * index.size + np.array(run_pad, dtype=np.int64)[which])
+        codes = index.code(r_a[which] + offsets, r_dy[which])
+        index.near = np.unique(codes * index.size + padded[r_take][which])
     return index
 
 
