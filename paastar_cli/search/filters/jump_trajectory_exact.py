@@ -187,7 +187,7 @@ class _Exact:
         self.ground = ground.tolist()
         self.valid = valid.tolist()
         self.hang = hang.tolist()
-        self.cache: dict[tuple[int, int, float], tuple[frozenset, dict]] = {}
+        self.cache: dict[tuple, tuple[frozenset, dict]] = {}
         self.cache_cells = 0  # relative cells held by ``cache``; bounded by REACH_CACHE_CELLS
         # v0y -> the batch index of every take-off's sets (see :func:`_build_index`)
         self.index: dict[float, _Index] = {}
@@ -209,14 +209,17 @@ class _Exact:
 
     # The reachable set of one take-off ----------------------------------------------------
 
-    def reach(self, gx: int, gy: int, v0y: float) -> tuple[frozenset, dict[int, tuple[tuple[int, int], ...]]]:
+    def reach(
+        self, gx: int, gy: int, v0y: float, run_speed: float | None = None
+    ) -> tuple[frozenset, dict[int, tuple[tuple[int, int], ...]]]:
         """Ground cells (relative to take-off) the box lands on aligned, and the cells it is
         within one cell of at some instant (air cells), as closed column runs per relative
-        row: ``{dy: ((dx0, dx1), ...)}``."""
-        key = (gx, gy, v0y)
+        row: ``{dy: ((dx0, dx1), ...)}``. ``run_speed``: the air time's top horizontal speed
+        when it is not the profile's (a wall jump's kick)."""
+        key = (gx, gy, v0y) if run_speed is None else (gx, gy, v0y, run_speed)
         got = self.cache.get(key)
         if got is None:
-            aligned, near = self._reach(gx, gy, v0y)
+            aligned, near = self._reach(gx, gy, v0y, run_speed)
             got = (frozenset(aligned), _rows(near))
             self._remember(key, got)
         return got
@@ -225,7 +228,7 @@ class _Exact:
         """The air cells of :meth:`reach` as a set of relative cells (for tests)."""
         return {(dx, dy) for dy, runs in self.reach(gx, gy, v0y)[1].items() for a, b in runs for dx in range(a, b + 1)}
 
-    def _remember(self, key: tuple[int, int, float], got: tuple[frozenset, dict]) -> None:
+    def _remember(self, key: tuple, got: tuple[frozenset, dict]) -> None:
         """Cache one take-off's sets, evicting the oldest take-offs first once the cache holds
         more than :data:`REACH_CACHE_CELLS` cells (issue 17: unbounded, it reached 3.9 GB on a
         2000 x 2000 level); a take-off whose sets alone are larger is kept alone. An evicted
@@ -237,8 +240,8 @@ class _Exact:
         self.cache[key] = got
         self.cache_cells += size
 
-    def accepts(self, gx: int, gy: int, x: int, y: int, v0y: float) -> bool:
-        aligned, near = self.reach(gx, gy, v0y)
+    def accepts(self, gx: int, gy: int, x: int, y: int, v0y: float, run_speed: float | None = None) -> bool:
+        aligned, near = self.reach(gx, gy, v0y, run_speed)
         dx, dy = x - gx, y - gy
         if self.is_ground(x, y):
             return (dx, dy) in aligned
@@ -284,7 +287,8 @@ class _Exact:
         for d, speed in plans:
             self._v0x = speed
             starts: list[tuple[int, list[Interval]]] = []
-            if v0y < 0:
+            if v0y < 0 or (v0y > 0 and not self.is_ground(gx, gy)):
+                # a jump, or a wall slide's release (a fall already moving down at v0y)
                 starts.append((d, [(float(gx), float(gx))]))
             elif self.is_ground(gx, gy):
                 for side in ((1, -1) if d == 0 else (d,)):
@@ -298,7 +302,7 @@ class _Exact:
             else:  # placed in mid-air: drops from rest where it is
                 starts.append((d, [(float(gx), float(gx))]))
             for dd, ivs in starts:
-                pieces = [(gy, 0.0, 0.0 if v0y >= 0 else v0y, ivs)]
+                pieces = [(gy, 0.0, 0.0 if v0y == 0 or (v0y > 0 and self.is_ground(gx, gy)) else v0y, ivs)]
                 while pieces:
                     level, t0, v, piece = pieces.pop()
                     self._piece(level, t0, v, piece, dd, gx, gy, cells, near, pieces)
@@ -324,7 +328,8 @@ class _Exact:
         m = math.floor(apex + EPS) + 1
         fall_time = self.physics.fall_time
         while m <= self.h:
-            yield (t_apex + fall_time(0.0, max(m - apex, 0.0)), m, "down")
+            # from the apex at rest; a release already falling (v > 0) at its own speed
+            yield (t_apex + fall_time(max(v, 0.0), max(m - apex, 0.0)), m, "down")
             m += 1
 
     def _piece(self, level, t0, v, ivs, d, gx, gy, cells, near, pieces) -> None:
@@ -540,7 +545,8 @@ class JumpTrajectoryExact(Filter):
     def check(self, state: State, cand: State, ctx: FilterContext) -> State | Reject:
         if cand.mode == GROUNDED:  # a walk (in the grounded chain): nothing to sweep
             return cand
-        if tables(ctx).accepts(cand.gx, cand.gy, cand.x, cand.y, cand.v0y):
+        speed = ctx.air_physics(cand.kick).run_speed if cand.kick else None
+        if tables(ctx).accepts(cand.gx, cand.gy, cand.x, cand.y, cand.v0y, speed):
             return cand
         return exact_trajectory(ctx, cand.gx, cand.gy, cand.x, cand.y, cand.v0y)  # type: ignore[return-value]
 
