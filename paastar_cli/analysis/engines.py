@@ -509,8 +509,13 @@ class SteppedEngine:
                 progress(k + 1, len(ledges))
         return pairs, unknown
 
+    def ledge_reachability(self, ledges: Sequence[Cell], progress: Progress | None) -> LedgeReachability:
+        """The pairs a program connects as groups and their DAG (the others stay unknown)."""
+        pairs, _unknown = self.ledge_pairs(ledges, progress)
+        return from_pairs(ledges, pairs)
+
     def reached_by_others(
-        self, platforms: Sequence[Platform], pairs: Sequence[Pair]
+        self, platforms: Sequence[Platform], reach: LedgeReachability
     ) -> dict[Platform, bool | None]:
         """For each platform: True when a program from another platform lands on it, else None."""
         reach = {p: self._reach((p.x0, p.y))[0] for p in platforms}
