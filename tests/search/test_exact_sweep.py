@@ -13,10 +13,18 @@ from paastar_cli.levels.generate import generate
 from paastar_cli.physics import resolve_profile
 from paastar_cli.search.filters import TRAJECTORY_MODES
 from paastar_cli.search.filters import jump_trajectory_exact as exact
+from paastar_cli.search.filters import exact_sweep
 from paastar_cli.search.filters.exact_sweep import sweep_all
 from paastar_cli.search.problem import Problem
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+@pytest.fixture(autouse=True, params=[1, exact_sweep.MIN_GROUP], ids=["all-numpy", "default"])
+def min_group(request, monkeypatch):
+    """Every row swept with numpy (1), and the default split with the scalar sweep."""
+    monkeypatch.setattr(exact_sweep, "MIN_GROUP", request.param)
+    return request.param
 
 
 def _both(problem: Problem) -> tuple[int, int]:

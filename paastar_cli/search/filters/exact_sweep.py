@@ -201,6 +201,10 @@ def sweep_all(t, gx: np.ndarray, gy: np.ndarray, v0y: float):
     cols = [np.asarray(c, dtype=np.float64) for c in t.ground_cols]
     out = _Out()
     v_start = 0.0 if v0y >= 0 else v0y
+    # Take-offs in rows with fewer than MIN_GROUP of them: numpy's per-call cost is more than
+    # the scalar sweep's per-take-off cost there (a tall, narrow level has many such rows).
+    rows, counts = np.unique(gy, return_counts=True)
+    few = set(rows[counts < MIN_GROUP].tolist())
     for d, speed in plans:
         # The starts of every take-off, as the scalar sweep lists them.
         take_parts, x_parts = [], []
@@ -226,6 +230,8 @@ def sweep_all(t, gx: np.ndarray, gy: np.ndarray, v0y: float):
         for row in np.unique(gy[take]).tolist():
             sel = gy[take] == row
             k = take[sel]
+            if row in few:
+                continue  # a row of few take-offs: the scalar sweep is cheaper (below)
             pending[(row, 0.0, v_start)] = [(k, np.arange(len(k)), xs[sel], xs[sel].copy())]
         while pending:
             key = next(iter(pending))
@@ -241,7 +247,35 @@ def sweep_all(t, gx: np.ndarray, gy: np.ndarray, v0y: float):
             otake = np.concatenate(owners_take)
             own, lo, hi = np.concatenate(own_l), np.concatenate(lo_l), np.concatenate(hi_l)
             _piece(t, key, otake, own, lo, hi, d, speed, shift, gx, gy, cols, out, pending)
+    if few:
+        _scalar(t, gx, gy, v0y, few, out)
     return out.arrays()
+
+
+# A row of take-offs is swept with numpy from this many take-offs on. numpy's cost per call
+# (tens of microseconds per instant) only pays off on wide rows: sweeping the jump and the
+# walk-off of every take-off took (CPU s, all-numpy / this split / all-scalar) 2.03 / 0.40 /
+# 0.40 on a generated 126 x 172 level (6 take-offs a row), 7.13 / 3.37 / 3.22 on 200 x 200
+# (18 a row), 0.104 / 0.085 / 0.120 on 200 x 15 (40 a row) and 0.017 / 0.008 / 0.072 on
+# VGLC 1-1 at factor 2 (403 in its floor row).
+MIN_GROUP = 48
+
+
+def _scalar(t, gx: np.ndarray, gy: np.ndarray, v0y: float, rows: set[int], out: _Out) -> None:
+    """The scalar sweep of the take-offs in ``rows``, into ``out``'s arrays."""
+    for k in np.flatnonzero(np.isin(gy, list(rows))).tolist():
+        cells, near = t._reach(int(gx[k]), int(gy[k]), v0y)
+        if cells:
+            c = np.array(sorted(cells), dtype=np.int64)
+            out.cell_take.append(np.full(len(c), k, dtype=np.int64))
+            out.cell_dx.append(c[:, 0])
+            out.cell_dy.append(c[:, 1])
+        if near:
+            r = np.array(near, dtype=np.int64)
+            out.run_take.append(np.full(len(r), k, dtype=np.int64))
+            out.run_dy.append(r[:, 0])
+            out.run_a.append(r[:, 1])
+            out.run_b.append(r[:, 2])
 
 
 def _piece(t, key, otake, own, lo, hi, d, v0x, shift, gx, gy, cols, out: _Out, pending) -> None:
@@ -260,7 +294,9 @@ def _piece(t, key, otake, own, lo, hi, d, v0x, shift, gx, gy, cols, out: _Out, p
             _near_rows(out, take, ox, oy, prev[2], lo, hi)
         if phase == "down" and 0 <= row < h and len(cols[row]):
             _landings(out, cols[row], take, ox, oy, row, lo, hi)
-        _near_row(out, take, ox, oy, row, lo, hi)
+        if prev is None or not (prev[2] <= row <= prev[2] + 1):
+            # (else the stretch just flown recorded this row with these intervals already)
+            _near_row(out, take, ox, oy, row, lo, hi)
         if phase == "down" or phase == "apex":
             band, top_row = t.pair_runs(row), row
             own, lo, hi = _intersect(t.down_runs(row), own, lo, hi)
