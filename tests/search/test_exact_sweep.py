@@ -11,9 +11,8 @@ import pytest
 from paastar_cli.levels import load_level
 from paastar_cli.levels.generate import generate
 from paastar_cli.physics import resolve_profile
-from paastar_cli.search.filters import TRAJECTORY_MODES
+from paastar_cli.search.filters import TRAJECTORY_MODES, exact_sweep
 from paastar_cli.search.filters import jump_trajectory_exact as exact
-from paastar_cli.search.filters import exact_sweep
 from paastar_cli.search.filters.exact_sweep import sweep_all
 from paastar_cli.search.problem import Problem
 
