@@ -274,7 +274,8 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     pw = grid.pw
 
     root = State(0, 0, GROUNDED, 0, 0, 0.0)
-    pending: dict[State, list[np.ndarray]] = {root: [grid.to_padded(ground_flat)]}
+    root_origins = grid.to_padded(ground_flat)  # sorted: flat order is padded order
+    pending: dict[State, list[np.ndarray]] = {root: [root_origins]}
     # Air states only move forward in time: rising states by rise, then falling states by
     # depth. Processing in that order means every parent is done before its children.
     heap: list[tuple[int, int, int, State]] = [(-1, 0, 0, root)]
@@ -284,8 +285,16 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     while heap:
         _, _, _, rel = heapq.heappop(heap)
         parts = pending.pop(rel)
-        # One parent's origins are a subset of a sorted unique array: sorted and unique already.
-        origins = parts[0] if len(parts) == 1 else np.unique(np.concatenate(parts))
+        # One parent's origins are a subset of the root's sorted unique array: sorted and
+        # unique already. Several: their union, marked in a mask over the root's take-offs
+        # (np.unique's hashing cost more than the rest of the walk, issue 13).
+        if len(parts) == 1:
+            origins = parts[0]
+        else:
+            mark = np.zeros(len(root_origins), dtype=bool)
+            for part in parts:
+                mark[np.searchsorted(root_origins, part)] = True
+            origins = root_origins[mark]
         visited += 1
         x_min, x_max = min(x_min, rel.x), max(x_max, rel.x)
         y_min, y_max = min(y_min, rel.y), max(y_max, rel.y)
