@@ -127,10 +127,8 @@ def plot(rows: list[dict], out: Path) -> None:
             for x, y in pts:
                 d.ellipse([x - 3, y - 3, x + 3, y + 3], fill=colour)
             d.text((left + 10, top + 8 + 14 * j), mode, fill=colour)
-    buf = __import__("io").BytesIO()
-    im.save(buf, format="PNG")
     out.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(out, buf.getvalue())
+    write_atomic(out, lambda fh: im.save(fh, format="PNG"), what="the plot")
 
 
 def main() -> None:

@@ -518,11 +518,11 @@ class SteppedEngine:
         self, platforms: Sequence[Platform], reach: LedgeReachability
     ) -> dict[Platform, bool | None]:
         """For each platform: True when a program from another platform lands on it, else None."""
-        reach = {p: self._reach((p.x0, p.y))[0] for p in platforms}
+        reached = {p: self._reach((p.x0, p.y))[0] for p in platforms}
         out: dict[Platform, bool | None] = {}
         for p in platforms:
             i = self.index((p.x0, p.y))
-            hit = i is not None and any(i in reach[q] for q in platforms if q is not p)
+            hit = i is not None and any(i in reached[q] for q in platforms if q is not p)
             out[p] = True if hit else None
         return out
 

@@ -6,6 +6,7 @@ compared (as in networkx's ``astar_path``); all search state lives in this call'
 from __future__ import annotations
 
 import heapq
+import math
 import time
 from collections.abc import Callable, Hashable, Iterable
 from dataclasses import dataclass, field
@@ -84,4 +85,60 @@ def astar(
                 parent[nxt] = node
                 h = heuristic(nxt)
                 push(heap, (ng + h, h, next(tie), nxt))
+    return SearchOutcome(EXHAUSTED, [], 0.0, expanded, generated, (time.perf_counter() - t0) * 1e3)
+
+
+def grid_astar(
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    width: int,
+    moves_at: Callable[[int, int], Iterable[tuple[int, int, float]]],
+    max_expansions: int | None = None,
+) -> SearchOutcome[tuple[int, int]]:
+    """:func:`astar` on grid cells with the Euclidean heuristic to ``goal``: the same heap
+    entries pushed in the same order (so the same path, cost and counts), with cells keyed
+    as ``y * width + x`` and ``moves_at(x, y)`` giving the ``(dx, dy, cost)`` moves from a
+    cell. Plain A*'s explanations run it: tuples and a goal-test call per node were most of
+    their cost (issue 13)."""
+    t0 = time.perf_counter()
+    push, pop = heapq.heappush, heapq.heappop
+    hypot = math.hypot
+    tie = count()
+    tx, ty = goal
+    sx, sy = start
+    k0 = sy * width + sx
+    h0 = hypot(sx - tx, sy - ty)
+    heap: list[tuple[float, float, int, int]] = [(h0, h0, next(tie), k0)]
+    best: dict[int, float] = {k0: 0.0}
+    parent: dict[int, int] = {k0: -1}
+    closed: set[int] = set()
+    goal_key = ty * width + tx
+    expanded = generated = 0
+    inf = float("inf")
+    while heap:
+        _, _, _, k = pop(heap)
+        if k in closed:
+            continue
+        if k == goal_key:
+            keys = [k]
+            while (prev := parent[keys[-1]]) != -1:
+                keys.append(prev)
+            keys.reverse()
+            path = [(q % width, q // width) for q in keys]
+            return SearchOutcome(FOUND, path, best[k], expanded, generated, (time.perf_counter() - t0) * 1e3)
+        if max_expansions is not None and expanded >= max_expansions:
+            return SearchOutcome(LIMIT, [], 0.0, expanded, generated, (time.perf_counter() - t0) * 1e3)
+        closed.add(k)
+        expanded += 1
+        g = best[k]
+        y, x = divmod(k, width)
+        for dx, dy, step in moves_at(x, y):
+            generated += 1
+            ng = g + step
+            nk = k + dy * width + dx
+            if ng < best.get(nk, inf):
+                best[nk] = ng
+                parent[nk] = k
+                h = hypot(x + dx - tx, y + dy - ty)
+                push(heap, (ng + h, h, next(tie), nk))
     return SearchOutcome(EXHAUSTED, [], 0.0, expanded, generated, (time.perf_counter() - t0) * 1e3)

@@ -361,10 +361,18 @@ class Problem:
         """The baseline: 8-connected geometric A* over the same valid positions."""
         self.check_cell(start, "start")
         self.check_cell(goal, "goal")
-        is_goal, heuristic = self._goal_test_and_heuristic(goal)
-        outcome = core.astar(
-            self.to_fine(start), is_goal, self.geometric_successors, heuristic, max_expansions
-        )
+        fine_start, fine_goal = self.to_fine(start), self.to_fine(goal)
+        w, h = self.ctx.width, self.ctx.height
+        if type(self).geometric_successors is Problem.geometric_successors and 0 <= fine_start[0] < w and 0 <= fine_start[1] < h:
+            # The grid form of the same search (same heap entries, same path): the moves
+            # of each cell read off the move masks.
+            masks, by_mask = self._geometric_table()
+            outcome = core.grid_astar(
+                fine_start, fine_goal, w, lambda x, y: by_mask[masks[y][x]], max_expansions
+            )
+        else:
+            is_goal, heuristic = self._goal_test_and_heuristic(goal)
+            outcome = core.astar(fine_start, is_goal, self.geometric_successors, heuristic, max_expansions)
         cells = outcome.path
         steps: list[PathStep] = []
         for c in cells:
