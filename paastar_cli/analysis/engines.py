@@ -510,7 +510,7 @@ class SteppedEngine:
         return pairs, unknown
 
     def ledge_reachability(self, ledges: Sequence[Cell], progress: Progress | None) -> LedgeReachability:
-        """The pairs a program connects as groups and their DAG (the others stay unknown)."""
+        """The pairs a program connects as groups and their DAG (the unknown ones left out)."""
         pairs, _unknown = self.ledge_pairs(ledges, progress)
         return from_pairs(ledges, pairs)
 

@@ -135,7 +135,15 @@ CoyoteTime = Annotated[
     typer.Option(
         "--coyote-time",
         show_default=False,
-        help="Seconds a jump may still start after walking off a ledge. Not modelled yet: only 0 is accepted [default: 0].",
+        help="Seconds a jump may still start after walking off a ledge (coyote time; needs --trajectory exact) [default: 0].",
+    ),
+]
+RunAcceleration = Annotated[
+    float | None,
+    typer.Option(
+        "--run-acceleration",
+        show_default=False,
+        help="Cells/s² the agent speeds up at on the ground: a jump from a short run-up is shorter (needs --trajectory exact) [default: none, instant top speed].",
     ),
 ]
 ClimbSpeed = Annotated[
@@ -268,6 +276,16 @@ Profile = Annotated[
         f"{', '.join(presets.PROFILES)} [default: the configuration's [physics]].",
     ),
 ]
+Profiles = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--profile", metavar="NAME",
+        help="Physics profile: a [profiles.NAME] of the configuration, 'default' (the "
+        f"configuration's [physics]), or built in: {', '.join(presets.PROFILES)}. Repeat it to "
+        "check every level under each profile (findings name their profile; failing under "
+        "any fails the run) [default: the configuration's profile, else [physics]].",
+    ),
+]
 LegendName = Annotated[
     str | None,
     typer.Option(
@@ -339,7 +357,7 @@ def build_problem(
 SHARED_OPTIONS = (
     "profile", "legend", "agent", "jump_height", "jump_distance", "gravity", "run_speed",
     "jump_speed", "factor", "bottom", "tile_size",
-    "top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time",
+    "top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time", "run_acceleration",
 )
 # The moves' settings (search/moves.py): commands without them pass None (not given).
 MOVE_OPTIONS = (
@@ -393,7 +411,7 @@ def shared_options(params: dict[str, Any], **extra: Any) -> CommandLine:
 
 def command_line(
     *,
-    profile: str | None = None,
+    profile: str | list[str] | None = None,
     legend: str | None = None,
     fail_on: tuple[str, ...] | None = None,
     spawn: Any = None,
@@ -437,7 +455,7 @@ def command_line(
         from ..config.schema import FLAGS as _FLAGS
         from ..config.schema import check_physics_value
 
-        for key in ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time"):
+        for key in ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time", "run_acceleration"):
             if physics.get(key) is not None:
                 try:
                     check_physics_value(key, physics[key])
@@ -453,8 +471,17 @@ def command_line(
         )
     if isinstance(goal, list):
         goal = goal[0] if len(goal) == 1 else tuple(goal)
+    profiles = None
+    if isinstance(profile, list):  # check's --profile, repeatable
+        if len(set(profile)) != len(profile):
+            raise UsageError(f"--profile: a profile is named twice ({', '.join(profile)})")
+        if len(profile) > 1:
+            profiles, profile = tuple(profile), None
+        else:
+            profile = profile[0] if profile else None
     return CommandLine.from_flags(
-        profile=profile, legend=legend, fail_on=fail_on, spawn=spawn, goal=goal, **physics
+        profile=profile, legend=legend, fail_on=fail_on, spawn=spawn, goal=goal, profiles=profiles,
+        **physics
     )
 
 

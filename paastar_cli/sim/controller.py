@@ -86,6 +86,9 @@ class Air:
     waypoints: tuple[Waypoint, ...]
     index: int  # position of the take-off state on the path
     speed: float | None = None  # a jump's take-off speed |v0y| (search cells/s), from the path
+    # a coyote jump: the path's first air cell is level with the take-off (the jump starts
+    # after walking off the ledge); its replay tries the late presses first
+    coyote: bool = False
 
 
 @dataclass
@@ -221,7 +224,8 @@ def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
         wps = tuple(Waypoint(st.x, st.y, st.mode == JUMPING) for st in states[i + 1 : j])
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
         speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0) else None
-        out.append(Air(kind, (s.x, s.y), land, wps, i, speed))
+        coyote = kind == "jump" and n.mode == JUMPING and n.y == s.y
+        out.append(Air(kind, (s.x, s.y), land, wps, i, speed, coyote))
         i = j
     return out
 
@@ -362,15 +366,45 @@ class Replayer:
                 return "timed out walking"
         return None
 
+    def run_up(self, s: SimState, x: int, side: int, off: bool = False) -> str | None:
+        """``run_acceleration``: walk back to the far end of the platform behind column ``x``
+        (away from ``side``), then run toward ``side`` at full input and stop stepping at the
+        first step that starts at or past ``x`` (``off``: at the step that leaves the ledge),
+        so the agent takes off with all the speed its run-up gives. None on success."""
+        sim = self.sim
+        row = round(s.y) - 1
+        p = self.platform_at((x, row))
+        back = x if p is None else (p.x0 if side > 0 else p.x1)
+        why = self.walk_to(s, back)
+        if why is not None:
+            return why
+        t_end = s.t + 60.0
+        while (s.x - x) * side < -1e-9 or off:
+            if not s.grounded:
+                return None if off else f"walked off the ground at {self.describe_cell(s)}"
+            ev = sim.step(s, float(side), False)
+            self.inputs.append((float(side), False, 0))
+            self._record(s)
+            for e in ev:
+                if e.kind in ("hazard", "pit"):
+                    return _death(e, self)
+                if e.kind == "wall":
+                    return f"blocked at {self.describe_cell(s)} running toward column {x // self.factor}"
+            if s.t > t_end:
+                return "timed out running"
+        return None
+
     # air times
     def fly(
-        self, s: SimState, air: Air, policy
+        self, s: SimState, air: Air, policy, delay: float | None = None
     ) -> tuple[SimState, list[Event], list[tuple[float, float, float]], list[tuple[float, bool | float, float]]]:
         """Simulate one air time from ``s`` (aligned at the take-off, or just walked off)
         under ``policy(state, ctx) -> move``; returns the end state, events, trajectory and
         the inputs of its steps. From a ladder the first step lets go (a fresh jump
         press); a drop-through's first step is down + jump; an air time that ends hanging
-        on a ladder holds up near its landing cell to grab it."""
+        on a ladder holds up near its landing cell to grab it. ``delay`` (a jump, coyote
+        time): run off the ledge toward the path's side first and press jump ``delay``
+        seconds after leaving it."""
         sim = self.sim
         st = s.copy()
         events: list[Event] = []
@@ -385,13 +419,21 @@ class Replayer:
         lx, ly = air.landing
         grab = sim.world.has_ladders and self.hangs(lx, ly)
         release = st.climbing
+        coyote = delay is not None
+        side = _sign((air.waypoints[0].x if air.waypoints else air.landing[0]) - air.take_off[0]) or 1
+        left_at: float | None = None  # coyote: when the box left the ledge
+        pressed_once = False
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
-            move = policy(st, ctx)
+            move = float(side) if coyote and left_at is None else policy(st, ctx)
             if ctx["dir"] == 0 and abs(move) > 1e-12:
                 ctx["dir"] = 1 if move > 0 else -1
             if ctx["dir"] and move * ctx["dir"] < 0 and not reverse:
                 move = 0.0
-            jump = first and (air.kind in ("jump", "drop-through") or release)
+            if coyote:
+                assert delay is not None
+                jump = not pressed_once and left_at is not None and st.t - left_at >= delay - 1e-9
+            else:
+                jump = first and (air.kind in ("jump", "drop-through") or release)
             # a variable jump's press carries its take-off speed (search cells/s)
             pressed = press if (jump and air.kind == "jump") else bool(jump)
             climb = 0
@@ -402,18 +444,48 @@ class Replayer:
             ev = sim.step(st, move, pressed, climb)
             inputs.append((move, pressed, climb))
             first = False
+            pressed_once = pressed_once or bool(jump)
             events.extend(ev)
+            if coyote and left_at is None and any(e.kind == "leave" for e in ev):
+                left_at = st.t
             x, y = self.fold(st.x, st.y)
             traj.append((st.t, x / n, y / n - self.top_rows))
             if st.climbing:  # caught the ladder
                 break
             if not st.grounded:
                 airborne = True
-            elif airborne or (not jump and air.kind != "fall"):
+            elif airborne or (not jump and air.kind != "fall" and not coyote):
                 break
             elif st.t - ctx["t0"] > 2.0:  # a (ballistic) walk-off that never left the ground
                 break
         return st, events, traj, inputs
+
+    def run_up_fractions(self, s: SimState) -> list[float]:
+        """Ballistic with ``run_acceleration``: the model's take-off speeds are eighths of the
+        run-up's speed (at the take-off, and one cell on for a walk-off), as fractions of
+        the run speed."""
+        p = self.sim.physics
+        if p.run_acceleration is None or p.air_control != "none":
+            return []
+        v0x = p.run_speed
+        caps = {abs(s.vx), min(v0x, math.sqrt(s.vx * s.vx + 2.0 * p.run_acceleration))}
+        return sorted({c / v0x * k / BALLISTIC_SPEEDS for c in caps for k in range(BALLISTIC_SPEEDS + 1)}, reverse=True)
+
+    def attempts(self, air: Air, fractions: list[float] | None = None):
+        """``(name, policy, delay)``: the strategies of :meth:`strategies`, and with coyote
+        time (a jump) each again pressed at each of the search's late instants — first for
+        a coyote jump of the path, after the plain jump otherwise (the search's jump from a
+        ledge includes the late ones)."""
+        p = self.sim.physics
+        late = () if air.kind != "jump" else p.coyote_delays
+        extra = [("run-up", self.even_policy(air, f)) for f in fractions or ()]
+        plain = [(name, policy, None) for name, policy in [*extra, *self.strategies(air)]]
+        coyote = [
+            (f"coyote {delay:g} s {name}", policy, delay)
+            for delay in late
+            for name, policy in [*extra, *self.strategies(air)]
+        ]
+        yield from (coyote + plain) if air.coyote else (plain + coyote)
 
     # ladders
     def climb_to(self, s: SimState, y: int, limit: float = 60.0) -> str | None:
@@ -663,21 +735,34 @@ class Replayer:
             air = item
             gx, gy = air.take_off
             self.nearest(s, gx, gy + 1.0)
+            first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
+            # run_acceleration: the air speed is what the run-up gives (steer, none)
+            run_up = (
+                sim.physics.run_acceleration is not None and sim.physics.air_control != "full"
+                and not s.climbing
+            )
+            ahead = _sign(first.x - gx) or _sign(air.landing[0] - gx) or 1
             if air.kind in ("jump", "drop-through"):
-                why = self.walk_to(s, gx)
+                why = self.run_up(s, gx, ahead) if run_up and air.kind == "jump" else self.walk_to(s, gx)
                 if why is not None:
                     return fail(why)
             elif air.kind == "fall":
-                first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
                 side = _sign(first.x - gx)
-                why = self.walk_to(s, gx)
-                if s.climbing and (side == 0 or first.y > gy):
-                    # let go (down, or down and sideways): the air time's first step releases
-                    pass
-                elif why is None and sim.physics.air_control != "none":
-                    side = side or 1
-                    # (ballistic: the walk-off speed is the air speed, so the policy walks it)
-                    why = self.walk_to(s, gx + side)
+                if run_up and sim.physics.air_control == "none":
+                    # ballistic: the walk-off speed is the air speed, a fraction of what the
+                    # run-up gives; the policy walks it off (fractions: run_up_fractions())
+                    why = self.run_up(s, gx, side or 1)
+                elif run_up:
+                    why = self.run_up(s, gx, side or 1, off=True)
+                else:
+                    why = self.walk_to(s, gx)
+                    if s.climbing and (side == 0 or first.y > gy):
+                        # let go (down, or down and sideways): the air time's first step releases
+                        pass
+                    elif why is None and sim.physics.air_control != "none":
+                        side = side or 1
+                        # (ballistic: the walk-off speed is the air speed, so the policy walks it)
+                        why = self.walk_to(s, gx + side)
                 if why is not None:
                     return fail(why)
             report = JumpReplay(
@@ -686,8 +771,8 @@ class Replayer:
             jumps.append(report)
             tracked = None
             edge = None  # the first landing that overhangs the edge, kept if none is aligned
-            for name, policy in self.strategies(air):
-                st, events, traj, ins = self.fly(s, air, policy)
+            for name, policy, delay in self.attempts(air, self.run_up_fractions(s)):
+                st, events, traj, ins = self.fly(s, air, policy, delay)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
                 if st.alive and st.climbing and round(st.x) == air.landing[0]:
                     ok, over = True, 0.0  # caught the ladder at the landing's column

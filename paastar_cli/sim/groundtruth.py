@@ -79,6 +79,7 @@ from .world import EPS, ONE_WAY, SUPPORTED, World
 
 DELTA = 1e-7  # an open end of an x interval is stored this far inside its bound
 READINGS = ("strict", "lenient")
+RUN_UP_PART = 0.25  # run_acceleration: take-off intervals are cut in parts this long (cells)
 AIR_CONTROL = ("no-reverse", "free", "ballistic")
 _FROM_PROFILE = {"steer": "no-reverse", "full": "free", "none": "ballistic"}
 BALLISTIC_TRUTH = 16  # air_control "none": take-off speed fractions k / 16 tried
@@ -220,14 +221,18 @@ class GroundTruth:
             if self.air_control == "ballistic"
             else [None]
         )
+        phys = self.physics
+        accel = phys.run_acceleration if self.air_control != "free" else None
         for vj in self.jump_speeds():
             for d in dirs:
-                for f in fracs:
-                    self._fly(base, -vj, d, take_off, reading, landed, frac=f)
-        step = self.physics.run_speed * self.dt
+                for part, cap in self._run_ups(take_off[0], d, accel):
+                    for f in fracs:
+                        self._fly(base, -vj, d, [part], reading, landed, frac=f, cap=cap)
         for f in fracs:
-            sp = step if f is None else step * f
+            back = (p.x0, p.x1) if reading == "strict" else (p.lo, p.hi)
             if p.walk_right:
+                cap = self._cap(p.x1 + 1.0 - back[0], accel)
+                sp = min(phys.run_speed, cap) * self.dt * (1.0 if f is None else f)
                 hi = self._probe_x(p.x1 + 1.0, base, sp)
                 self._fly(
                     base,
@@ -238,8 +243,11 @@ class GroundTruth:
                     landed,
                     walked=True,
                     frac=f,
+                    cap=cap,
                 )
             if p.walk_left:
+                cap = self._cap(back[1] - (p.x0 - 1.0), accel)
+                sp = min(phys.run_speed, cap) * self.dt * (1.0 if f is None else f)
                 lo = self._probe_x(p.x0 - 1.0, base, -sp)
                 self._fly(
                     base,
@@ -250,6 +258,7 @@ class GroundTruth:
                     landed,
                     walked=True,
                     frac=f,
+                    cap=cap,
                 )
         if self.moves.drop_through:
             self._drops(p, reading, landed, dirs)
@@ -259,6 +268,26 @@ class GroundTruth:
         landed.discard(p.index)
         cache[p.index] = landed
         return landed
+
+    def _cap(self, run: float, accel: float | None) -> float:
+        """The air speed cap after ``run`` cells of run-up from rest (``run_acceleration``:
+        ``sqrt(2 a s)`` and one more step of it, the press's), else unbounded."""
+        if accel is None:
+            return math.inf
+        return math.sqrt(2.0 * accel * max(run, 0.0)) + accel * self.dt
+
+    def _run_ups(self, interval: tuple[float, float], d: int, accel: float | None):
+        """The take-off interval with the air speed cap of each part: one part, uncapped,
+        without ``run_acceleration``; else parts of :data:`RUN_UP_PART` cells, each with the
+        cap of its far end's run-up from the platform's back end (a bound on every x in it)."""
+        lo, hi = interval
+        if accel is None or d == 0:
+            yield (lo, hi), math.inf
+            return
+        n = max(1, math.ceil((hi - lo) / RUN_UP_PART - 1e-9))
+        for k in range(n):
+            a, b = lo + (hi - lo) * k / n, lo + (hi - lo) * (k + 1) / n
+            yield (a, b), self._cap(b - lo if d > 0 else hi - a, accel)
 
     # The moves of issue 11 ----------------------------------------------------------------
 
@@ -290,7 +319,7 @@ class GroundTruth:
     def _ladders_from(self, p: GTPlatform) -> set[int]:
         """Ladders a standing agent grabs: one its box overlaps, one just above its head
         (reach up), one under its feet (down on the ladder's top)."""
-        out = set()
+        out: set[int] = set()
         if not self.ladders:
             return out
         for x in range(p.x0, p.x1 + 1):
@@ -424,6 +453,7 @@ class GroundTruth:
         landed: set[int],
         walked: bool = False,
         frac: float | None = None,
+        cap: float = math.inf,
         drop_row: int | None = None,
     ) -> None:
         """Every step of one air time: from height ``base`` (bottom edge) with vertical
@@ -433,21 +463,27 @@ class GroundTruth:
         ``d``, instead of anywhere up to it."""
         _sim, g, dt = self.sim, self.physics.gravity, self.dt
         vmax = self.physics.max_fall_speed
-        step = self.physics.run_speed * dt
+        step = min(self.physics.run_speed, cap) * dt  # run_acceleration: the take-off speed
         shift = 0.0 if frac is None else step * frac
         pit = self.world.bottom == "pit" and not self.world.wrap_y
         height = self.world.height
         deepest = base + 3 * height if self.world.wrap_y else math.inf
         grabs = self.world.has_ladders
-        todo = [(base, v, d, _normalise(list(intervals)), drop_row)]
-        launched: dict[tuple[float, int], list[tuple[float, float]]] = {}
+        # coyote time: a walk-off may still jump at the start of any step within the window
+        # (the simulator's rule), each take-off speed a branch of its own
+        window = self.physics.coyote_time if walked else 0.0
+        todo = [(base, v, d, _normalise(list(intervals)), drop_row, window)]
+        launched: dict[tuple[float, int, str], list[tuple[float, float]]] = {}
         while todo:
-            b, v0, dd, ivs, through = todo.pop()
+            b, v0, dd, ivs, through, coyote = todo.pop()
             self.stats["branches"] += 1
             k = 0
             y = b
             vy = v0
             while ivs:
+                if coyote > 0 and k * dt <= coyote + 1e-9:
+                    for vj in self.jump_speeds():
+                        todo.append((y, -vj, dd, list(ivs), None, 0.0))
                 # x-move at the current height: each interval widens toward dd, cut by walls
                 nxt = []
                 for lo, hi in ivs:
@@ -495,7 +531,7 @@ class GroundTruth:
                                 if not _covered(prev, plo, phi):
                                     prev.append((plo, phi))
                                     v_new = 0.0 if kind == "bonk" else -spring_speed(self.sim)
-                                    todo.append((outcome[1], v_new, dd, [(plo, phi)], None))
+                                    todo.append((outcome[1], v_new, dd, [(plo, phi)], None, 0.0))
                     ivs = _normalise(cont)
                 y, vy = y_new, vy_new
                 self.stats["steps"] += 1

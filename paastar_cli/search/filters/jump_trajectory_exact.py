@@ -187,7 +187,7 @@ class _Exact:
         self.ground = ground.tolist()
         self.valid = valid.tolist()
         self.hang = hang.tolist()
-        self.cache: dict[tuple, tuple[frozenset, dict]] = {}
+        self.cache: dict[tuple, tuple[frozenset, dict]] = {}  # (gx, gy, v0y[, run_speed])
         self.cache_cells = 0  # relative cells held by ``cache``; bounded by REACH_CACHE_CELLS
         # v0y -> the batch index of every take-off's sets (see :func:`_build_index`)
         self.index: dict[float, _Index] = {}
@@ -277,13 +277,20 @@ class _Exact:
         # The horizontal motion: ``steer`` (any speed up to v0x, one way: the x set grows
         # toward the air direction ``d``), ``full`` (either way: it grows both ways, d = 0),
         # ``none`` (a constant take-off speed: the x set shifts, once per speed tried).
+        # ``run_acceleration``: under steer and none the air speed is at most the take-off
+        # speed, which the run-up behind the take-off gives (a walk-off has one cell more).
+        caps = {1: top, -1: top}
+        if p.run_acceleration is not None and run_speed is None and p.air_control != "full":
+            if self.is_ground(gx, gy) and not self.hang[gy][gx]:
+                extra = 0 if v0y < 0 else 1
+                caps = {d: p.run_up_speed(self.run_up(gx, gy, d) + extra) for d in (1, -1)}
         if p.air_control == "none":
             self._shift = True
             n = BALLISTIC_SPEEDS
-            plans = [(d, top * k / n) for d in (1, -1) for k in range(n, -1, -1)]
+            plans = [(d, caps[d] * k / n) for d in (1, -1) for k in range(n, -1, -1)]
         else:
             self._shift = False
-            plans = [(d, top) for d in ((0,) if p.air_control == "full" else (1, -1))]
+            plans = [(d, caps[d] if d else top) for d in ((0,) if p.air_control == "full" else (1, -1))]
         for d, speed in plans:
             self._v0x = speed
             starts: list[tuple[int, list[Interval]]] = []
@@ -306,9 +313,64 @@ class _Exact:
                 while pieces:
                     level, t0, v, piece = pieces.pop()
                     self._piece(level, t0, v, piece, dd, gx, gy, cells, near, pieces)
+            if v0y < 0 and p.coyote_time > 0 and self.is_ground(gx, gy) and not self.hang[gy][gx]:
+                self._coyote(gx, gy, -v0y, d, cells, near)
         return cells, near
 
+    def _coyote(self, gx: int, gy: int, speed: float, d: int, cells, near) -> None:
+        """Coyote time: the jump (take-off speed ``speed``) started ``tau`` seconds after
+        walking off the ledge at ``(gx, gy)``, for each ``tau`` of ``coyote_delays``. The
+        walk-off is flown as a fall (its x set grows, it narrows at each row it passes and
+        the part over ground lands) until ``tau``; from the bottom edge's height then, the
+        rise back to the row's grid line is one more stretch of the same band, and from that
+        line on it is a rising piece like any jump's."""
+        p = self.physics
+        g, v0x = p.gravity, self._v0x
+        for side in ((1, -1) if d == 0 else (d,)):
+            x0 = gx + side
+            if not (self.is_valid(x0, gy) and not self.is_ground(x0, gy)):
+                continue
+            for tau in p.coyote_delays:
+                ivs: list[Interval] = [(float(x0), float(x0))]
+                prev = None  # (time, band runs, row) of the stretch being flown
+                for t, row, _phase in self._instants(gy, 0.0, 0.0):
+                    if t > tau:
+                        break
+                    if prev is not None:
+                        ivs = _expand(ivs, prev[1], v0x * (t - prev[0]), d, self._shift)
+                    ivs = _merge(self.down_runs(row).intersect(ivs))  # the rest has landed
+                    if not ivs:
+                        break
+                    prev = (t, self.pair_runs(row), row)
+                if not ivs or prev is None:
+                    continue
+                ivs = _expand(ivs, prev[1], v0x * (tau - prev[0]), d, self._shift)
+                row = prev[2]
+                off = gy + p.fall_distance(tau) - row  # the bottom edge is this far below row
+                disc = speed * speed - 2.0 * g * off
+                if disc <= 0.0:
+                    continue  # never rises back to the line: a fall, which the walk-off has
+                t1 = (speed - math.sqrt(disc)) / g
+                ivs = _expand(ivs, prev[1], v0x * t1, d, self._shift)
+                for lo, hi in ivs:  # the stretch before and after the press, rows row, row + 1
+                    a, b = math.floor(lo - 1 + EPS) + 1 - gx, math.ceil(hi + 1 - EPS) - 1 - gx
+                    if b >= a:
+                        near.append((row - gy, a, b))
+                        near.append((row + 1 - gy, a, b))
+                pieces = [(row, tau + t1, -math.sqrt(disc), ivs)]
+                while pieces:
+                    level, t0, v, piece = pieces.pop()
+                    self._piece(level, t0, v, piece, d, gx, gy, cells, near, pieces)
+
     _shift = False
+
+    def run_up(self, gx: int, gy: int, d: int) -> int:
+        """Cells of flat run-up behind ``(gx, gy)`` for an air time toward ``d``: from the far
+        end of the row's run of (supported) ground positions containing it, to it."""
+        x = gx
+        while self.is_ground(x - d, gy) and not self.hang[gy][x - d]:
+            x -= d
+        return abs(gx - x)
 
     def _instants(self, level: int, t0: float, v: float):
         """(time, row, phase) of every grid-line instant from ``level`` on: phase "up" when
