@@ -67,3 +67,10 @@ def test_generated_levels_and_other_air_controls(seed: int) -> None:
     physics = resolve_profile(air_control=air_control, max_fall_speed=12.0 if seed == 4 else None)
     landings, _ = _both(Problem(level, physics, factor=1 + seed % 2, chains=TRAJECTORY_MODES["exact"]))
     assert landings > 100
+
+
+@pytest.mark.parametrize("mechanic", [{"coyote_time": 0.1}, {"run_acceleration": 6.0}])
+def test_mechanics_only_the_scalar_sweep_has_go_there(mechanic: dict) -> None:
+    """Coyote jumps and run-up caps: the batch sweep hands every take-off to the scalar one."""
+    landings, _ = _both(Problem(generate(50, 18, seed=2), resolve_profile(**mechanic), chains=TRAJECTORY_MODES["exact"]))
+    assert landings > 100

@@ -205,6 +205,10 @@ def sweep_all(t, gx: np.ndarray, gy: np.ndarray, v0y: float):
     # the scalar sweep's per-take-off cost there (a tall, narrow level has many such rows).
     rows, counts = np.unique(gy, return_counts=True)
     few = set(rows[counts < MIN_GROUP].tolist())
+    if p.coyote_time > 0 or p.run_acceleration is not None or v0y > 0:
+        # Coyote jumps, run-up speed caps per take-off and wall-slide releases are only in
+        # the scalar sweep (issue 10's mechanics): every take-off goes there.
+        few = set(rows.tolist())
     for d, speed in plans:
         # The starts of every take-off, as the scalar sweep lists them.
         take_parts, x_parts = [], []
