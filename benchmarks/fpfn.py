@@ -32,6 +32,12 @@ floor. Factor 1.
     python benchmarks/fpfn.py                      # the published table, ~3 min on 2 cores
     python benchmarks/fpfn.py --levels 40 --jobs 1 --list
     python benchmarks/fpfn.py --json fpfn.json
+    python benchmarks/fpfn.py --moves --levels 40   # issue 11's moves, one row each
+
+``--moves``: one suite run per move of issue 11, each on the generated levels changed to
+use it (``MOVES``: ladders planted on floors, springs in floors, one-way platforms to drop
+through, the map wrapped sideways), with the move on in PAA* (``make_problem``), in the
+simulator and in the ground truth; the base physics is ``--mechanic``'s.
 """
 
 from __future__ import annotations
@@ -61,11 +67,12 @@ from paastar_cli.search.chains import EXACT as EXACT_CHAINSET
 from paastar_cli.search.chains import exact_chain_ids
 from paastar_cli.search.filters import PAPER
 from paastar_cli.search.filters.jump_trajectory_exact import tables
+from paastar_cli.search.moves import Moves, make_problem
 from paastar_cli.search.problem import Problem
 from paastar_cli.search.state import FALLING, GROUNDED, JUMPING
 from paastar_cli.sim.controller import Air, plan, verify_path
-from paastar_cli.sim.groundtruth import GroundTruth, ledge_cells
-from paastar_cli.sim.simulator import DEFAULT_DT
+from paastar_cli.sim.groundtruth import GroundTruth, GTLadder, ledge_cells
+from paastar_cli.sim.simulator import DEFAULT_DT, sim_moves_of
 from paastar_cli.sim.world import subdivide
 
 PROFILES = [(4.0, 6.0), (3.5, 6.5), (2.0, 6.0), (5.0, 5.0), (4.5, 8.5)]  # (H, D) cells
@@ -94,6 +101,65 @@ def with_mechanic(phys: PhysicsProfile, mechanic: str) -> PhysicsProfile:
 READINGS = ("strict", "lenient")
 
 
+def plant_ladders(level, seed: int):
+    """1-3 ladders, each 2-6 cells up a column from a floor top (through empty cells)."""
+    rng = random.Random(seed * 7919 + 2)
+    t = level.tiles.copy()
+    h, w = t.shape
+    for _ in range(rng.randint(1, 3)):
+        tops = [(x, y) for y in range(1, h) for x in range(w) if t[y, x] == Tile.SOLID and t[y - 1, x] == Tile.EMPTY]
+        if not tops:
+            break
+        x, y = rng.choice(tops)
+        y -= 1
+        for _ in range(rng.randint(2, 6)):
+            if y < 0 or t[y, x] != Tile.EMPTY:
+                break
+            t[y, x] = Tile.LADDER
+            y -= 1
+    return Level(tiles=t, source=level.source + " +ladders")
+
+
+def plant_springs(level, seed: int):
+    """1-2 floor tops turned into springs."""
+    rng = random.Random(seed * 7919 + 3)
+    t = level.tiles.copy()
+    h, w = t.shape
+    tops = [(x, y) for y in range(1, h) for x in range(w) if t[y, x] == Tile.SOLID and t[y - 1, x] == Tile.EMPTY]
+    for x, y in rng.sample(tops, min(len(tops), rng.randint(1, 2))):
+        t[y, x] = Tile.SPRING
+    return Level(tiles=t, source=level.source + " +springs")
+
+
+def one_ways(level, seed: int):
+    """``sprinkle``'s one-way platforms without its hazards."""
+    out = sprinkle(level, seed)
+    t = out.tiles.copy()
+    t[t == Tile.HAZARD] = Tile.EMPTY
+    return Level(tiles=t, source=level.source + " +one-way")
+
+
+# issue 11's moves (--moves): the level change that brings the move in, the search's moves
+# (spring_height in units of the profile's jump height H) and the map's wrap.
+MOVES = {
+    "ladders": (plant_ladders, {}, "none"),
+    "drop-through": (one_ways, {"drop_through": True}, "none"),
+    "springs": (plant_springs, {"spring_height": 2.0}, "none"),
+    "wrap": (None, {}, "horizontal"),
+}
+
+
+def moves_of(move: str | None, H: float) -> tuple[Moves, str]:
+    """The search's :class:`Moves` and the wrap of ``move`` (None: no move) for a jump of H."""
+    if move is None:
+        return Moves(), "none"
+    _, kw, wrap = MOVES[move]
+    kw = dict(kw)
+    if "spring_height" in kw:
+        kw["spring_height"] = kw["spring_height"] * H
+    return Moves(wrap=wrap, **kw), wrap
+
+
 def suite(levels: int, seed0: int, tiles: bool = False):
     """(id, level, profile, agent, bottom) for the generated levels, then the examples.
     ``tiles``: sprinkle one-way platforms and hazards over the generated levels."""
@@ -110,12 +176,15 @@ def suite(levels: int, seed0: int, tiles: bool = False):
         yield (f"examples/{path.name}", ("file", str(path)), (4.0, 6.0), (1, 1), "floor")
 
 
-def load(spec):
+def load(spec, move: str | None = None):
     if spec[0] == "gen":
-        return generate(spec[1], spec[2], spec[3])
-    if spec[0] == "tiles":
-        return sprinkle(generate(spec[1], spec[2], spec[3]), spec[3])
-    return load_level(spec[1])
+        level = generate(spec[1], spec[2], spec[3])
+    elif spec[0] == "tiles":
+        level = sprinkle(generate(spec[1], spec[2], spec[3]), spec[3])
+    else:
+        return load_level(spec[1])
+    change = MOVES[move][0] if move is not None else None
+    return change(level, spec[3]) if change is not None else level
 
 
 def sprinkle(level, seed: int):
@@ -185,7 +254,7 @@ def classify_fn(problem: Problem, reach: dict, gt: GroundTruth, pair) -> str:
     todo = deque([pa.index])
     while todo:
         q = todo.popleft()
-        for r in gt.out_edges(gt.platforms[q], "strict"):
+        for r in gt.out_edges(gt.node(q), "strict"):
             if r not in prev:
                 prev[r] = q
                 todo.append(r)
@@ -196,7 +265,9 @@ def classify_fn(problem: Problem, reach: dict, gt: GroundTruth, pair) -> str:
     t = tables(problem.ctx)
     p = problem.ctx.physics
     for u, v in itertools.pairwise(route):
-        P, Q = gt.platforms[u], gt.platforms[v]
+        P, Q = gt.node(u), gt.node(v)
+        if isinstance(P, GTLadder) or isinstance(Q, GTLadder):
+            return "a climb, a let-go or a grab on the truth's route that PAA* does not make"
         src = [(x, P.y) for x in range(P.x0, P.x1 + 1)]
         dst = [(x, Q.y) for x in range(Q.x0, Q.x1 + 1)]
         if any(d in reach.get(s, ()) for s in src for d in dst):
@@ -224,19 +295,32 @@ def classify_fn(problem: Problem, reach: dict, gt: GroundTruth, pair) -> str:
 
 
 def run_level(args):
-    (name, spec, (H, D), agent, bottom, eps, sample, dt, factor, mechanic) = args
+    (name, spec, (H, D), agent, bottom, eps, sample, dt, factor, mechanic, *more) = args
+    move = more[0] if more else None
     t0 = time.perf_counter()
-    level = load(spec)
+    c0 = time.process_time()
+    level = load(spec, move)
     top = MECHANICS[mechanic][1]
     phys = with_mechanic(PhysicsProfile.from_jump(H, D), mechanic)
     ledges = ledge_cells(level, agent, bottom)
     pairs = [(a, b) for a in ledges for b in ledges if a != b]
-    problems = {
-        "paper": Problem(level, phys, agent=agent, bottom=bottom, factor=factor, chains=PAPER, top=top),
-        "exact": Problem(
-            level, phys, agent=agent, bottom=bottom, factor=factor, chains=exact_chains(), top=top
-        ),
-    }
+    if move is None:
+        problems = {
+            "paper": Problem(level, phys, agent=agent, bottom=bottom, factor=factor, chains=PAPER, top=top),
+            "exact": Problem(
+                level, phys, agent=agent, bottom=bottom, factor=factor, chains=exact_chains(), top=top
+            ),
+        }
+    else:
+        if factor != 1:
+            raise SystemExit("--moves runs at factor 1")
+        moves, wrap = moves_of(move, H)
+        problems = {
+            mode: make_problem(level, phys, agent, factor, bottom, chains=ch, top=top, moves=moves)
+            for mode, ch in (("paper", PAPER), ("exact", exact_chains()))
+        }
+    sim_moves = sim_moves_of(problems["exact"])
+    gt_wrap = "none" if move is None else moves_of(move, H)[1]
     said = {}
     timing = {}
     for mode, pr in problems.items():
@@ -268,8 +352,14 @@ def run_level(args):
                     agent=(agent[0] * n, agent[1] * n),
                     bottom=bottom,
                     dt=dt,
+                    moves=sim_moves,
+                    wrap=gt_wrap,
                 )
-            fine = {c: problems["paper"].to_fine(c) for c in ledges}
+            # the truth's cells: the level's own (with the sky rows of an open top), also on
+            # a map that wraps (whose search cells are those of its middle copy)
+            rows = problems["paper"].top_rows
+            n = factor
+            fine = {c: (c[0] * n, (c[1] + rows) * n + n - 1) for c in ledges}
             back = {v: k for k, v in fine.items()}
             got = truths[which].reachable_pairs(list(fine.values()), reading)
             truths[key] = {(back[a], back[b]) for a, b in got}
@@ -342,9 +432,13 @@ def run_level(args):
         graph = jumpgraph.build(pr)
         adj = graph.adjacency()
         w = pr.ctx.width
-        reach = {}
-        for node, outs in adj.items():
-            reach[(node % w, node // w)] = {(o % w, o // w) for o in outs}
+        rows = pr.top_rows
+
+        def cell(node: int, pr=pr, w=w, rows=rows) -> tuple[int, int]:
+            x, y = pr.to_coarse((node % w, node // w))  # the level's cell (folded on a wrap)
+            return (x, y + rows)  # the truth's (sky rows included)
+
+        reach = {cell(node): {cell(o) for o in outs} for node, outs in adj.items()}
         fn_details.append(
             {"mode": mode, "pair": pair, "cause": classify_fn(pr, reach, truths["nominal"], pair)}
         )
@@ -370,6 +464,7 @@ def run_level(args):
                 )
     timing["replay"] = time.perf_counter() - t
     timing["total"] = time.perf_counter() - t0
+    timing["cpu"] = time.process_time() - c0
     out["timing"] = timing
     return out
 
@@ -413,22 +508,26 @@ def rate(num: int, den: int) -> str:
     return "-" if den == 0 else f"{100.0 * num / den:.2f}%"
 
 
-def mechanics_table(a, argv) -> int:
-    """One suite run per mechanic; the strict reading's FP and FN of both modes, and the
-    replays of the exact mode's sampled true positives."""
+def mechanics_table(a, argv, moves: bool = False) -> int:
+    """One suite run per mechanic (``moves``: per move of issue 11, on ``--mechanic``); the
+    strict reading's FP and FN of both modes, and the replays of the exact mode's sampled
+    true positives. Every exact-mode strict FP and every failed replay is listed after."""
     info = machine_info()
     print(f"machine: {info['platform']}, {info['implementation']} {info['python']}, cpu_count={info['cpu_count']}")
     cmd = "python benchmarks/fpfn.py " + " ".join(argv if argv is not None else sys.argv[1:])
     print(f"command: {cmd.strip()}")
-    header = f"{'mechanic':<15} {'pairs':>6} {'true':>6} {'exact':>6} {'FP':>4} {'FN':>5} {'FN rate':>8} {'paper FP':>8} {'replays':>9} {'s':>5}"
+    header = f"{'move' if moves else 'mechanic':<15} {'pairs':>6} {'true':>6} {'exact':>6} {'FP':>4} {'FN':>5} {'FN rate':>8} {'paper FP':>8} {'replays':>9} {'s':>5} {'cpu s':>6}"
     print(header)
     print("-" * len(header))
-    for mech in MECHANICS:
+    rows = [(m, a.mechanic, m) for m in MOVES] if moves else [(m, m, None) for m in MECHANICS]
+    notes = []
+    bad = 0
+    for label, mech, move in rows:
         t0 = time.perf_counter()
         items = [
-            (name, spec, prof, agent, bottom, a.epsilon, a.replay_sample, a.dt, a.factor, mech)
+            (name, spec, prof, agent, bottom, a.epsilon, a.replay_sample, a.dt, a.factor, mech, move)
             for name, spec, prof, agent, bottom in suite(a.levels, a.seed0, a.tiles)
-            if not (a.no_examples and spec[0] == "file")
+            if not ((a.no_examples or moves) and spec[0] == "file")
         ]
         if a.jobs > 1:
             with multiprocessing.Pool(a.jobs) as pool:
@@ -443,11 +542,24 @@ def mechanics_table(a, argv) -> int:
         flown = rep[("exact", "tp", "executed")]
         tried = flown + rep[("exact", "tp", "failed")]
         fn_den = ex["true"] - ex["borderline_true"]
+        bad += ex["fp"] + rep[("exact", "tp", "failed")]
+        for r in results:
+            for d in r["fp_details"]:
+                if d["mode"] == "exact":
+                    notes.append(f"  {label}: FP {r['name']} {d['pair']}: {d['cause']}; replay {'executed' if d['executed'] else 'fails: ' + str(d['divergence'])}")
+            for d in r["tp_failures"]:
+                if d["mode"] == "exact":
+                    notes.append(f"  {label}: replay of a true positive fails {r['name']} {d['pair']}: {d['divergence']}")
+        cpu = sum(r["timing"].get("cpu", 0.0) for r in results)
         print(
-            f"{mech:<15} {ex['pairs']:>6} {ex['true']:>6} {ex['said']:>6} {ex['fp']:>4} {ex['fn']:>5} "
-            f"{rate(ex['fn'], fn_den):>8} {pa['fp']:>8} {f'{flown}/{tried}':>9} {time.perf_counter() - t0:>5.0f}"
+            f"{label:<15} {ex['pairs']:>6} {ex['true']:>6} {ex['said']:>6} {ex['fp']:>4} {ex['fn']:>5} "
+            f"{rate(ex['fn'], fn_den):>8} {pa['fp']:>8} {f'{flown}/{tried}':>9} {time.perf_counter() - t0:>5.0f} {cpu:>6.0f}"
         )
-    return 0
+    if notes:
+        print()
+        print("exact mode's strict FPs and failed replays:")
+        print("\n".join(notes))
+    return 1 if moves and bad else 0
 
 
 def main(argv=None) -> int:
@@ -474,6 +586,9 @@ def main(argv=None) -> int:
                     help="apply one of issue 10's mechanics to every profile")
     ap.add_argument("--mechanics", action="store_true",
                     help="instead: the exact mode's strict FP/FN per mechanic (one suite run each)")
+    ap.add_argument("--moves", action="store_true",
+                    help="instead: the exact mode's strict FP/FN per move of issue 11 (ladders, "
+                    "drop-through, springs, wrap), on --mechanic's physics")
     ap.add_argument("--json", type=Path)
     ap.add_argument(
         "--dt-study",
@@ -486,8 +601,8 @@ def main(argv=None) -> int:
         dt_study(a.dt_study, a.seed0, a.jobs)
         return 0
 
-    if a.mechanics:
-        return mechanics_table(a, argv)
+    if a.mechanics or a.moves:
+        return mechanics_table(a, argv, moves=a.moves)
     t0 = time.perf_counter()
     items = [
         (name, spec, prof, agent, bottom, a.epsilon, a.replay_sample, a.dt, a.factor, a.mechanic)
