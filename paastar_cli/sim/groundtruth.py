@@ -290,7 +290,7 @@ class GroundTruth:
     def _ladders_from(self, p: GTPlatform) -> set[int]:
         """Ladders a standing agent grabs: one its box overlaps, one just above its head
         (reach up), one under its feet (down on the ladder's top)."""
-        out = set()
+        out: set[int] = set()
         if not self.ladders:
             return out
         for x in range(p.x0, p.x1 + 1):
@@ -440,7 +440,7 @@ class GroundTruth:
         deepest = base + 3 * height if self.world.wrap_y else math.inf
         grabs = self.world.has_ladders
         todo = [(base, v, d, _normalise(list(intervals)), drop_row)]
-        launched: dict[tuple[float, int], list[tuple[float, float]]] = {}
+        launched: dict[tuple[float, int, str], list[tuple[float, float]]] = {}
         while todo:
             b, v0, dd, ivs, through = todo.pop()
             self.stats["branches"] += 1
