@@ -570,6 +570,10 @@ class Replayer:
                 yield "detour", self.detour_policy(air, c)
         speed = p.jump_speed if air.speed is None else air.speed
         horizon = 2.0 * speed / p.gravity if air.kind == "jump" else math.sqrt(2.0 * 2 / p.gravity)
+        # hold times up to the moment the box comes down to the landing's row (a long fall
+        # down a shaft steers only at its end)
+        y0, v0 = air.take_off[1] + 1.0, (-speed if air.kind == "jump" else 0.0)
+        horizon = max(horizon, _time_to_line(y0, v0, p.gravity, air.landing[1] + 1.0, False))
         for i in range(LATE_STEPS):
             yield "late", self.late_policy(air, horizon * i / LATE_STEPS)
         for i in range(EVEN_STEPS, 0, -1):

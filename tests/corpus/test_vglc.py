@@ -181,3 +181,24 @@ def test_the_games_moves_are_what_reaches_the_route(name: str) -> None:
     reachable = {c: ps.reachable for ps in report.platforms for c in ps.platform.cells}
     route = [c for c in reference_cells(game, name) if c in reachable]
     assert sum(1 for c in route if not reachable[c]) > 10
+
+
+@pytest.mark.parametrize("case", _levels("megaman") + _levels("kid_icarus"), ids=_id)
+def test_paths_to_the_reference_route_fly_in_the_simulator(case: tuple[str, str]) -> None:
+    # Mega Man climbs ladders and Kid Icarus wraps: the paths to the route cells farthest from
+    # the spawn (and one more, seeded) are flown by --verify's controller and input script.
+    import random
+
+    from paastar_cli.sim.verify import verify_route
+
+    game, name = case
+    loaded, _, report = checked(game, name)
+    reachable = {c: ps.reachable for ps in report.platforms for c in ps.platform.cells}
+    route = sorted(c for c in reference_cells(game, name) if reachable.get(c))
+    sx, sy = loaded.spawn
+    far = max(route, key=lambda c: abs(c[0] - sx) + abs(c[1] - sy))
+    for cell in dict.fromkeys([far, random.Random(name).choice(route)]):
+        result = loaded.problem.paastar(loaded.spawn, cell)
+        assert result.found, (cell, result.status)
+        v = verify_route(loaded.problem, result, margins=False)
+        assert v.executed, (cell, v.divergence, v.script_replay)
