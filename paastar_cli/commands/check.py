@@ -16,6 +16,8 @@ from .common import (
     LEVEL_FORMATS,
     Agent,
     AirControl,
+    AirJumpHeight,
+    AirJumps,
     Bottom,
     ClimbSpeed,
     ConfigFileOpt,
@@ -42,6 +44,10 @@ from .common import (
     Top,
     Trajectory,
     Verify,
+    WallJump,
+    WallJumpHeight,
+    WallJumpSpeed,
+    WallSlideSpeed,
     Wrap,
     check_image_output,
     echo_warnings,
@@ -122,6 +128,16 @@ def check(
             "--all-pairs", help="Check every ordered pair of ledges (the paper's protocol)."
         ),
     ] = False,
+    pairs: Annotated[
+        str,
+        typer.Option(
+            "--pairs",
+            metavar="groups|full",
+            help="All-pairs mode: how reachable ledge pairs are reported. groups: the groups of "
+            "mutually reachable ledges and which groups reach which (linear in the answer); "
+            "full: also every ordered pair, streamed to the output.",
+        ),
+    ] = "groups",
     engine: Annotated[
         str,
         typer.Option(
@@ -156,6 +172,12 @@ def check(
     drop_through: DropThrough = None,
     wrap: Wrap = None,
     spring_height: SpringHeight = None,
+    air_jumps: AirJumps = None,
+    air_jump_height: AirJumpHeight = None,
+    wall_jump: WallJump = None,
+    wall_jump_height: WallJumpHeight = None,
+    wall_jump_speed: WallJumpSpeed = None,
+    wall_slide_speed: WallSlideSpeed = None,
     max_states: MaxStates = DEFAULT_MAX_EXPANSIONS,
     fmt: Format = "table",
     image: Annotated[
@@ -226,12 +248,14 @@ def check(
     quoted glob such as 'levels/**/*.txt'.
     """
     from ..analysis.engines import ENGINES
-    from ..pipeline import CheckOptions, Summary, exit_code, summary_fail_on
+    from ..pipeline import PAIRS_FORMS, CheckOptions, Summary, exit_code, summary_fail_on
 
     try:
         reporter = get_reporter(fmt)
         if engine not in ENGINES:
             raise UsageError(f"--engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+        if pairs not in PAIRS_FORMS:
+            raise UsageError(f"--pairs must be one of {', '.join(PAIRS_FORMS)}, got {pairs!r}")
         categories = fail_on_categories(fail_on)
         level_files = expand(level_files)
         if not level_files:
@@ -291,6 +315,7 @@ def check(
         fail_on=summary_fail_on(results, categories),
         order={str(f): i for i, f in enumerate(level_files)},
         timings=not no_timings,
+        pairs=pairs,
     )
     if html is not None:
         write_html(html, results, summary, level_files)

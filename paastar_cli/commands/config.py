@@ -23,6 +23,8 @@ from .check import fail_on_categories
 from .common import (
     Agent,
     AirControl,
+    AirJumpHeight,
+    AirJumps,
     Bottom,
     ClimbSpeed,
     ConfigFileOpt,
@@ -42,6 +44,10 @@ from .common import (
     SpringHeight,
     TileSize,
     Top,
+    WallJump,
+    WallJumpHeight,
+    WallJumpSpeed,
+    WallSlideSpeed,
     Wrap,
     fail,
     resolver,
@@ -96,6 +102,13 @@ def write_table(settings: Settings, out: TextIO) -> None:
     line(f"# paastar settings for {settings.level}")
     line(f"# configuration: {settings.config or 'none found (built-in defaults and flags)'}")
     setting("profile", "profile")
+    stepped = settings.values.get("stepped")
+    if stepped is not None and stepped.value is not None:
+        line(
+            f"# stepped like the game: the per-tick rules {stepped.value} decide every verdict; "
+            "the [physics] values below only place markers and draw",
+            stepped.source,
+        )
     setting("fail-on", "fail-on")
     for role in ("spawn", "goal"):
         s = settings.values.get(role)
@@ -174,6 +187,12 @@ def config(
     drop_through: DropThrough = None,
     wrap: Wrap = None,
     spring_height: SpringHeight = None,
+    air_jumps: AirJumps = None,
+    air_jump_height: AirJumpHeight = None,
+    wall_jump: WallJump = None,
+    wall_jump_height: WallJumpHeight = None,
+    wall_jump_speed: WallJumpSpeed = None,
+    wall_slide_speed: WallSlideSpeed = None,
     fmt: Annotated[
         str, typer.Option("--format", "-f", help=f"Output format: {', '.join(FORMATS)}.")
     ] = "table",

@@ -127,6 +127,9 @@ class CheckVerification:
 
     replays: tuple[Replay, ...]
     skipped: int = 0  # paths not replayed because of ``limit``
+    # Paths not replayed because they use a move the simulator does not model yet (air
+    # jumps, wall kicks and slides), by move.
+    unsimulated: tuple[tuple[str, int], ...] = ()
 
     @property
     def paths(self) -> int:
@@ -156,7 +159,18 @@ class CheckVerification:
             "aligned": self.aligned,
             "failed": [r.to_json() for r in self.failed],
             "skipped": self.skipped,
+            "unsimulated": dict(self.unsimulated),
         }
+
+
+def unsimulated_move(problem, result) -> str | None:
+    """The move of ``result``'s path the simulator does not model yet, or ``None``: an air
+    jump, a wall kick or a wall slide (ladders, springs, drop-through and wrap are flown by
+    :mod:`paastar_cli.sim.moves`). Replaying such a path would report a failure the model
+    does not have."""
+    from .air_moves import air_move
+
+    return air_move(problem, result.fine_path)
 
 
 def verify_route(
@@ -172,6 +186,9 @@ def verify_route(
     air times."""
     if not result.found:
         return PathVerification(None, reason=f"no path to replay ({result.status})")
+    move = unsimulated_move(problem, result)
+    if move is not None:
+        return PathVerification(None, reason=f"not replayed: the path uses {move}, which the simulator does not model yet")
     synth = synthesize(problem, result, dt, **({"controls": controls} if controls else {}))
     ms = tuple(jump_margins(problem, result)) if margins else ()
     return PathVerification(
@@ -211,6 +228,7 @@ def verify_paths(
         skipped = len(qs) - limit
         qs = qs[:limit]
     replays = []
+    unsimulated: dict[str, int] = {}
     for a, b in qs:
         res = path_for(a, b)
         if not isinstance(b, tuple):  # a goal region: the replay names the cell it ends at
@@ -218,13 +236,17 @@ def verify_paths(
         if not res.found:
             replays.append(Replay(a, b, False, False, None, f"search {res.status}"))
             continue
+        move = unsimulated_move(replay_problem, res)
+        if move is not None:
+            unsimulated[move] = unsimulated.get(move, 0) + 1
+            continue
         synth = synthesize(replay_problem, res, dt)
         v = synth.controller
         if v.executed and not synth.executed:
             replays.append(Replay(a, b, False, False, None, "the input script's replay did not reach the goal"))
             continue
         replays.append(Replay(a, b, v.executed, v.aligned, v.divergence))
-    return CheckVerification(tuple(replays), skipped)
+    return CheckVerification(tuple(replays), skipped, tuple(sorted(unsimulated.items())))
 
 
 def verify_path_json(problem, result, dt: float = DEFAULT_DT, trajectory: bool = False, margins: bool = True) -> dict:
