@@ -217,7 +217,9 @@ def check(results, summary, out: TextIO) -> None:
         ok = v.executed == v.paths
         style = "green" if ok else "red"
         con.print(f"[{style}]{r.source}: the simulator executes {v.executed} of {v.paths} path(s) behind the verdicts[/]"
-                  + (f" ({v.skipped} not replayed)" if v.skipped else ""))
+                  + (f" ({v.skipped} not replayed)" if v.skipped else "")
+                  + "".join(f"; {n} not replayed: they use {m}, which the simulator does not model yet"
+                            for m, n in getattr(v, "unsimulated", ())))
         for f in v.failed[:10]:
             why = f.divergence.reason if f.divergence is not None else f.reason
             con.print(f"  {f.start[0]},{f.start[1]} -> {f.goal[0]},{f.goal[1]}: {why}")

@@ -177,7 +177,7 @@ def test_verify_replays_paths_that_climb(cli, tmp_path: Path) -> None:
     f = as_json(cli, level, "--jump-height", "1.5", "--jump-distance", "3", "--verify")
     v = f["verify"]
     assert v["paths"] >= 5 and v["failed"] == [] and v["executed"] == v["paths"], v
-    assert "unsimulated" not in v
+    assert v["unsimulated"] == {}, v  # ladders are simulated (air jumps and wall kicks are not yet)
     r = cli("path", level, "--jump-height", "1.5", "--jump-distance", "3", "--verify", "--format", "json")
     doc = json.loads(r.stdout)
     assert doc["verify"]["executed"] is True, doc["verify"]
