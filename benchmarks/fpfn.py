@@ -365,6 +365,7 @@ def run_level(args):
             truths[key] = {(back[a], back[b]) for a, b in got}
         return truths[key]
 
+    asked = set(pairs)  # PAA*'s verdicts are counted on the ledge pairs asked (ladders add ledges)
     out = {
         "name": name,
         "profile": [H, D],
@@ -381,7 +382,7 @@ def run_level(args):
         tr = truth("nominal", reading)
         for mode in MODES:
             got = said[mode]
-            row = Counter(pairs=len(pairs), true=len(tr), said=len(got))
+            row = Counter(pairs=len(pairs), true=len(tr), said=len(got & asked))
             for pair in pairs:
                 a, b = pair in got, pair in tr
                 if a == b:
@@ -439,8 +440,10 @@ def run_level(args):
             return (x, y + rows)  # the truth's (sky rows included)
 
         reach = {cell(node): {cell(o) for o in outs} for node, outs in adj.items()}
+        (x1, y1), (x2, y2) = pair  # the truth's cells have the sky rows of an open top
+        in_truth = ((x1, y1 + rows), (x2, y2 + rows))
         fn_details.append(
-            {"mode": mode, "pair": pair, "cause": classify_fn(pr, reach, truths["nominal"], pair)}
+            {"mode": mode, "pair": pair, "cause": classify_fn(pr, reach, truths["nominal"], in_truth)}
         )
     out["fn_details"] = fn_details
     rng = random.Random(zlib.crc32(name.encode()))

@@ -152,6 +152,12 @@ def climb_step(sim: Simulator, s: SimState, move: float, jump: bool, climb: floa
         before = len(ev)
         sim._move_down(s, climb * sim.moves.climb_speed * dt, ev)
         landed = any(e.kind in ("land", "bounce") for e in ev[before:])
+        if not landed and s.alive and abs(s.y - round(s.y)) <= EPS and world.support(s.x, s.y, w, h) in SUPPORTED:
+            # down to within floating noise of a floor: stand on it (the sweep above lands
+            # only on a line it crosses)
+            s.y = float(round(s.y))
+            s.grounded = landed = True
+            ev.append(Event("land", s.t + dt, s.x, s.y, None))
         if landed:
             s.climbing = False
         elif s.alive and not world.box_on_ladder(s.x, s.y, w, h):

@@ -360,3 +360,24 @@ def test_letting_go_diagonally_beside_a_wall_flies() -> None:
     v = Replayer(simulator_for(p)).replay(states)
     assert v.executed, v.divergence
     assert v.inputs[0][1] is True  # the first input lets go of the ladder
+
+
+def test_climbing_down_onto_a_floor_within_floating_noise_stands_on_it() -> None:
+    # Found by benchmarks/fpfn.py --moves (seed 1025): the last step of a climb down to the
+    # ladder's foot ended 1e-15 above the floor; the agent kept climbing there, and the walk
+    # off the ledge after it became a let-go that landed back on the same floor.
+    level = """
+    ..........|....
+    ..........|....
+    ......#...|....
+    ......#...###..
+    ......#........
+    ......######...
+    ############...
+    """
+    p = problem(level, H=4.0, D=6.0)
+    r = p.paastar((10, 0), (11, 4))
+    assert r.found
+    v = verify_route(p, r, margins=False)
+    assert v.executed, v.divergence
+    assert flies_everything(p) > 50
