@@ -86,3 +86,13 @@ def test_the_truth_bounces_on_springs(springs) -> None:
     strong, _, _ = truth_of(p)
     weak, _, _ = truth_of(p, moves=SimMoves(spring_height=2.0))
     assert strong.reaches(level.spawn, level.goal) and not weak.reaches(level.spawn, level.goal)
+
+
+def test_the_truth_wraps_vertically() -> None:
+    from test_moves_sim import VWRAP
+
+    p = problem(VWRAP, moves=Moves(wrap="vertical"))
+    tp, fp, fn = agreement(p, "vertical")
+    assert (fp, fn) == (0, 0) and tp > 30
+    gt, _, _ = truth_of(p, "vertical")
+    assert gt.reaches(p.level.spawn, p.level.goal)

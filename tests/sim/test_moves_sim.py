@@ -381,3 +381,27 @@ def test_climbing_down_onto_a_floor_within_floating_noise_stands_on_it() -> None
     v = verify_route(p, r, margins=False)
     assert v.executed, v.divergence
     assert flies_everything(p) > 50
+
+
+VWRAP = """
+......
+..G...
+.###..
+......
+S.....
+##..##
+"""
+
+
+@pytest.mark.parametrize("wrap", ["vertical", "both"])
+def test_verify_flies_a_fall_through_the_bottom_into_the_top(wrap: str) -> None:
+    p = problem(VWRAP, moves=Moves(wrap=wrap))
+    r = p.paastar(p.level.spawn, p.level.goal)
+    assert r.found  # down the hole at the bottom, in at the top, onto G's platform
+    v = verify_route(p, r, margins=False)
+    assert v.executed, v.divergence
+    ys = [y for _t, _x, y in v.replay.trajectory]
+    assert max(ys) <= 6.0 + 1e-9 and min(ys) < 1.0  # folded into the map: it came in at the top
+    assert flies_everything(p) > 30
+    # Without the wrap the hole is a pit's floor edge (the level's bottom is a floor here).
+    assert not problem(VWRAP).paastar(p.level.spawn, p.level.goal).found
