@@ -522,7 +522,7 @@ def mechanics_table(a, argv, moves: bool = False) -> int:
     header = f"{'move' if moves else 'mechanic':<15} {'pairs':>6} {'true':>6} {'exact':>6} {'FP':>4} {'FN':>5} {'FN rate':>8} {'paper FP':>8} {'replays':>9} {'s':>5} {'cpu s':>6}"
     print(header)
     print("-" * len(header))
-    rows = [(m, a.mechanic, m) for m in MOVES] if moves else [(m, m, None) for m in MECHANICS]
+    rows = [(m, a.mechanic, m) for m in MOVES if not a.only or m in a.only] if moves else [(m, m, None) for m in MECHANICS]
     notes = []
     bad = 0
     for label, mech, move in rows:
@@ -592,6 +592,7 @@ def main(argv=None) -> int:
     ap.add_argument("--moves", action="store_true",
                     help="instead: the exact mode's strict FP/FN per move of issue 11 (ladders, "
                     "drop-through, springs, wrap), on --mechanic's physics")
+    ap.add_argument("--only", nargs="+", choices=sorted(MOVES), help="with --moves: these moves' rows only")
     ap.add_argument("--json", type=Path)
     ap.add_argument(
         "--dt-study",

@@ -58,6 +58,7 @@ class Waypoint:
     x: int
     y: int
     rising: bool
+    bounce: bool = False  # a spring's bounce starts here: a new air time (it may turn back)
 
 
 @dataclass(frozen=True)
@@ -217,10 +218,16 @@ def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
             # The air time starts at its first cell, not at the take-off: a drop through the
             # one-way top underfoot, or a walk onto a spring (the bounce is the take-off).
             drop = n.mode != JUMPING and n.x == s.x and n.y == s.y + 1
-            kind = "drop-through" if drop else "fall"
-        wps = tuple(Waypoint(st.x, st.y, st.mode == JUMPING) for st in states[i + 1 : j])
+            # onto a spring by a step up is a jump (its speed is not on the path: a full one)
+            kind = "drop-through" if drop else "jump" if n.y < s.y else "fall"
+        # a bounce's cell is reached coming down onto the spring
+        bounces = [k > i + 1 and (st.gx, st.gy) == (st.x, st.y) for k, st in enumerate(states[i + 1 : j], start=i + 1)]
+        wps = tuple(
+            Waypoint(st.x, st.y, st.mode == JUMPING and not b, b)
+            for st, b in zip(states[i + 1 : j], bounces, strict=True)
+        )
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
-        speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0) else None
+        speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0 and (n.gx, n.gy) == (s.x, s.y)) else None
         out.append(Air(kind, (s.x, s.y), land, wps, i, speed))
         i = j
     return out
@@ -403,6 +410,8 @@ class Replayer:
             inputs.append((move, pressed, climb))
             first = False
             events.extend(ev)
+            if any(e.kind == "bounce" for e in ev):
+                ctx["dir"] = 0  # a bounce is a new air time: it may head either way
             x, y = self.fold(st.x, st.y)
             traj.append((st.t, x / n, y / n - self.top_rows))
             if st.climbing:  # caught the ladder
@@ -478,7 +487,18 @@ class Replayer:
         wps = list(air.waypoints)
         if not wps or (wps[-1].x, wps[-1].y) != air.landing:
             wps.append(Waypoint(air.landing[0], air.landing[1], False))
-        heading = 0 if p.air_control == "full" else _sign(air.landing[0] - air.take_off[0])
+        # the side each waypoint's stretch of the air time heads to (a bounce starts a new one)
+        headings = []
+        if p.air_control != "full":
+            start, first = air.take_off[0], 0
+            for k in range(len(wps) + 1):
+                if k == len(wps) or (wps[k].bounce and k > first):
+                    end = wps[k - 1].x if k > first else start
+                    headings.extend([_sign(end - start)] * (k - first))
+                    if k < len(wps):
+                        start, first = wps[k].x, k
+        else:
+            headings = [0] * len(wps)
 
         take_off = p.jump_speed if air.speed is None else air.speed
 
@@ -508,6 +528,7 @@ class Replayer:
             w = wps[min(k, len(wps) - 1)]
             t_rem = dt if eager else _time_to_line(st.y, vy, g, w.y + 1.0, w.rising)
             u = (w.x - st.x) / max(t_rem, dt)
+            heading = headings[min(k, len(wps) - 1)]
             if heading and u * heading < 0:
                 u = 0.0
             return max(-1.0, min(1.0, u / v0x))

@@ -47,7 +47,8 @@ Both readings are reported; they differ materially (see docs/verification.md).
 :mod:`paastar_cli.sim.moves`):
 
 * springs — a landing on a spring is a bounce: a new branch from the spring's top at the
-  bounce speed (walking onto one is the same, the walk-off's first step lands on it);
+  bounce speed, a new air time that picks its side again under ``no-reverse`` (walking onto
+  one is the same, the walk-off's first step lands on it);
 * drop-through — from every part of a platform that stands on one-way tops only, a fall from
   rest through them, in each air direction;
 * wrap — the world repeats (``World.wrap_x``/``wrap_y``); an arc is followed across the edge
@@ -489,13 +490,17 @@ class GroundTruth:
                             elif kind == "land":
                                 self._land(outcome[1], plo, phi, reading, landed)
                             elif kind in ("bonk", "bounce"):
-                                # a bonk falls on from rest; a bounce rises at the spring's speed
-                                key = (outcome[1], dd, kind)
-                                prev = launched.setdefault(key, [])
-                                if not _covered(prev, plo, phi):
-                                    prev.append((plo, phi))
-                                    v_new = 0.0 if kind == "bonk" else -spring_speed(self.sim)
-                                    todo.append((outcome[1], v_new, dd, [(plo, phi)], None))
+                                # a bonk falls on from rest; a bounce rises at the spring's
+                                # speed and is a new air time: under "no-reverse" it picks its
+                                # side again, as a jump does (a ballistic one keeps its speed)
+                                sides = (1, -1) if kind == "bounce" and self.air_control == "no-reverse" else (dd,)
+                                for side in sides:
+                                    key = (outcome[1], side, kind)
+                                    prev = launched.setdefault(key, [])
+                                    if not _covered(prev, plo, phi):
+                                        prev.append((plo, phi))
+                                        v_new = 0.0 if kind == "bonk" else -spring_speed(self.sim)
+                                        todo.append((outcome[1], v_new, side, [(plo, phi)], None))
                     ivs = _normalise(cont)
                 y, vy = y_new, vy_new
                 self.stats["steps"] += 1

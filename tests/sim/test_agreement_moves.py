@@ -33,3 +33,37 @@ def test_exact_mode_has_no_false_positive_with_the_move(move: str) -> None:
     assert rows["tp"] > 50
     flown = replays[("exact", "tp", "executed")]
     assert flown >= 8 and replays[("exact", "tp", "failed")] == 0, replays
+
+
+@pytest.mark.parametrize(
+    ("seed", "a", "b"),
+    [(1029, (19, 7), (7, 7)), (1019, (3, 3), (8, 7))],
+    ids=["turn-back-after-a-bounce", "jump-up-onto-a-spring"],
+)
+def test_spring_findings_of_the_benchmark(seed: int, a, b) -> None:
+    # 1029: walk right onto the spring at the map's right end, bounce, fly left to the ledge.
+    # The truth kept the walk's direction through the bounce and called the pair unreachable
+    # (25 false positives of fpfn --moves); a bounce is a new air time and picks its side.
+    # 1019 (a 2x1 agent): a step up onto the spring's top is a jump, not a walk (the replay
+    # walked into the spring).
+    import random
+
+    from paastar_cli.physics import PhysicsProfile
+    from paastar_cli.search.chains import EXACT
+    from paastar_cli.sim.controller import verify_path
+    from paastar_cli.sim.groundtruth import GroundTruth
+    from paastar_cli.sim.simulator import sim_moves_of
+
+    i = seed - 1000
+    H, D = fpfn.PROFILES[i % 5]
+    agent, bottom = fpfn.AGENTS[(i // 5) % 4], "pit" if i % 3 == 0 else "floor"
+    rng = random.Random(seed)
+    level = fpfn.load(("gen", rng.randint(12, 24), rng.randint(8, 12), seed), "springs")
+    phys = fpfn.with_mechanic(PhysicsProfile.from_jump(H, D), "default")
+    p = fpfn.make_problem(level, phys, agent, 1, bottom, chains=EXACT, top="open", moves=fpfn.moves_of("springs", H)[0])
+    r = p.paastar(a, b)
+    assert r.found
+    assert verify_path(p, r).executed
+    gt = GroundTruth(p.grid_level, phys, agent, bottom, moves=sim_moves_of(p))
+    k = p.top_rows
+    assert gt.reaches((a[0], a[1] + k), (b[0], b[1] + k))
