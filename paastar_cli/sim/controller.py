@@ -37,7 +37,7 @@ landing``, ``landed at ... instead of ...``, ``touched a hazard``, ``fell out of
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..physics import BALLISTIC_SPEEDS
 from ..search.state import GROUNDED, JUMPING, State
@@ -574,6 +574,19 @@ class Replayer:
 
         return policy
 
+    def attempts(self, air: Air):
+        """``(name, air time, policy)`` to try: the strategies, and for a jump whose speed the
+        path does not carry (a one-move hop lands at once, so its state has none) the same
+        with each lower take-off speed of a variable jump."""
+        for name, policy in self.strategies(air):
+            yield name, air, policy
+        p = self.sim.physics
+        if air.kind == "jump" and air.speed is None and not air.waypoints:
+            for v in sorted((v for v in p.jump_speeds if v < p.jump_speed - 1e-12), reverse=True):
+                lower = replace(air, speed=v)
+                for name, policy in self.strategies(lower):
+                    yield name, lower, policy
+
     def strategies(self, air: Air):
         """The ``(name, policy)`` pairs tried, in order, to fly one air time."""
         p = self.sim.physics
@@ -711,8 +724,8 @@ class Replayer:
             jumps.append(report)
             tracked = None
             edge = None  # the first landing that overhangs the edge, kept if none is aligned
-            for name, policy in self.strategies(air):
-                st, events, traj, ins = self.fly(s, air, policy)
+            for name, flown, policy in self.attempts(air):
+                st, events, traj, ins = self.fly(s, flown, policy)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
                 if st.alive and st.climbing and round(st.x) == air.landing[0]:
                     ok, over = True, 0.0  # caught the ladder at the landing's column

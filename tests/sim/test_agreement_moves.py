@@ -67,3 +67,26 @@ def test_spring_findings_of_the_benchmark(seed: int, a, b) -> None:
     gt = GroundTruth(p.grid_level, phys, agent, bottom, moves=sim_moves_of(p))
     k = p.top_rows
     assert gt.reaches((a[0], a[1] + k), (b[0], b[1] + k))
+
+
+def test_a_one_move_hop_under_a_one_way_top_flies_with_a_lower_jump() -> None:
+    # fpfn --moves (drop-through, seed 1025): a hop up and left onto a solid block whose
+    # cell above is a one-way tile. A full jump rises through the one-way top and lands on
+    # it; the variable jump's lower take-off (which the hop's state does not carry) lands on
+    # the block. The replay tries the lower take-off speeds for such hops.
+    import random
+
+    from paastar_cli.physics import PhysicsProfile
+    from paastar_cli.search.chains import EXACT
+    from paastar_cli.sim.verify import verify_route
+
+    seed = 1025
+    rng = random.Random(seed)
+    level = fpfn.load(("gen", rng.randint(12, 24), rng.randint(8, 12), seed), "drop-through")
+    phys = fpfn.with_mechanic(PhysicsProfile.from_jump(4.0, 6.0), "default")
+    p = fpfn.make_problem(level, phys, (1, 1), 1, "floor", chains=EXACT, top="open", moves=fpfn.moves_of("drop-through", 4.0)[0])
+    r = p.paastar((13, 3), (12, 2))
+    assert [(s.x, s.y) for s in r.steps] == [(13, 3), (12, 2)]
+    v = verify_route(p, r, margins=False)
+    assert v.executed, v.divergence
+    assert any(t.jump_speed is not None for t in v.script.ticks)  # the lower jump, in the script
