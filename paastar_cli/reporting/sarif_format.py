@@ -163,19 +163,28 @@ def route(report: RouteReport, exit_code: int) -> dict[str, Any]:
 
 
 def fixes(source: str, repair) -> list[dict[str, Any]]:
-    """``--suggest`` on a text level: each suggestion as a SARIF ``fix`` whose
-    ``artifactChanges`` replace the edited characters (1-based row and column, one
-    character each), so code-scanning tools can offer it. Other levels have no text to
-    replace: their suggestions are in the result's ``properties`` only."""
-    if repair is None or not repair.in_characters:
+    """``--suggest``: each suggestion as a SARIF ``fix``, so code-scanning tools can offer it.
+
+    * A text level: ``artifactChanges`` replace the edited characters (1-based row and
+      column, one character each).
+    * A PNG level: SARIF has no pixel replacement, and a pixel edit re-encodes the whole
+      compressed file, so the fix is one byte replacement of the whole artifact
+      (``deletedRegion`` byte 0 to its length, ``insertedContent.binary`` the repaired PNG,
+      base64), exactly the file ``paastar fix`` writes. Its description names the tile
+      edits. PNG files over ``pipeline.PNG_FIX_MAX_BYTES`` (1 MiB) get no fix.
+    * Other formats (Tiled, the editors'): no fix; the tile edits are in the result's
+      ``properties.suggestions`` and ``paastar fix`` writes them back.
+    """
+    if repair is None:
         return []
+    if not repair.in_characters:
+        return [_binary_fix(source, sug) for sug in repair.suggestions if sug.file_change is not None]
     out = []
     for sug in repair.suggestions:
         if any(len(e.from_) != 1 for e in sug.edits):
             continue  # a cell past the end of a short row: no character to replace
         out.append({
-            "description": {"text": f"{sug.describe()} (fixes {', '.join(sug.fixes)}; "
-                                    f"{'verified in the simulator' if sug.verified else 'not verified'})"},
+            "description": _describe_fix(sug),
             "artifactChanges": [{
                 "artifactLocation": {"uri": artifact_uri(source)},
                 "replacements": [
@@ -190,10 +199,36 @@ def fixes(source: str, repair) -> list[dict[str, Any]]:
     return out
 
 
+def _describe_fix(sug) -> dict[str, str]:
+    return {"text": f"{sug.describe()} (fixes {', '.join(sug.fixes)}; "
+                    f"{'verified in the simulator' if sug.verified else 'not verified'})"}
+
+
+def _binary_fix(source: str, sug) -> dict[str, Any]:
+    import base64
+
+    size, data = sug.file_change
+    return {
+        "description": _describe_fix(sug),
+        "artifactChanges": [{
+            "artifactLocation": {"uri": artifact_uri(source)},
+            "replacements": [{
+                "deletedRegion": {"byteOffset": 0, "byteLength": size},
+                "insertedContent": {"binary": base64.b64encode(data).decode("ascii")},
+            }],
+        }],
+    }
+
+
 def _check_result(r, i: int, f) -> dict[str, Any]:
     """One finding of ``check``: its explanation as related locations, and its repair
     suggestions (``--suggest``) as SARIF fixes."""
     out = _finding_result(r.source, f)
+    profile = getattr(f, "profile", None)
+    if profile is not None:
+        # several profiles: the message says which (a code-scanning UI shows only the
+        # message), and the property carries it for scripts
+        out["message"] = {"text": f"[profile {profile}] {f.message}"}
     repair = r.repair_of(i)
     if repair is not None:
         fx = fixes(r.source, repair)
@@ -203,6 +238,8 @@ def _check_result(r, i: int, f) -> dict[str, Any]:
             "repair": repair.message,
             "suggestions": [s.to_json() for s in repair.suggestions],
         }
+    if profile is not None:
+        out.setdefault("properties", {})["profile"] = profile
     return out
 
 
@@ -214,9 +251,11 @@ def check(results, summary) -> dict[str, Any]:
     for res in results:
         if res.report is None:
             line, col, _ = split_error(res.path, res.error)
-            notifications.append(
-                {"level": "error", "message": {"text": res.error}, "locations": [_location(res.path, line, col)]}
-            )
+            note = {"level": "error", "message": {"text": res.error}, "locations": [_location(res.path, line, col)]}
+            if getattr(res, "profile", None) is not None:
+                note["message"] = {"text": f"{res.error} (under profile {res.profile})"}
+                note["properties"] = {"profile": res.profile}
+            notifications.append(note)
     return _log(out, summary.exit_code, notifications)
 
 
