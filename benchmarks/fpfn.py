@@ -553,6 +553,9 @@ def mechanics_table(a, argv, moves: bool = False) -> int:
             for d in r["tp_failures"]:
                 if d["mode"] == "exact":
                     notes.append(f"  {label}: replay of a true positive fails {r['name']} {d['pair']}: {d['divergence']}")
+        causes = Counter(d["cause"] for r in results for d in r["fn_details"] if d["mode"] == "exact")
+        for cause, k in causes.most_common():
+            notes.append(f"  {label}: {k} strict FN(s): {cause}")
         cpu = sum(r["timing"].get("cpu", 0.0) for r in results)
         print(
             f"{label:<15} {ex['pairs']:>6} {ex['true']:>6} {ex['said']:>6} {ex['fp']:>4} {ex['fn']:>5} "
