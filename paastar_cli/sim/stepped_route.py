@@ -32,6 +32,8 @@ from ..stepped import Program, TickSim, TickState, TickWorld
 from .controller import Divergence
 from .inputs_script import MARIO_AI, POSITION_TOLERANCE, InputScript, Tick
 
+RUN_LIMIT = 160  # ticks of run-up a leg's family tries (4.8 s; 97 % of top speed after 30)
+FAMILY_SPOTS = 8  # spots (nearest first) the whole family is played from when a leg's programs fail
 TURN_TICKS = 12  # ticks of running before a turn-around, at most (route legs)
 WALK_LIMIT = 600  # ticks a walk to a take-off spot may take (18 s of game time)
 
@@ -173,7 +175,7 @@ class _Player:
                 if _accepts(self.sim, st, list(prog.ticks), good, self.jump if not pre else False):
                     self.commit(pre + list(prog.ticks))
                     return True
-        for st, pre in sorted(spots, key=lambda sp: len(sp[1])):
+        for st, pre in sorted(spots, key=lambda sp: len(sp[1]))[:FAMILY_SPOTS]:
             was = self.jump if not pre else False
             for ticks in _family_from(self.sim, st, was):
                 if _accepts(self.sim, st, ticks, good, was):
@@ -236,9 +238,10 @@ def _family_from(sim: TickSim, s0: TickState, was_jump: bool = False):
             if not (t == 0 and was_jump):  # a take-off needs the button released the tick before
                 for hold, moves in holds:
                     yield pre + _flight(sim, s, moves, hold)
+            prev_x = s.x
             sim.step(s, d, False)
-            if not s.alive:
-                break
+            if not s.alive or t >= RUN_LIMIT or (t > 2 and abs(s.x - prev_x) < 1e-9):
+                break  # dead, run long enough (top speed is reached in ~30 ticks), or at a wall
             if not s.on_ground:
                 for moves in _air_inputs(d):
                     yield pre + [(d, False)] + _flight(sim, s, moves, 0, walked=True)
@@ -381,7 +384,7 @@ def route(engine, a: Cell, b: Cell | Region) -> SteppedRoute:
     return _finish(rt, px, a)
 
 
-LEG_BUDGET = 64  # legs tried (with backtracking) before a route gives up
+LEG_BUDGET = 24  # legs tried (with backtracking) before a route gives up
 
 
 def _distances(engine, reach: set[int], is_goal) -> dict[int, int]:
