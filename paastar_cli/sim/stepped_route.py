@@ -346,13 +346,24 @@ def route(engine, a: Cell, b: Cell | Region) -> SteppedRoute:
             player.settle()
         return rt.goal_tick is not None
 
+    on_path: set[int] = set()
+
     def dfs(i: int) -> bool:
         if is_goal_node(i):
             snap = player.snapshot()
             if finish_on(i):
                 return True
             player.restore(snap)
-        for q in sorted((q for q in engine.out_edges(i) if q in dist and dist[q] < dist[i]), key=lambda q: dist[q]):
+        # nearer the goal first; a detour (no nearer, off the current chain) when those fail
+        on_path.add(i)
+        try:
+            return _onward(i)
+        finally:
+            on_path.discard(i)
+
+    def _onward(i: int) -> bool:
+        onward = [q for q in engine.out_edges(i) if q in dist and q not in on_path]
+        for q in sorted(onward, key=lambda q: (dist[q] >= dist[i], dist[q], q)):
             if budget[0] <= 0:
                 return False
             budget[0] -= 1
@@ -384,7 +395,7 @@ def route(engine, a: Cell, b: Cell | Region) -> SteppedRoute:
     return _finish(rt, px, a)
 
 
-LEG_BUDGET = 24  # legs tried (with backtracking) before a route gives up
+LEG_BUDGET = 64  # legs tried (with backtracking) before a route gives up
 
 
 def _distances(engine, reach: set[int], is_goal) -> dict[int, int]:

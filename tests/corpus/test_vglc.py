@@ -211,3 +211,23 @@ def test_smb_under_mario_ai_small_reaches_goal_and_reference_route(case: tuple[s
     unreached = [c for c in on_ground if not reachable[c]]
     assert len(on_ground) >= 20
     assert not unreached, f"{len(unreached)} of {len(on_ground)} route cells not reached, first {unreached[:5]}"
+
+
+@pytest.mark.parametrize("case", _levels("smb"), ids=_id)
+def test_smb_under_mario_ai_small_route_plays_to_the_goal(case: tuple[str, str]) -> None:
+    """``path --verify`` under mario-ai-small: the stepped route from the spawn to the right
+    edge, strung from states Mario can really be in, and its input script replayed alone."""
+    from paastar_cli.analysis.engines import SteppedEngine
+    from paastar_cli.sim.stepped_route import replay, route, script
+
+    _, name = case
+    path = VGLC / "smb" / "levels" / f"{name}.txt"
+    settings = resolve(path, None, CommandLine.from_flags(legend="vglc-smb", profile="mario-ai-small"))
+    loaded = prepare(path, settings)
+    engine = SteppedEngine(loaded.problem, settings.stepped, [loaded.goal])
+    rt = route(engine, loaded.spawn, loaded.goal)
+    assert rt.complete, rt.reason
+    end = (rt.path.steps[-1].x, rt.path.steps[-1].y)
+    assert end[0] == loaded.level.width - 1
+    v = replay(engine, rt, loaded.spawn, loaded.goal, script(rt, settings.stepped, loaded.spawn, end))
+    assert v.executed and v.legs >= 3, v.divergence
