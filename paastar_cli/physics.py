@@ -39,8 +39,28 @@ Mechanics beyond the paper's (issue 10), each a setting with a unit, its default
   that steer (a path found with ``steer`` exists with ``full``).
 * ``max_fall_speed`` (cells/s, unset = none): terminal velocity. Falls are a parabola until
   the downward speed reaches it, then uniform.
-* ``coyote_time`` (s, default 0): a jump may still start after walking off a ledge. Not
-  modelled yet: only 0 is accepted (an error otherwise, never silently ignored).
+* ``coyote_time`` (s, default 0): a jump may still start up to this long after walking off
+  a ledge (the grace many platformers give: Celeste's is 0.1 s, ``JumpGraceTime = 0.1f``
+  in the ``Player.cs`` its makers published, github.com/NoelFB/Celeste; Super Mario Bros.
+  has none, so 0 keeps the paper's and that game's rule). The search tries the jump every :data:`COYOTE_STEP` (a frame of a 60 Hz game)
+  after leaving the ledge and at the window's end ``c`` (every take-off speed of a variable
+  jump at each), the way ballistic air control tries a few take-off speeds: every coyote
+  jump it accepts is a real one, one pressed between those instants may be missed, and a
+  longer window only adds instants (so raising ``coyote_time`` never takes a target away).
+  At most :data:`MAX_COYOTE_TIME`. It needs ``--trajectory exact`` (the paper's grid-line
+  arcs have no such jump: an error in paper mode, never silently ignored).
+
+* ``run_acceleration`` (cells/s², unset = instant top speed, the paper's): on the ground the
+  agent speeds up from rest at this rate to the run speed (it may stop at once). A jump,
+  or a walk-off, leaves at most at the speed its run-up gives, ``min(v0x, sqrt(2 a s))``,
+  where the run-up ``s`` is the flat ground behind the take-off: the cells of its row's
+  run of ground positions from the far end to the take-off (the agent can always walk
+  back there first); speed carried in from a landing is not counted. Under ``steer`` and
+  ``none`` the air speed never exceeds the take-off speed (a jump from a short run-up is
+  shorter); under ``full`` the air speed changes at once (no air acceleration is
+  modelled), so the run-up does not limit it. Unset by default: most of paastar's
+  profiles, and the paper's model, run at top speed at once. It needs ``--trajectory
+  exact`` (an error in paper mode).
 
 Units: speeds in cells/s, accelerations in cells/s², times in seconds.
 """
@@ -57,6 +77,8 @@ DEFAULT_JUMP_HEIGHT_MIN = 1.0  # cells; the command line's default profile (see 
 AIR_CONTROLS = ("none", "steer", "full")
 DEFAULT_AIR_CONTROL = "steer"
 BALLISTIC_SPEEDS = 8  # air_control "none": take-off speeds tried, v0x * k / 8 for k = 0..8
+COYOTE_STEP = 1.0 / 60.0  # s: a late jump is tried every frame of a 60 Hz game, and at c
+MAX_COYOTE_TIME = 1.0  # s: a longer grace is no platformer's (Celeste's: 0.1 s)
 
 EPS = 1e-9  # slack for float comparisons of distances in cells
 
@@ -82,6 +104,7 @@ class PhysicsProfile:
     air_control: str = DEFAULT_AIR_CONTROL  # none | steer | full
     max_fall_speed: float | None = None  # cells / s; None: no terminal velocity
     coyote_time: float = 0.0  # s
+    run_acceleration: float | None = None  # cells / s^2; None: instant top speed
     # the variable jump's apexes are tried every ``apex_step`` cells (whole cells of the
     # level file: ``scaled`` keeps the step in file cells, so a finer --factor does not
     # multiply the jumps tried)
@@ -95,7 +118,7 @@ class PhysicsProfile:
         problem = derived_error(self.gravity, self.run_speed, self.jump_speed)
         if problem is not None:
             raise ValueError(problem)
-        for name in ("jump_speed_min", "max_fall_speed"):
+        for name in ("jump_speed_min", "max_fall_speed", "run_acceleration"):
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number of cells/s, got {value!r}")
@@ -108,12 +131,11 @@ class PhysicsProfile:
             raise ValueError(
                 f"air_control must be one of {', '.join(AIR_CONTROLS)}, got {self.air_control!r}"
             )
-        if not (math.isfinite(self.coyote_time) and self.coyote_time >= 0):
-            raise ValueError(f"coyote_time must be a number of seconds >= 0, got {self.coyote_time!r}")
-        if self.coyote_time > 0:
-            # refused rather than ignored: the search, the simulator and the ground truth do
-            # not model it yet, and a setting that changes nothing would mislead
-            raise ValueError("coyote_time > 0 is not modelled yet (only 0 is accepted)")
+        if not (math.isfinite(self.coyote_time) and 0 <= self.coyote_time <= MAX_COYOTE_TIME):
+            raise ValueError(
+                f"coyote_time must be a number of seconds from 0 to {MAX_COYOTE_TIME:g}, got "
+                f"{self.coyote_time!r}"
+            )
 
     @classmethod
     def from_jump(
@@ -194,6 +216,43 @@ class PhysicsProfile:
         return tuple(math.sqrt(2.0 * self.gravity * a) for a in apexes)
 
     @property
+    def coyote_delays(self) -> tuple[float, ...]:
+        """The instants after walking off a ledge at which the search tries a late (coyote)
+        jump, seconds; empty without coyote time.
+
+        >>> [round(t, 4) for t in PhysicsProfile(50.0, 7.5, 20.0, coyote_time=0.05).coyote_delays]
+        [0.0167, 0.0333, 0.05]
+        """
+        c = self.coyote_time
+        if c <= 0:
+            return ()
+        out = [k * COYOTE_STEP for k in range(1, int(c / COYOTE_STEP + 1e-9) + 1)]
+        if not out or c - out[-1] > 1e-9:
+            out.append(c)  # the end of the window (a longer window only adds instants)
+        return tuple(out)
+
+    def run_up_speed(self, cells: float) -> float:
+        """The horizontal speed after a run-up of ``cells`` from rest (cells/s): the run
+        speed without ``run_acceleration``.
+
+        >>> p = PhysicsProfile(50.0, 8.0, 20.0, run_acceleration=32.0)
+        >>> p.run_up_speed(0.25), p.run_up_speed(1.0), p.run_up_speed(5.0)
+        (4.0, 8.0, 8.0)
+        """
+        a = self.run_acceleration
+        if a is None:
+            return self.run_speed
+        return min(self.run_speed, math.sqrt(2.0 * a * max(cells, 0.0)))
+
+    def fall_distance(self, t: float) -> float:
+        """Cells fallen from rest in ``t`` seconds (terminal velocity included)."""
+        g, vmax = self.gravity, self.max_fall_speed
+        if vmax is not None and g * t > vmax:
+            t_c = vmax / g
+            return 0.5 * g * t_c * t_c + vmax * (t - t_c)
+        return 0.5 * g * t * t
+
+    @property
     def air_speeds(self) -> tuple[float, ...]:
         """``air_control = "none"``: the horizontal take-off speeds tried (cells/s)."""
         return tuple(self.run_speed * k / BALLISTIC_SPEEDS for k in range(BALLISTIC_SPEEDS, -1, -1))
@@ -208,6 +267,7 @@ class PhysicsProfile:
             air_control=self.air_control,
             max_fall_speed=None if self.max_fall_speed is None else self.max_fall_speed * factor,
             coyote_time=self.coyote_time,
+            run_acceleration=None if self.run_acceleration is None else self.run_acceleration * factor,
             apex_step=self.apex_step * factor,
         )
 
@@ -277,6 +337,8 @@ class PhysicsProfile:
             extra += f", max fall speed {self.max_fall_speed:.3g} cells/s"
         if self.coyote_time:
             extra += f", coyote time {self.coyote_time:g} s"
+        if self.run_acceleration is not None:
+            extra += f", run acceleration {self.run_acceleration:g} cells/s²"
         return (
             f"jump height {self.jump_height:.2f} cells, jump distance "
             f"{self.jump_distance:.2f} cells (g {self.gravity:g} cells/s², run "
@@ -294,6 +356,7 @@ def resolve_profile(
     air_control: str | None = None,
     max_fall_speed: float | None = None,
     coyote_time: float | None = None,
+    run_acceleration: float | None = None,
 ) -> PhysicsProfile:
     """Combine the designer flags and the advanced flags into one profile.
 
@@ -342,6 +405,7 @@ def resolve_profile(
         air_control=DEFAULT_AIR_CONTROL if air_control is None else air_control,
         max_fall_speed=max_fall_speed,
         coyote_time=0.0 if coyote_time is None else coyote_time,
+        run_acceleration=run_acceleration,
     )
 
 

@@ -25,7 +25,7 @@ from typing import Any
 from . import presets
 from .analysis.diff import LevelDiff, diff_reports
 from .analysis.engines import STEPPED, make_engine
-from .analysis.levelcheck import CheckReport, check_level, with_fail_on
+from .analysis.levelcheck import CheckReport, check_level, with_fail_on, with_profile
 from .analysis.route import RouteReport, analyse_route
 from .analysis.rules import DEFAULT_FAIL_ON
 from .config import CommandLine, Resolver, Settings, show
@@ -475,6 +475,10 @@ class FileResult:
     # ``--html``: the level's annotated picture (PNG bytes), rendered where it was checked
     # (a ``--jobs`` process or a Dask worker) so the site needs no level files afterwards.
     picture: bytes | None = None
+    # The profile of this check when the run checks the file under several (``--profile``
+    # repeated, ``profile = [...]``): one result per profile, in the order given. None in a
+    # run under one profile, whose output is then what it always was.
+    profile: str | None = None
 
     @property
     def failing(self) -> bool:
@@ -487,28 +491,75 @@ def check_file(
     options: CheckOptions,
     image: Path | None = None,
     progress: Progress | None = None,
+    profile: str | None = None,
 ) -> FileResult:
-    """Check one file. Never raises for bad input: the error is this file's result."""
+    """Check one file. Never raises for bad input: the error is this file's result.
+    ``profile``: the check is one of several profiles' (:func:`check_file_profiles`); the
+    result and its findings are stamped with it."""
     try:
         # A bad configuration is this file's error, like a bad level.
         settings = resolver(options.config, options.no_config).resolve(path, options.cli)
         loaded = prepare(path, settings, options.trajectory, options.margin)
-        report = check_loaded(loaded, options, image, progress)
+        report = check_loaded(loaded, options, image, progress, profile)
         picture = check_picture_png(loaded, report) if options.picture else None
-        return FileResult(str(path), report, None, loaded.level.warnings, settings.fail_on, picture=picture)
+        return FileResult(
+            str(path), report, None, loaded.level.warnings, settings.fail_on, picture=picture,
+            profile=profile,
+        )
     except PaastarError as exc:
         from .analysis.messages import xy_text
 
-        return FileResult(str(path), None, xy_text(str(exc)))
+        return FileResult(str(path), None, xy_text(str(exc)), profile=profile)
     except MemoryError:  # past --max-memory's address-space cap: this file only, never a kill
-        return FileResult(str(path), None, out_of_memory(path))
+        return FileResult(str(path), None, out_of_memory(path), profile=profile)
     except Exception as exc:  # noqa: BLE001 - a bug in one file never stops the others
         import traceback
 
         return FileResult(
             str(path), None, internal_error_line(exc, f"checking {path}"), internal=True,
-            traceback="".join(traceback.format_exception(exc)),
+            traceback="".join(traceback.format_exception(exc)), profile=profile,
         )
+
+
+def check_file_profiles(
+    path: Path,
+    options: CheckOptions,
+    image: Path | None = None,
+    progress: Progress | None = None,
+) -> list[FileResult]:
+    """Check one file under every profile the run names for it (``--profile`` repeated, or
+    ``profile = [...]`` in its configuration or a matching override): one result per
+    profile, in that order, each stamped with its profile; a run under one profile gives
+    the one :func:`check_file` result, unchanged. Each profile is resolved as if
+    ``--profile NAME`` alone had been given (the other flags apply to every profile)."""
+    try:
+        names = resolver(options.config, options.no_config).profiles(path, options.cli)
+    except PaastarError as exc:
+        from .analysis.messages import xy_text
+
+        return [FileResult(str(path), None, xy_text(str(exc)))]
+    if names is None:
+        return [check_file(path, options, image, progress)]
+    out = []
+    for name in names:
+        cli = replace(options.cli or CommandLine(), profile=name, profiles=None)
+        out.append(
+            check_file(path, replace(options, cli=cli), profile_image(image, name), progress, name)
+        )
+    return out
+
+
+def profile_image(image: Path | None, profile: str) -> Path | None:
+    """Where a level's picture goes under one of several profiles: ``name.PROFILE.png``
+    beside the one a run under one profile writes (``--image``, ``--image-dir``).
+
+    >>> profile_image(Path("out/level.png"), "big").as_posix()
+    'out/level.big.png'
+    """
+    if image is None:
+        return None
+    safe = "".join(c if c.isalnum() or c in "-_" else "-" for c in profile)
+    return image.with_name(f"{image.stem}.{safe}{image.suffix}")
 
 
 def check_loaded(
@@ -516,6 +567,7 @@ def check_loaded(
     options: CheckOptions,
     image: Path | None = None,
     progress: Progress | None = None,
+    profile: str | None = None,
 ) -> CheckReport:
     """The check of a prepared level (:func:`prepare` / :func:`prepare_level`): engine,
     findings under the settings' ``fail_on``, ``--verify`` replays, the picture. Raises
@@ -550,6 +602,8 @@ def check_loaded(
         found = replay_findings(report.platforms, report.goal, verification.replays)
         report = replace(report, verify=verification, findings=[*report.findings, *found])
     report = with_fail_on(report, settings.fail_on)
+    if profile is not None:
+        report = with_profile(report, profile)
     if options.suggest or options.suggest_unreachable:
         graph = getattr(engine, "graph", None)  # the fast engine's: re-checks start from it
         report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options, graph))
@@ -626,7 +680,31 @@ def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: Ch
 
     repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=repair_names(path, loaded), replay=replay, graph=graph)
     wanted = repairable(report, repair_categories(settings.fail_on, options.suggest_unreachable))
-    return tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
+    repairs = tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
+    return tuple(_with_png_files(path, settings, r) for r in repairs) if loaded.png else repairs
+
+
+# A PNG level's suggestions carry the repaired file (SARIF's byte-replacement fix) up to
+# this size; a larger picture's fixes stay tile edits only (JSON, SARIF properties).
+PNG_FIX_MAX_BYTES = 1 << 20
+
+
+def _with_png_files(path: Path, settings: Settings, repair):
+    """``repair`` with each suggestion's repaired PNG attached (``Suggestion.file_change``):
+    a pixel edit re-encodes the whole compressed file, so SARIF's only exact change is the
+    whole artifact's bytes."""
+    if repair is None or not repair.suggestions:
+        return repair
+    size = path.stat().st_size
+    out = []
+    for sug in repair.suggestions:
+        try:
+            data = _png_after(path, settings, sug.edits)
+        except UsageError:  # the legend has no colour for the new tile class: edits only
+            out.append(sug)
+            continue
+        out.append(replace(sug, file_change=(size, data)) if len(data) <= PNG_FIX_MAX_BYTES else sug)
+    return replace(repair, suggestions=tuple(out))
 
 
 # path -------------------------------------------------------------------------------------
@@ -926,13 +1004,13 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     """Repair ``path`` greedily: check, apply the first suggestion of the first finding
     that fails the run (and, with ``options.suggest_unreachable``, of each unreachable
     platform), check again, up to :data:`FIX_ROUNDS` times. Returns the result and the
-    edited file's bytes (None when nothing was edited). Text levels keep every other
-    character and line ending; PNG levels keep every other pixel and have each edited
-    tile repainted in its new class's first legend colour. Raises PaastarError."""
-    from .repair import Repairer, TextNames, apply_edits, edited_problem, repairable
+    edited file's bytes (None when nothing was edited), written by the level's own
+    format (:mod:`paastar_cli.levels.writeback`): text levels keep every other character
+    and line ending; PNG levels every other pixel (an edited tile repainted in its new
+    class's first legend colour); Tiled maps every other tile. Raises PaastarError (a
+    format or map that cannot be written back: before any search)."""
+    from .repair import Repairer, TextNames, WritableNames, apply_edits, edited_problem, repairable
 
-    if path.suffix.lower() in (".tmx", ".tmj"):
-        raise UsageError(f"{path}: paastar fix writes text and PNG levels; Tiled maps are not written yet")
     settings = resolver(options.config, options.no_config).resolve(path, options.cli)
     if settings.stepped is not None:
         # The repair search screens edits on the closed-form graph and replays them in the
@@ -947,8 +1025,9 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     # the goal spec's region (issue 11), or the --goal cell the caller gave
     goal = point(options.goal, level.width, level.height) if options.goal is not None else loaded.goal
     cats = repair_categories(settings.fail_on, options.suggest_unreachable)
-    raw = path.read_bytes()
-    text = None if loaded.png else raw.decode("utf-8")
+    # The writer first: a format (or a map) whose tile mapping cannot be inverted is one
+    # error line before any search, and the search proposes only classes it can write.
+    writer, text = _writer_for(path, loaded, settings)
     applied: list[tuple[str, Any]] = []
     unfixed: list[tuple[str, str]] = []
     skipped: set[tuple] = set()
@@ -964,7 +1043,11 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
         todo = [f for f in repairable(report, cats) if (f.rule.id, f.cell) not in skipped]
         if not todo:
             break
-        names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles) if text is not None else None
+        names: TextNames | WritableNames
+        if text is not None:
+            names = TextNames(_text_after(text, [e for _, s in applied for e in s.edits]), settings.text_legend().tiles)
+        else:
+            names = WritableNames(writer.can_write)
         repairer = Repairer(problem, report, all_pairs=options.all_pairs, names=names, graph=graph)
         f = todo[0]
         res = repairer.suggest(f)
@@ -983,8 +1066,26 @@ def fix_file(path: Path, options: CheckOptions) -> tuple[FixResult, bytes | None
     edits = [e for _, s in applied for e in s.edits]
     data = None
     if edits:
-        data = _text_after(text, edits).encode("utf-8") if text is not None else _png_after(path, settings, edits)
+        data = writer.write(edits)
     return FixResult(str(path), tuple(applied), report, tuple(unfixed), loaded.level.warnings), data
+
+
+def _writer_for(path: Path, loaded: Loaded, settings: Settings):
+    """The writer of ``path`` (:mod:`paastar_cli.levels.writeback`) and, for a text
+    level, its text."""
+    from .levels import EDITOR_SUFFIXES, split_level_name
+    from .levels.model import Tile
+    from .levels.writeback import CallbackWriter, editor_writer
+
+    base, ident = split_level_name(path)
+    if ident is not None or base.suffix.lower() in (".tmx", ".tmj", *EDITOR_SUFFIXES):
+        return editor_writer(path, settings.editor_options()), None
+    if loaded.png:
+        classes = {int(Tile.SOLID), int(Tile.EMPTY), *(int(t) for t in settings.png_legend().tiles.values())}
+        return CallbackWriter(classes, lambda edits: _png_after(path, settings, edits)), None
+    text = path.read_bytes().decode("utf-8")
+    chars = {int(t) for t in settings.text_legend().tiles.values()}
+    return CallbackWriter(chars, lambda edits: _text_after(text, edits).encode("utf-8")), text
 
 
 def _text_after(text: str, edits) -> str:

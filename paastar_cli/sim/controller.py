@@ -86,6 +86,12 @@ class Air:
     waypoints: tuple[Waypoint, ...]
     index: int  # position of the take-off state on the path
     speed: float | None = None  # a jump's take-off speed |v0y| (search cells/s), from the path
+    # a coyote jump: the path's first air cell is level with the take-off (the jump starts
+    # after walking off the ledge); its replay tries the late presses first
+    coyote: bool = False
+    # mid-air launches (sim/launch.py): (waypoint index of the state launched from, kind:
+    # air-jump | wall-jump | wall-slide), in path order
+    launches: tuple[tuple[int, str], ...] = ()
 
 
 @dataclass
@@ -172,11 +178,32 @@ class VerifyResult:
 # Plans ------------------------------------------------------------------------------------
 
 
-def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
+def plan(states: list[State], on_ladder=None, launches=None) -> list[Walk | Climb | Air]:
     """Cut a PAA* path (search-cell states) into walks, climbs and air times.
     ``on_ladder(x, y)``: the box aligned with search cell ``(x, y)`` overlaps a ladder (a
     Grounded step up or down from or onto one is a climb, as the ``ladder`` filter rules:
-    straight up, or down in any direction); None on a level without ladders."""
+    straight up, or down in any direction); None on a level without ladders. ``launches``:
+    path index of the state a mid-air launch leaves -> its kind (``sim/air_moves.py``)."""
+    out = _plan(states, on_ladder)
+    if not launches:
+        return out
+    done: list[Walk | Climb | Air] = []
+    for item in out:
+        if isinstance(item, Air):
+            first = item.index + 1 if item.kind != "drop" else 1
+            mine = tuple(
+                (m - first, kind) for m, kind in sorted(launches.items())
+                if first <= m < first + len(item.waypoints)
+            )
+            if mine:
+                from dataclasses import replace
+
+                item = replace(item, launches=mine)
+        done.append(item)
+    return done
+
+
+def _plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
     out: list[Walk | Climb | Air] = []
     if not states:
         return out
@@ -221,7 +248,8 @@ def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
         wps = tuple(Waypoint(st.x, st.y, st.mode == JUMPING) for st in states[i + 1 : j])
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
         speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0) else None
-        out.append(Air(kind, (s.x, s.y), land, wps, i, speed))
+        coyote = kind == "jump" and n.mode == JUMPING and n.y == s.y
+        out.append(Air(kind, (s.x, s.y), land, wps, i, speed, coyote))
         i = j
     return out
 
@@ -362,15 +390,45 @@ class Replayer:
                 return "timed out walking"
         return None
 
+    def run_up(self, s: SimState, x: int, side: int, off: bool = False) -> str | None:
+        """``run_acceleration``: walk back to the far end of the platform behind column ``x``
+        (away from ``side``), then run toward ``side`` at full input and stop stepping at the
+        first step that starts at or past ``x`` (``off``: at the step that leaves the ledge),
+        so the agent takes off with all the speed its run-up gives. None on success."""
+        sim = self.sim
+        row = round(s.y) - 1
+        p = self.platform_at((x, row))
+        back = x if p is None else (p.x0 if side > 0 else p.x1)
+        why = self.walk_to(s, back)
+        if why is not None:
+            return why
+        t_end = s.t + 60.0
+        while (s.x - x) * side < -1e-9 or off:
+            if not s.grounded:
+                return None if off else f"walked off the ground at {self.describe_cell(s)}"
+            ev = sim.step(s, float(side), False)
+            self.inputs.append((float(side), False, 0))
+            self._record(s)
+            for e in ev:
+                if e.kind in ("hazard", "pit"):
+                    return _death(e, self)
+                if e.kind == "wall":
+                    return f"blocked at {self.describe_cell(s)} running toward column {x // self.factor}"
+            if s.t > t_end:
+                return "timed out running"
+        return None
+
     # air times
     def fly(
-        self, s: SimState, air: Air, policy
+        self, s: SimState, air: Air, policy, delay: float | None = None
     ) -> tuple[SimState, list[Event], list[tuple[float, float, float]], list[tuple[float, bool | float, float]]]:
         """Simulate one air time from ``s`` (aligned at the take-off, or just walked off)
         under ``policy(state, ctx) -> move``; returns the end state, events, trajectory and
         the inputs of its steps. From a ladder the first step lets go (a fresh jump
         press); a drop-through's first step is down + jump; an air time that ends hanging
-        on a ladder holds up near its landing cell to grab it."""
+        on a ladder holds up near its landing cell to grab it. ``delay`` (a jump, coyote
+        time): run off the ledge toward the path's side first and press jump ``delay``
+        seconds after leaving it."""
         sim = self.sim
         st = s.copy()
         events: list[Event] = []
@@ -385,15 +443,31 @@ class Replayer:
         lx, ly = air.landing
         grab = sim.world.has_ladders and self.hangs(lx, ly)
         release = st.climbing
+        pending = list(air.launches)  # mid-air launches still to make (sim/launch.py)
+        if pending:
+            ctx["limit"] = pending[0][0] + 1
+        coyote = delay is not None
+        side = _sign((air.waypoints[0].x if air.waypoints else air.landing[0]) - air.take_off[0]) or 1
+        left_at: float | None = None  # coyote: when the box left the ledge
+        pressed_once = False
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
-            move = policy(st, ctx)
+            move = float(side) if coyote and left_at is None else policy(st, ctx)
+            launch = False
+            if pending and ctx["k"] > pending[0][0]:  # the box is at the launch's cell
+                move, launch = self._launch_input(st, air, pending, ctx)
             if ctx["dir"] == 0 and abs(move) > 1e-12:
                 ctx["dir"] = 1 if move > 0 else -1
             if ctx["dir"] and move * ctx["dir"] < 0 and not reverse:
                 move = 0.0
-            jump = first and (air.kind in ("jump", "drop-through") or release)
+            if coyote:
+                assert delay is not None
+                jump = not pressed_once and left_at is not None and st.t - left_at >= delay - 1e-9
+            else:
+                jump = first and (air.kind in ("jump", "drop-through") or release)
             # a variable jump's press carries its take-off speed (search cells/s)
             pressed = press if (jump and air.kind == "jump") else bool(jump)
+            if launch:
+                pressed = True
             climb = 0
             if first and air.kind == "drop-through":
                 climb = DOWN
@@ -402,18 +476,79 @@ class Replayer:
             ev = sim.step(st, move, pressed, climb)
             inputs.append((move, pressed, climb))
             first = False
+            pressed_once = pressed_once or bool(jump)
             events.extend(ev)
+            if coyote and left_at is None and any(e.kind == "leave" for e in ev):
+                left_at = st.t
             x, y = self.fold(st.x, st.y)
             traj.append((st.t, x / n, y / n - self.top_rows))
             if st.climbing:  # caught the ladder
                 break
             if not st.grounded:
                 airborne = True
-            elif airborne or (not jump and air.kind != "fall"):
+            elif airborne or (not jump and air.kind != "fall" and not coyote):
                 break
             elif st.t - ctx["t0"] > 2.0:  # a (ballistic) walk-off that never left the ground
                 break
         return st, events, traj, inputs
+
+    def _launch_input(self, st: SimState, air: Air, pending: list, ctx) -> tuple[float, bool]:
+        """The input of a step at which the next mid-air launch is due: ``(move, press)``.
+        An air jump is a fresh press (the button is let go for a step first if held); a
+        kick first pushes the box flush against its wall, then presses and heads away; a
+        slide's release needs no button (the wall brakes the fall): the new air time only
+        frees the heading."""
+        from .launch import touching
+
+        at, kind = pending[0]
+        wps = air.waypoints
+        after = wps[at + 1] if at + 1 < len(wps) else Waypoint(air.landing[0], air.landing[1], False)
+        away = _sign(after.x - wps[at].x)
+        if kind == "wall-slide":
+            self._launched(pending, ctx)
+            return float(away), False
+        if kind == "wall-jump" and away and not touching(self.sim, st, -away):
+            ctx["dir"] = 0
+            return float(-away), False  # to the wall first
+        if st.jump_held:
+            return 0.0, False  # a fresh press needs the button up for a step
+        self._launched(pending, ctx)
+        return float(away), True
+
+    @staticmethod
+    def _launched(pending: list, ctx) -> None:
+        """The next launch is made: a new air time (no heading yet); the tracker may go on
+        to the waypoint after the following one."""
+        pending.pop(0)
+        ctx["dir"] = 0
+        ctx["limit"] = pending[0][0] + 1 if pending else 1 << 30
+
+    def run_up_fractions(self, s: SimState) -> list[float]:
+        """Ballistic with ``run_acceleration``: the model's take-off speeds are eighths of the
+        run-up's speed (at the take-off, and one cell on for a walk-off), as fractions of
+        the run speed."""
+        p = self.sim.physics
+        if p.run_acceleration is None or p.air_control != "none":
+            return []
+        v0x = p.run_speed
+        caps = {abs(s.vx), min(v0x, math.sqrt(s.vx * s.vx + 2.0 * p.run_acceleration))}
+        return sorted({c / v0x * k / BALLISTIC_SPEEDS for c in caps for k in range(BALLISTIC_SPEEDS + 1)}, reverse=True)
+
+    def attempts(self, air: Air, fractions: list[float] | None = None):
+        """``(name, policy, delay)``: the strategies of :meth:`strategies`, and with coyote
+        time (a jump) each again pressed at each of the search's late instants — first for
+        a coyote jump of the path, after the plain jump otherwise (the search's jump from a
+        ledge includes the late ones)."""
+        p = self.sim.physics
+        late = () if air.kind != "jump" else p.coyote_delays
+        extra = [("run-up", self.even_policy(air, f)) for f in fractions or ()]
+        plain = [(name, policy, None) for name, policy in [*extra, *self.strategies(air)]]
+        coyote = [
+            (f"coyote {delay:g} s {name}", policy, delay)
+            for delay in late
+            for name, policy in [*extra, *self.strategies(air)]
+        ]
+        yield from (coyote + plain) if air.coyote else (plain + coyote)
 
     # ladders
     def climb_to(self, s: SimState, y: int, limit: float = 60.0) -> str | None:
@@ -478,9 +613,10 @@ class Replayer:
         wps = list(air.waypoints)
         if not wps or (wps[-1].x, wps[-1].y) != air.landing:
             wps.append(Waypoint(air.landing[0], air.landing[1], False))
-        heading = 0 if p.air_control == "full" else _sign(air.landing[0] - air.take_off[0])
+        heading = 0 if (p.air_control == "full" or air.launches) else _sign(air.landing[0] - air.take_off[0])
 
         take_off = p.jump_speed if air.speed is None else air.speed
+        from .launch import air_run_speed
 
         def policy(st: SimState, ctx) -> float:
             vy = (
@@ -490,7 +626,10 @@ class Replayer:
             )
             ctx["fresh"] = False
             k = ctx["k"]
-            while k < len(wps):
+            # not past the waypoint after a launch still to make: the rise it starts has
+            # not begun, so its rising waypoints are not missed yet
+            limit = min(len(wps), ctx.get("limit", len(wps)))
+            while k < limit:
                 w = wps[k]
                 line = w.y + 1.0
                 if w.rising:
@@ -510,7 +649,8 @@ class Replayer:
             u = (w.x - st.x) / max(t_rem, dt)
             if heading and u * heading < 0:
                 u = 0.0
-            return max(-1.0, min(1.0, u / v0x))
+            top = air_run_speed(sim, st) if air.launches else v0x
+            return max(-1.0, min(1.0, u / top))
 
         return policy
 
@@ -564,6 +704,8 @@ class Replayer:
             return
         yield "track", self.tracking_policy(air)
         yield "eager", self.tracking_policy(air, eager=True)
+        if air.launches:  # the schedules below do not press a launch's button
+            return
         if p.air_control == "full":  # out round an obstacle and back: via each column first
             cols = {w.x for w in air.waypoints} | {air.take_off[0] + k for k in (-2, -1, 1, 2)}
             for c in sorted(cols - {air.landing[0]}, key=lambda c: abs(c - air.landing[0])):
@@ -626,11 +768,12 @@ class Replayer:
             return f"hit the {side} edge of the level"
         return f"hit a wall at {_fmt(cell)}"
 
-    def replay(self, states: list[State]) -> VerifyResult:
-        """Fly the PAA* path ``states`` in the simulator and say whether it executes."""
+    def replay(self, states: list[State], launches: dict[int, str] | None = None) -> VerifyResult:
+        """Fly the PAA* path ``states`` in the simulator and say whether it executes
+        (``launches``: path index -> kind of its mid-air launches, ``sim/air_moves.py``)."""
         sim = self.sim
         states = self.unfold(states)
-        steps = plan(states, self.on_ladder if sim.world.has_ladders else None)
+        steps = plan(states, self.on_ladder if sim.world.has_ladders else None, launches)
         jumps: list[JumpReplay] = []
         if not states:
             return VerifyResult(
@@ -663,21 +806,34 @@ class Replayer:
             air = item
             gx, gy = air.take_off
             self.nearest(s, gx, gy + 1.0)
+            first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
+            # run_acceleration: the air speed is what the run-up gives (steer, none)
+            run_up = (
+                sim.physics.run_acceleration is not None and sim.physics.air_control != "full"
+                and not s.climbing
+            )
+            ahead = _sign(first.x - gx) or _sign(air.landing[0] - gx) or 1
             if air.kind in ("jump", "drop-through"):
-                why = self.walk_to(s, gx)
+                why = self.run_up(s, gx, ahead) if run_up and air.kind == "jump" else self.walk_to(s, gx)
                 if why is not None:
                     return fail(why)
             elif air.kind == "fall":
-                first = air.waypoints[0] if air.waypoints else Waypoint(*air.landing, False)
                 side = _sign(first.x - gx)
-                why = self.walk_to(s, gx)
-                if s.climbing and (side == 0 or first.y > gy):
-                    # let go (down, or down and sideways): the air time's first step releases
-                    pass
-                elif why is None and sim.physics.air_control != "none":
-                    side = side or 1
-                    # (ballistic: the walk-off speed is the air speed, so the policy walks it)
-                    why = self.walk_to(s, gx + side)
+                if run_up and sim.physics.air_control == "none":
+                    # ballistic: the walk-off speed is the air speed, a fraction of what the
+                    # run-up gives; the policy walks it off (fractions: run_up_fractions())
+                    why = self.run_up(s, gx, side or 1)
+                elif run_up:
+                    why = self.run_up(s, gx, side or 1, off=True)
+                else:
+                    why = self.walk_to(s, gx)
+                    if s.climbing and (side == 0 or first.y > gy):
+                        # let go (down, or down and sideways): the air time's first step releases
+                        pass
+                    elif why is None and sim.physics.air_control != "none":
+                        side = side or 1
+                        # (ballistic: the walk-off speed is the air speed, so the policy walks it)
+                        why = self.walk_to(s, gx + side)
                 if why is not None:
                     return fail(why)
             report = JumpReplay(
@@ -686,8 +842,8 @@ class Replayer:
             jumps.append(report)
             tracked = None
             edge = None  # the first landing that overhangs the edge, kept if none is aligned
-            for name, policy in self.strategies(air):
-                st, events, traj, ins = self.fly(s, air, policy)
+            for name, policy, delay in self.attempts(air, self.run_up_fractions(s)):
+                st, events, traj, ins = self.fly(s, air, policy, delay)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
                 if st.alive and st.climbing and round(st.x) == air.landing[0]:
                     ok, over = True, 0.0  # caught the ladder at the landing's column
@@ -739,8 +895,12 @@ def verify_path(problem, result, dt: float = DEFAULT_DT) -> VerifyResult:
     """Replay a PAA* ``result`` (a :class:`~paastar_cli.search.problem.PathResult`) of
     ``problem`` in the simulator. ``executed`` is False with a divergence when some air
     time of the path could not be flown onto its landing platform."""
+    from .air_moves import launches_of
+
     sim = simulator_for(problem, dt)
-    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(list(result.fine_path))
+    states = list(result.fine_path)
+    launches = dict(launches_of(problem, states))
+    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(states, launches)
 
 
 def _time_to_line(y: float, vy: float, g: float, line: float, rising: bool) -> float:

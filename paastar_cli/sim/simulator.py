@@ -9,10 +9,14 @@ are the keyboard) and ``jump`` (pressed or not), and does, in this order:
 1. ``vx = move * v0x`` — the horizontal speed is instant, no acceleration (as in the model:
    uniform motion at up to ``v0x``). With ``air_control = "none"`` an airborne agent keeps
    the ``vx`` it had when it left the ground (ballistic); ``steer`` and ``full`` differ only
-   in what the model allows the input to do (no reversal), not in the simulator.
+   in what the model allows the input to do (no reversal), not in the simulator. With
+   ``run_acceleration`` a, a grounded agent's speed toward ``move * v0x`` grows by at most
+   ``a dt`` a step (it slows down or turns at once), and under ``steer`` an airborne one
+   moves at ``move`` times the speed it left the ground with (``full``: ``move * v0x``).
 2. A grounded agent that presses jump gets ``vy = -jump_speed`` and leaves the ground. A
    variable jump's press carries the take-off speed (``jump`` a number of cells/s, clamped
-   to ``[jump_speed_min, jump_speed]``).
+   to ``[jump_speed_min, jump_speed]``). With ``coyote_time`` c, so does an agent that
+   walked off a ledge (not one that jumped) at most c seconds ago — one jump per air time.
 3. x-move by ``vx * dt``, swept against the cells beside the box: a solid cell stops it
    flush against the cell (*wall stop*), a hazard kills it, one-way cells do not block.
 4. Grounded: if nothing is under the box any more it leaves the ground (walked off a
@@ -42,7 +46,9 @@ from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
 from ..physics import PhysicsProfile
+from . import launch as ln
 from . import moves as mv
+from .launch import SimLaunches
 from .moves import SimMoves
 from .world import EPS, HAZARD, SOLID, SPRING, SUPPORTED, World, cols_of, rows_of
 
@@ -75,6 +81,13 @@ class SimState:
     climbing: bool = False  # holding on to a ladder (no gravity; see sim/moves.py)
     drop_row: int | None = None  # the one-way row a drop-through is falling through
     jump_held: bool = False  # jump was pressed on the previous step (a ladder lets go on a fresh press)
+    air_used: int = 0  # air jumps spent since the last landing (sim/launch.py)
+    kick: bool = False  # the air time is a wall kick's (its horizontal speed is the kick's)
+    # coyote time: until when (simulated seconds) a jump may still start after walking off
+    # a ledge; -inf once it jumped, or on the ground
+    coyote_until: float = -math.inf
+    # run_acceleration: the horizontal speed it left the ground with (steer's air speed cap)
+    air_cap: float = math.inf
 
     def copy(self) -> SimState:
         """An independent copy (steps mutate states in place)."""
@@ -99,6 +112,7 @@ class Simulator:
     dt: float = DEFAULT_DT
     moves: SimMoves = field(default_factory=SimMoves)
     _events: list = field(default_factory=list, repr=False)
+    launches: SimLaunches = field(default_factory=SimLaunches)  # air jumps, wall jumps
 
     # Set-up -------------------------------------------------------------------------------
 
@@ -142,18 +156,44 @@ class Simulator:
             jump = False  # the press let go of the ladder; no jump from it
         if jump and climb > 0 and mv.try_drop(self, s, ev):
             jump = False
-        if s.grounded or p.air_control != "none":
+        launched = False
+        if jump and not held and not s.grounded and self.launches.any and not s.t <= s.coyote_until + 1e-9:
+            launched = ln.try_launch(self, s, s.t, ev)  # an air jump or a wall kick (sim/launch.py)
+        v_from = None  # speeding up on the ground: the speed the step starts from
+        if launched and s.kick:
+            pass  # the kick set vx: away from the wall at the kick's speed
+        elif not s.grounded and s.kick and p.air_control != "none":
+            s.vx = move * ln.air_run_speed(self, s)  # a kick's air time: up to the kick's speed
+        elif p.run_acceleration is None:
+            if s.grounded or p.air_control != "none":
+                s.vx = move * p.run_speed
+        elif s.grounded:
+            target = move * p.run_speed
+            if target * s.vx < 0:  # turning: it stops, then speeds up the other way
+                s.vx = 0.0
+            if abs(target) <= abs(s.vx):
+                s.vx = target  # slows down or stops at once
+            else:
+                v_from = s.vx
+                s.vx = math.copysign(min(abs(target), abs(s.vx) + p.run_acceleration * dt), target)
+        elif p.air_control == "steer":
+            s.vx = move * min(p.run_speed, s.air_cap)
+        elif p.air_control == "full":
             s.vx = move * p.run_speed
-        if jump and s.grounded:
+        if jump and (s.grounded or s.t <= s.coyote_until + 1e-9):
+            s.coyote_until = -math.inf
             speed = p.jump_speed
             if jump is not True:
                 lo = p.jump_speed if p.jump_speed_min is None else p.jump_speed_min
                 speed = min(max(float(jump), lo), p.jump_speed)
             s.vy = -speed
+            if s.grounded:
+                s.air_cap = abs(s.vx)
             s.grounded = False
             ev.append(Event("jump", s.t, s.x, s.y))
-        # x-move, swept against the columns beside the box
-        dx = s.vx * dt
+        # x-move, swept against the columns beside the box; speeding up on the ground it is
+        # the mean speed of the step (exact under constant acceleration: v^2 = 2 a d from rest)
+        dx = s.vx * dt if v_from is None else 0.5 * (v_from + s.vx) * dt
         if dx:
             self._move_x(s, dx, ev)
         if s.alive:
@@ -167,9 +207,13 @@ class Simulator:
                 elif sup not in SUPPORTED:
                     s.grounded = False
                     s.vy = 0.0
+                    s.air_cap = abs(s.vx)
+                    if p.coyote_time > 0:  # walked off: a jump may still start for a while
+                        s.coyote_until = s.t + dt + p.coyote_time
                     ev.append(Event("leave", s.t + dt, s.x, s.y))
             else:
-                dy, s.vy = fall_step(s.vy, dt, p.gravity, p.max_fall_speed)
+                vmax = ln.slide_cap(self, s, p.max_fall_speed) if self.launches.wall_jump else p.max_fall_speed
+                dy, s.vy = fall_step(s.vy, dt, p.gravity, vmax)
                 if dy > 0:
                     self._move_down(s, dy, ev)
                     s.drop_row = None
@@ -179,6 +223,8 @@ class Simulator:
 
     def _end_step(self, s: SimState, ev: list[Event]) -> list[Event]:
         world, dt = self.world, self.dt
+        if (s.grounded or s.climbing or any(e.kind == "bounce" for e in ev)) and (s.air_used or s.kick):
+            ln.landed(s)
         if s.alive and world.bottom == "pit" and not world.wrap_y and s.y > world.height + EPS:
             s.alive = False
             ev.append(Event("pit", s.t + dt, s.x, s.y))
@@ -251,6 +297,7 @@ class Simulator:
                     mv.bounce(self, s, s.t + self.dt, ev, (c, j))
                 else:
                     s.grounded = True
+                    s.coyote_until = -math.inf
                     ev.append(Event("land", s.t + self.dt, s.x, s.y, (c, j)))
                 return
             j += 1
@@ -332,6 +379,7 @@ def simulator_for(problem, dt: float = DEFAULT_DT) -> Simulator:
         (problem.agent[0] * n, problem.agent[1] * n),
         dt,
         SimMoves(settings.climb_speed * n, settings.spring_height * n, settings.drop_through),
+        launches=ln.launches_of(problem),
     )
 
 
