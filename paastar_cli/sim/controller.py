@@ -37,7 +37,7 @@ landing``, ``landed at ... instead of ...``, ``touched a hazard``, ``fell out of
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..physics import BALLISTIC_SPEEDS
 from ..search.state import GROUNDED, JUMPING, State
@@ -58,6 +58,7 @@ class Waypoint:
     x: int
     y: int
     rising: bool
+    bounce: bool = False  # a spring's bounce starts here: a new air time (it may turn back)
 
 
 @dataclass(frozen=True)
@@ -89,6 +90,9 @@ class Air:
     # a coyote jump: the path's first air cell is level with the take-off (the jump starts
     # after walking off the ledge); its replay tries the late presses first
     coyote: bool = False
+    # mid-air launches (sim/launch.py): (waypoint index of the state launched from, kind:
+    # air-jump | wall-jump | wall-slide), in path order
+    launches: tuple[tuple[int, str], ...] = ()
 
 
 @dataclass
@@ -175,11 +179,32 @@ class VerifyResult:
 # Plans ------------------------------------------------------------------------------------
 
 
-def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
+def plan(states: list[State], on_ladder=None, launches=None) -> list[Walk | Climb | Air]:
     """Cut a PAA* path (search-cell states) into walks, climbs and air times.
     ``on_ladder(x, y)``: the box aligned with search cell ``(x, y)`` overlaps a ladder (a
     Grounded step up or down from or onto one is a climb, as the ``ladder`` filter rules:
-    straight up, or down in any direction); None on a level without ladders."""
+    straight up, or down in any direction); None on a level without ladders. ``launches``:
+    path index of the state a mid-air launch leaves -> its kind (``sim/air_moves.py``)."""
+    out = _plan(states, on_ladder)
+    if not launches:
+        return out
+    done: list[Walk | Climb | Air] = []
+    for item in out:
+        if isinstance(item, Air):
+            first = item.index + 1 if item.kind != "drop" else 1
+            mine = tuple(
+                (m - first, kind) for m, kind in sorted(launches.items())
+                if first <= m < first + len(item.waypoints)
+            )
+            if mine:
+                from dataclasses import replace
+
+                item = replace(item, launches=mine)
+        done.append(item)
+    return done
+
+
+def _plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
     out: list[Walk | Climb | Air] = []
     if not states:
         return out
@@ -220,10 +245,16 @@ def plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
             # The air time starts at its first cell, not at the take-off: a drop through the
             # one-way top underfoot, or a walk onto a spring (the bounce is the take-off).
             drop = n.mode != JUMPING and n.x == s.x and n.y == s.y + 1
-            kind = "drop-through" if drop else "fall"
-        wps = tuple(Waypoint(st.x, st.y, st.mode == JUMPING) for st in states[i + 1 : j])
+            # onto a spring by a step up is a jump (its speed is not on the path: a full one)
+            kind = "drop-through" if drop else "jump" if n.y < s.y else "fall"
+        # a bounce's cell is reached coming down onto the spring
+        bounces = [k > i + 1 and (st.gx, st.gy) == (st.x, st.y) for k, st in enumerate(states[i + 1 : j], start=i + 1)]
+        wps = tuple(
+            Waypoint(st.x, st.y, st.mode == JUMPING and not b, b)
+            for st, b in zip(states[i + 1 : j], bounces, strict=True)
+        )
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
-        speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0) else None
+        speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0 and (n.gx, n.gy) == (s.x, s.y)) else None
         coyote = kind == "jump" and n.mode == JUMPING and n.y == s.y
         out.append(Air(kind, (s.x, s.y), land, wps, i, speed, coyote))
         i = j
@@ -419,12 +450,18 @@ class Replayer:
         lx, ly = air.landing
         grab = sim.world.has_ladders and self.hangs(lx, ly)
         release = st.climbing
+        pending = list(air.launches)  # mid-air launches still to make (sim/launch.py)
+        if pending:
+            ctx["limit"] = pending[0][0] + 1
         coyote = delay is not None
         side = _sign((air.waypoints[0].x if air.waypoints else air.landing[0]) - air.take_off[0]) or 1
         left_at: float | None = None  # coyote: when the box left the ledge
         pressed_once = False
         while st.alive and st.t - ctx["t0"] < AIR_TIMEOUT:
             move = float(side) if coyote and left_at is None else policy(st, ctx)
+            launch = False
+            if pending and ctx["k"] > pending[0][0]:  # the box is at the launch's cell
+                move, launch = self._launch_input(st, air, pending, ctx)
             if ctx["dir"] == 0 and abs(move) > 1e-12:
                 ctx["dir"] = 1 if move > 0 else -1
             if ctx["dir"] and move * ctx["dir"] < 0 and not reverse:
@@ -436,6 +473,8 @@ class Replayer:
                 jump = first and (air.kind in ("jump", "drop-through") or release)
             # a variable jump's press carries its take-off speed (search cells/s)
             pressed = press if (jump and air.kind == "jump") else bool(jump)
+            if launch:
+                pressed = True
             climb = 0
             if first and air.kind == "drop-through":
                 climb = DOWN
@@ -446,6 +485,8 @@ class Replayer:
             first = False
             pressed_once = pressed_once or bool(jump)
             events.extend(ev)
+            if any(e.kind == "bounce" for e in ev):
+                ctx["dir"] = 0  # a bounce is a new air time: it may head either way
             if coyote and left_at is None and any(e.kind == "leave" for e in ev):
                 left_at = st.t
             x, y = self.fold(st.x, st.y)
@@ -460,6 +501,37 @@ class Replayer:
                 break
         return st, events, traj, inputs
 
+    def _launch_input(self, st: SimState, air: Air, pending: list, ctx) -> tuple[float, bool]:
+        """The input of a step at which the next mid-air launch is due: ``(move, press)``.
+        An air jump is a fresh press (the button is let go for a step first if held); a
+        kick first pushes the box flush against its wall, then presses and heads away; a
+        slide's release needs no button (the wall brakes the fall): the new air time only
+        frees the heading."""
+        from .launch import touching
+
+        at, kind = pending[0]
+        wps = air.waypoints
+        after = wps[at + 1] if at + 1 < len(wps) else Waypoint(air.landing[0], air.landing[1], False)
+        away = _sign(after.x - wps[at].x)
+        if kind == "wall-slide":
+            self._launched(pending, ctx)
+            return float(away), False
+        if kind == "wall-jump" and away and not touching(self.sim, st, -away):
+            ctx["dir"] = 0
+            return float(-away), False  # to the wall first
+        if st.jump_held:
+            return 0.0, False  # a fresh press needs the button up for a step
+        self._launched(pending, ctx)
+        return float(away), True
+
+    @staticmethod
+    def _launched(pending: list, ctx) -> None:
+        """The next launch is made: a new air time (no heading yet); the tracker may go on
+        to the waypoint after the following one."""
+        pending.pop(0)
+        ctx["dir"] = 0
+        ctx["limit"] = pending[0][0] + 1 if pending else 1 << 30
+
     def run_up_fractions(self, s: SimState) -> list[float]:
         """Ballistic with ``run_acceleration``: the model's take-off speeds are eighths of the
         run-up's speed (at the take-off, and one cell on for a walk-off), as fractions of
@@ -472,20 +544,21 @@ class Replayer:
         return sorted({c / v0x * k / BALLISTIC_SPEEDS for c in caps for k in range(BALLISTIC_SPEEDS + 1)}, reverse=True)
 
     def attempts(self, air: Air, fractions: list[float] | None = None):
-        """``(name, policy, delay)``: the strategies of :meth:`strategies`, and with coyote
+        """``(name, air time, policy, delay)``: the strategies of :meth:`strategies`, and with coyote
         time (a jump) each again pressed at each of the search's late instants — first for
         a coyote jump of the path, after the plain jump otherwise (the search's jump from a
         ledge includes the late ones)."""
         p = self.sim.physics
-        late = () if air.kind != "jump" else p.coyote_delays
-        extra = [("run-up", self.even_policy(air, f)) for f in fractions or ()]
-        plain = [(name, policy, None) for name, policy in [*extra, *self.strategies(air)]]
-        coyote = [
-            (f"coyote {delay:g} s {name}", policy, delay)
-            for delay in late
-            for name, policy in [*extra, *self.strategies(air)]
-        ]
-        yield from (coyote + plain) if air.coyote else (plain + coyote)
+        for flown in self.speed_variants(air):
+            late = () if flown.kind != "jump" else p.coyote_delays
+            extra = [("run-up", self.even_policy(flown, f)) for f in fractions or ()]
+            plain = [(name, flown, policy, None) for name, policy in [*extra, *self.strategies(flown)]]
+            coyote = [
+                (f"coyote {delay:g} s {name}", flown, policy, delay)
+                for delay in late
+                for name, policy in [*extra, *self.strategies(flown)]
+            ]
+            yield from (coyote + plain) if flown.coyote else (plain + coyote)
 
     # ladders
     def climb_to(self, s: SimState, y: int, limit: float = 60.0) -> str | None:
@@ -550,9 +623,21 @@ class Replayer:
         wps = list(air.waypoints)
         if not wps or (wps[-1].x, wps[-1].y) != air.landing:
             wps.append(Waypoint(air.landing[0], air.landing[1], False))
-        heading = 0 if p.air_control == "full" else _sign(air.landing[0] - air.take_off[0])
+        # the side each waypoint's stretch of the air time heads to (a bounce starts a new one)
+        headings = []
+        if p.air_control != "full" and not air.launches:  # an air jump or kick may turn back
+            start, first = air.take_off[0], 0
+            for k in range(len(wps) + 1):
+                if k == len(wps) or (wps[k].bounce and k > first):
+                    end = wps[k - 1].x if k > first else start
+                    headings.extend([_sign(end - start)] * (k - first))
+                    if k < len(wps):
+                        start, first = wps[k].x, k
+        else:
+            headings = [0] * len(wps)
 
         take_off = p.jump_speed if air.speed is None else air.speed
+        from .launch import air_run_speed
 
         def policy(st: SimState, ctx) -> float:
             vy = (
@@ -562,7 +647,10 @@ class Replayer:
             )
             ctx["fresh"] = False
             k = ctx["k"]
-            while k < len(wps):
+            # not past the waypoint after a launch still to make: the rise it starts has
+            # not begun, so its rising waypoints are not missed yet
+            limit = min(len(wps), ctx.get("limit", len(wps)))
+            while k < limit:
                 w = wps[k]
                 line = w.y + 1.0
                 if w.rising:
@@ -580,9 +668,11 @@ class Replayer:
             w = wps[min(k, len(wps) - 1)]
             t_rem = dt if eager else _time_to_line(st.y, vy, g, w.y + 1.0, w.rising)
             u = (w.x - st.x) / max(t_rem, dt)
+            heading = headings[min(k, len(wps) - 1)]
             if heading and u * heading < 0:
                 u = 0.0
-            return max(-1.0, min(1.0, u / v0x))
+            top = air_run_speed(sim, st) if air.launches else v0x
+            return max(-1.0, min(1.0, u / top))
 
         return policy
 
@@ -625,6 +715,16 @@ class Replayer:
 
         return policy
 
+    def speed_variants(self, air: Air):
+        """The air time as the path gives it, then, for a jump whose speed the path does not
+        carry (a one-move hop lands at once, so its state has none), with each lower
+        take-off speed of a variable jump."""
+        yield air
+        p = self.sim.physics
+        if air.kind == "jump" and air.speed is None and not air.waypoints:
+            for v in sorted((v for v in p.jump_speeds if v < p.jump_speed - 1e-12), reverse=True):
+                yield replace(air, speed=v)
+
     def strategies(self, air: Air):
         """The ``(name, policy)`` pairs tried, in order, to fly one air time."""
         p = self.sim.physics
@@ -636,12 +736,18 @@ class Replayer:
             return
         yield "track", self.tracking_policy(air)
         yield "eager", self.tracking_policy(air, eager=True)
+        if air.launches:  # the schedules below do not press a launch's button
+            return
         if p.air_control == "full":  # out round an obstacle and back: via each column first
             cols = {w.x for w in air.waypoints} | {air.take_off[0] + k for k in (-2, -1, 1, 2)}
             for c in sorted(cols - {air.landing[0]}, key=lambda c: abs(c - air.landing[0])):
                 yield "detour", self.detour_policy(air, c)
         speed = p.jump_speed if air.speed is None else air.speed
         horizon = 2.0 * speed / p.gravity if air.kind == "jump" else math.sqrt(2.0 * 2 / p.gravity)
+        # hold times up to the moment the box comes down to the landing's row (a long fall
+        # down a shaft steers only at its end)
+        y0, v0 = air.take_off[1] + 1.0, (-speed if air.kind == "jump" else 0.0)
+        horizon = max(horizon, _time_to_line(y0, v0, p.gravity, air.landing[1] + 1.0, False))
         for i in range(LATE_STEPS):
             yield "late", self.late_policy(air, horizon * i / LATE_STEPS)
         for i in range(EVEN_STEPS, 0, -1):
@@ -698,11 +804,12 @@ class Replayer:
             return f"hit the {side} edge of the level"
         return f"hit a wall at {_fmt(cell)}"
 
-    def replay(self, states: list[State]) -> VerifyResult:
-        """Fly the PAA* path ``states`` in the simulator and say whether it executes."""
+    def replay(self, states: list[State], launches: dict[int, str] | None = None) -> VerifyResult:
+        """Fly the PAA* path ``states`` in the simulator and say whether it executes
+        (``launches``: path index -> kind of its mid-air launches, ``sim/air_moves.py``)."""
         sim = self.sim
         states = self.unfold(states)
-        steps = plan(states, self.on_ladder if sim.world.has_ladders else None)
+        steps = plan(states, self.on_ladder if sim.world.has_ladders else None, launches)
         jumps: list[JumpReplay] = []
         if not states:
             return VerifyResult(
@@ -771,8 +878,8 @@ class Replayer:
             jumps.append(report)
             tracked = None
             edge = None  # the first landing that overhangs the edge, kept if none is aligned
-            for name, policy, delay in self.attempts(air, self.run_up_fractions(s)):
-                st, events, traj, ins = self.fly(s, air, policy, delay)
+            for name, flown, policy, delay in self.attempts(air, self.run_up_fractions(s)):
+                st, events, traj, ins = self.fly(s, flown, policy, delay)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
                 if st.alive and st.climbing and round(st.x) == air.landing[0]:
                     ok, over = True, 0.0  # caught the ladder at the landing's column
@@ -824,8 +931,12 @@ def verify_path(problem, result, dt: float = DEFAULT_DT) -> VerifyResult:
     """Replay a PAA* ``result`` (a :class:`~paastar_cli.search.problem.PathResult`) of
     ``problem`` in the simulator. ``executed`` is False with a divergence when some air
     time of the path could not be flown onto its landing platform."""
+    from .air_moves import launches_of
+
     sim = simulator_for(problem, dt)
-    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(list(result.fine_path))
+    states = list(result.fine_path)
+    launches = dict(launches_of(problem, states))
+    return Replayer(sim, problem.factor, getattr(problem, "top_rows", 0)).replay(states, launches)
 
 
 def _time_to_line(y: float, vy: float, g: float, line: float, rising: bool) -> float:
