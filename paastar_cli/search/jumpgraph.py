@@ -329,6 +329,11 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     ground_flat = take_offs(problem)
     watch_flat = sorted(int(c) for c in watch)
     watch_padded = grid.to_padded(np.array(watch_flat, dtype=np.int64)) if watch_flat else None
+    # watched cells as a mask of the padded grid: one look-up per origin (np.isin sorts)
+    watch_mask = None
+    if watch_padded is not None:
+        watch_mask = np.zeros(len(grid.valid), dtype=bool)
+        watch_mask[watch_padded] = True
     watched: dict[int, set[int]] = {c: set() for c in watch_flat}
 
     src_parts: list[np.ndarray] = []
@@ -336,7 +341,8 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     pw = grid.pw
 
     root = State(0, 0, GROUNDED, 0, 0, 0.0)
-    pending: dict[State, list[np.ndarray]] = {root: [grid.to_padded(ground_flat)]}
+    root_origins = grid.to_padded(ground_flat)  # sorted: flat order is padded order
+    pending: dict[State, list[np.ndarray]] = {root: [root_origins]}
     # Air states only move forward in time: rising states by rise, then falling states by
     # depth. Processing in that order means every parent is done before its children.
     heap: list[tuple[int, int, int, State]] = [(-1, 0, 0, root)]
@@ -345,12 +351,22 @@ def build_batch(problem: Problem, watch: Iterable[int] = ()) -> GroundGraph:
     x_min = x_max = y_min = y_max = 0
     while heap:
         _, _, _, rel = heapq.heappop(heap)
-        origins = np.unique(np.concatenate(pending.pop(rel)))
+        parts = pending.pop(rel)
+        # One parent's origins are a subset of the root's sorted unique array: sorted and
+        # unique already. Several: their union, marked in a mask over the root's take-offs
+        # (np.unique's hashing cost more than the rest of the walk, issue 13).
+        if len(parts) == 1:
+            origins = parts[0]
+        else:
+            mark = np.zeros(len(root_origins), dtype=bool)
+            for part in parts:
+                mark[np.searchsorted(root_origins, part)] = True
+            origins = root_origins[mark]
         visited += 1
         x_min, x_max = min(x_min, rel.x), max(x_max, rel.x)
         y_min, y_max = min(y_min, rel.y), max(y_max, rel.y)
-        if watch_padded is not None and rel.mode != GROUNDED:
-            hits = np.isin(origins + (rel.y * pw + rel.x), watch_padded)
+        if watch_mask is not None and rel.mode != GROUNDED:
+            hits = watch_mask[origins + (rel.y * pw + rel.x)]
             if hits.any():
                 cells = grid.to_flat(origins[hits] + (rel.y * pw + rel.x)).tolist()
                 for c, o in zip(cells, grid.to_flat(origins[hits]).tolist(), strict=False):

@@ -37,7 +37,7 @@ landing``, ``landed at ... instead of ...``, ``touched a hazard``, ``fell out of
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..physics import BALLISTIC_SPEEDS
 from ..search.state import GROUNDED, JUMPING, State
@@ -58,6 +58,7 @@ class Waypoint:
     x: int
     y: int
     rising: bool
+    bounce: bool = False  # a spring's bounce starts here: a new air time (it may turn back)
 
 
 @dataclass(frozen=True)
@@ -244,10 +245,16 @@ def _plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
             # The air time starts at its first cell, not at the take-off: a drop through the
             # one-way top underfoot, or a walk onto a spring (the bounce is the take-off).
             drop = n.mode != JUMPING and n.x == s.x and n.y == s.y + 1
-            kind = "drop-through" if drop else "fall"
-        wps = tuple(Waypoint(st.x, st.y, st.mode == JUMPING) for st in states[i + 1 : j])
+            # onto a spring by a step up is a jump (its speed is not on the path: a full one)
+            kind = "drop-through" if drop else "jump" if n.y < s.y else "fall"
+        # a bounce's cell is reached coming down onto the spring
+        bounces = [k > i + 1 and (st.gx, st.gy) == (st.x, st.y) for k, st in enumerate(states[i + 1 : j], start=i + 1)]
+        wps = tuple(
+            Waypoint(st.x, st.y, st.mode == JUMPING and not b, b)
+            for st, b in zip(states[i + 1 : j], bounces, strict=True)
+        )
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
-        speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0) else None
+        speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0 and (n.gx, n.gy) == (s.x, s.y)) else None
         coyote = kind == "jump" and n.mode == JUMPING and n.y == s.y
         out.append(Air(kind, (s.x, s.y), land, wps, i, speed, coyote))
         i = j
@@ -478,6 +485,8 @@ class Replayer:
             first = False
             pressed_once = pressed_once or bool(jump)
             events.extend(ev)
+            if any(e.kind == "bounce" for e in ev):
+                ctx["dir"] = 0  # a bounce is a new air time: it may head either way
             if coyote and left_at is None and any(e.kind == "leave" for e in ev):
                 left_at = st.t
             x, y = self.fold(st.x, st.y)
@@ -535,20 +544,21 @@ class Replayer:
         return sorted({c / v0x * k / BALLISTIC_SPEEDS for c in caps for k in range(BALLISTIC_SPEEDS + 1)}, reverse=True)
 
     def attempts(self, air: Air, fractions: list[float] | None = None):
-        """``(name, policy, delay)``: the strategies of :meth:`strategies`, and with coyote
+        """``(name, air time, policy, delay)``: the strategies of :meth:`strategies`, and with coyote
         time (a jump) each again pressed at each of the search's late instants — first for
         a coyote jump of the path, after the plain jump otherwise (the search's jump from a
         ledge includes the late ones)."""
         p = self.sim.physics
-        late = () if air.kind != "jump" else p.coyote_delays
-        extra = [("run-up", self.even_policy(air, f)) for f in fractions or ()]
-        plain = [(name, policy, None) for name, policy in [*extra, *self.strategies(air)]]
-        coyote = [
-            (f"coyote {delay:g} s {name}", policy, delay)
-            for delay in late
-            for name, policy in [*extra, *self.strategies(air)]
-        ]
-        yield from (coyote + plain) if air.coyote else (plain + coyote)
+        for flown in self.speed_variants(air):
+            late = () if flown.kind != "jump" else p.coyote_delays
+            extra = [("run-up", self.even_policy(flown, f)) for f in fractions or ()]
+            plain = [(name, flown, policy, None) for name, policy in [*extra, *self.strategies(flown)]]
+            coyote = [
+                (f"coyote {delay:g} s {name}", flown, policy, delay)
+                for delay in late
+                for name, policy in [*extra, *self.strategies(flown)]
+            ]
+            yield from (coyote + plain) if flown.coyote else (plain + coyote)
 
     # ladders
     def climb_to(self, s: SimState, y: int, limit: float = 60.0) -> str | None:
@@ -613,7 +623,18 @@ class Replayer:
         wps = list(air.waypoints)
         if not wps or (wps[-1].x, wps[-1].y) != air.landing:
             wps.append(Waypoint(air.landing[0], air.landing[1], False))
-        heading = 0 if (p.air_control == "full" or air.launches) else _sign(air.landing[0] - air.take_off[0])
+        # the side each waypoint's stretch of the air time heads to (a bounce starts a new one)
+        headings = []
+        if p.air_control != "full" and not air.launches:  # an air jump or kick may turn back
+            start, first = air.take_off[0], 0
+            for k in range(len(wps) + 1):
+                if k == len(wps) or (wps[k].bounce and k > first):
+                    end = wps[k - 1].x if k > first else start
+                    headings.extend([_sign(end - start)] * (k - first))
+                    if k < len(wps):
+                        start, first = wps[k].x, k
+        else:
+            headings = [0] * len(wps)
 
         take_off = p.jump_speed if air.speed is None else air.speed
         from .launch import air_run_speed
@@ -647,6 +668,7 @@ class Replayer:
             w = wps[min(k, len(wps) - 1)]
             t_rem = dt if eager else _time_to_line(st.y, vy, g, w.y + 1.0, w.rising)
             u = (w.x - st.x) / max(t_rem, dt)
+            heading = headings[min(k, len(wps) - 1)]
             if heading and u * heading < 0:
                 u = 0.0
             top = air_run_speed(sim, st) if air.launches else v0x
@@ -693,6 +715,16 @@ class Replayer:
 
         return policy
 
+    def speed_variants(self, air: Air):
+        """The air time as the path gives it, then, for a jump whose speed the path does not
+        carry (a one-move hop lands at once, so its state has none), with each lower
+        take-off speed of a variable jump."""
+        yield air
+        p = self.sim.physics
+        if air.kind == "jump" and air.speed is None and not air.waypoints:
+            for v in sorted((v for v in p.jump_speeds if v < p.jump_speed - 1e-12), reverse=True):
+                yield replace(air, speed=v)
+
     def strategies(self, air: Air):
         """The ``(name, policy)`` pairs tried, in order, to fly one air time."""
         p = self.sim.physics
@@ -712,6 +744,10 @@ class Replayer:
                 yield "detour", self.detour_policy(air, c)
         speed = p.jump_speed if air.speed is None else air.speed
         horizon = 2.0 * speed / p.gravity if air.kind == "jump" else math.sqrt(2.0 * 2 / p.gravity)
+        # hold times up to the moment the box comes down to the landing's row (a long fall
+        # down a shaft steers only at its end)
+        y0, v0 = air.take_off[1] + 1.0, (-speed if air.kind == "jump" else 0.0)
+        horizon = max(horizon, _time_to_line(y0, v0, p.gravity, air.landing[1] + 1.0, False))
         for i in range(LATE_STEPS):
             yield "late", self.late_policy(air, horizon * i / LATE_STEPS)
         for i in range(EVEN_STEPS, 0, -1):
@@ -842,8 +878,8 @@ class Replayer:
             jumps.append(report)
             tracked = None
             edge = None  # the first landing that overhangs the edge, kept if none is aligned
-            for name, policy, delay in self.attempts(air, self.run_up_fractions(s)):
-                st, events, traj, ins = self.fly(s, air, policy, delay)
+            for name, flown, policy, delay in self.attempts(air, self.run_up_fractions(s)):
+                st, events, traj, ins = self.fly(s, flown, policy, delay)
                 ok, over = self.on_platform(st, air.landing) if st.alive else (False, 0.0)
                 if st.alive and st.climbing and round(st.x) == air.landing[0]:
                     ok, over = True, 0.0  # caught the ladder at the landing's column

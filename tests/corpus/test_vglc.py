@@ -183,6 +183,27 @@ def test_the_games_moves_are_what_reaches_the_route(name: str) -> None:
     assert sum(1 for c in route if not reachable[c]) > 10
 
 
+@pytest.mark.parametrize("case", _levels("megaman") + _levels("kid_icarus"), ids=_id)
+def test_paths_to_the_reference_route_fly_in_the_simulator(case: tuple[str, str]) -> None:
+    # Mega Man climbs ladders and Kid Icarus wraps: the paths to the route cells farthest from
+    # the spawn (and one more, seeded) are flown by --verify's controller and input script.
+    import random
+
+    from paastar_cli.sim.verify import verify_route
+
+    game, name = case
+    loaded, _, report = checked(game, name)
+    reachable = {c: ps.reachable for ps in report.platforms for c in ps.platform.cells}
+    route = sorted(c for c in reference_cells(game, name) if reachable.get(c))
+    sx, sy = loaded.spawn
+    far = max(route, key=lambda c: abs(c[0] - sx) + abs(c[1] - sy))
+    for cell in dict.fromkeys([far, random.Random(name).choice(route)]):
+        result = loaded.problem.paastar(loaded.spawn, cell)
+        assert result.found, (cell, result.status)
+        v = verify_route(loaded.problem, result, margins=False)
+        assert v.executed, (cell, v.divergence, v.script_replay)
+
+
 # The Mario AI Framework's small Mario, stepped tick by tick (issue 10's built-in stepped
 # profile): each SMB level is checked as that engine plays it. Its search proves reachability
 # by input programs, so a route cell it does not reach would be "unknown"; none is.
@@ -211,3 +232,23 @@ def test_smb_under_mario_ai_small_reaches_goal_and_reference_route(case: tuple[s
     unreached = [c for c in on_ground if not reachable[c]]
     assert len(on_ground) >= 20
     assert not unreached, f"{len(unreached)} of {len(on_ground)} route cells not reached, first {unreached[:5]}"
+
+
+@pytest.mark.parametrize("case", _levels("smb"), ids=_id)
+def test_smb_under_mario_ai_small_route_plays_to_the_goal(case: tuple[str, str]) -> None:
+    """``path --verify`` under mario-ai-small: the stepped route from the spawn to the right
+    edge, strung from states Mario can really be in, and its input script replayed alone."""
+    from paastar_cli.analysis.engines import SteppedEngine
+    from paastar_cli.sim.stepped_route import replay, route, script
+
+    _, name = case
+    path = VGLC / "smb" / "levels" / f"{name}.txt"
+    settings = resolve(path, None, CommandLine.from_flags(legend="vglc-smb", profile="mario-ai-small"))
+    loaded = prepare(path, settings)
+    engine = SteppedEngine(loaded.problem, settings.stepped, [loaded.goal])
+    rt = route(engine, loaded.spawn, loaded.goal)
+    assert rt.complete, rt.reason
+    end = (rt.path.steps[-1].x, rt.path.steps[-1].y)
+    assert end[0] == loaded.level.width - 1
+    v = replay(engine, rt, loaded.spawn, loaded.goal, script(rt, settings.stepped, loaded.spawn, end))
+    assert v.executed and v.legs >= 3, v.divergence
