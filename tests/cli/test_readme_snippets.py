@@ -83,6 +83,7 @@ def test_the_readme_pictures_can_be_regenerated_as_it_says() -> None:
     from paastar_cli.pipeline import written_by_paastar
 
     assert "--image\ndocs/images/NAME.check.png" in README or "--image docs/images/NAME.check.png" in README
-    pictures = sorted((ROOT / "docs" / "images").glob("*.png"))
+    images = ROOT / "docs" / "images"  # the check and path pictures (a benchmark's plot is not one)
+    pictures = sorted([*images.glob("*.check.png"), *images.glob("*.path.png")])
     assert pictures
     assert [p.name for p in pictures if not written_by_paastar(p)] == []
