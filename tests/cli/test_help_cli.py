@@ -9,10 +9,15 @@ import pytest
 COMMANDS = ["check", "path", "diff", "config", "bench", "fix"]
 
 
-def test_shell_completion_is_offered_and_prints_a_script(cli) -> None:
+def test_shell_completion_is_offered_and_prints_a_script(cli, monkeypatch: pytest.MonkeyPatch) -> None:
     r = cli("--help")
     assert "--install-completion" in r.stdout and "--show-completion" in r.stdout
-    r = cli("--show-completion", "bash")
+    # --show-completion is a flag: Typer detects the shell from the process tree, which a run
+    # without a parent shell (a background job, some CI runners) does not have. Pin it.
+    import typer.completion
+
+    monkeypatch.setattr(typer.completion, "_get_shell_name", lambda: "bash")
+    r = cli("--show-completion")
     assert r.exit_code == 0 and "complete" in r.stdout and "COMP_WORDS" in r.stdout, r.output
 
 
