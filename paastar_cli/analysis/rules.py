@@ -30,7 +30,8 @@ RULES: dict[str, Rule] = {
         Rule("PAA004", "impossible-jump", "note", "unreachable",
              "The jump on the closest-looking route that physics forbids, with the numbers."),
         Rule("PAA005", "search-limit", "warning", "unknown",
-             "A search hit its limit, so a verdict is unknown rather than unreachable."),
+             "A search hit its limit, or (under a stepped profile) no input program the stepped "
+             "search tries reaches the target, so a verdict is unknown rather than unreachable."),
         Rule("PAA006", "replay-failed", "error", "replay",
              "Under --verify: the frame-stepped simulator could not fly a path the model found, "
              "so that 'reachable' verdict is not confirmed."),
