@@ -78,7 +78,8 @@ def route(report: RouteReport, out: TextIO) -> None:
             con.print(f"[red]not verified:[/] {d.get('reason') or v.get('reason')}{where}")
     p = report.paastar
     if getattr(report, "stepped", None):
-        con.print(f"[dim]stepped route: {len(p.steps)} cells; plain A*: {a.expanded:,} states in {a.time_ms:.1f} ms[/]")
+        route = f"{len(p.steps)} cells" if p.found else "none"
+        con.print(f"[dim]stepped route: {route}; plain A*: {a.expanded:,} states in {a.time_ms:.1f} ms[/]")
         return
     con.print(
         f"[dim]PAA*: {p.expanded:,} states expanded in {p.time_ms:.1f} ms; plain A*: "
