@@ -165,6 +165,22 @@ def _draw_swatch(image: Image.Image, kind: str, x: int, y: int) -> None:
         draw_common_swatch(image, kind, x, y)
 
 
+def wrap_runs(points: Sequence[tuple[float, float]], size: tuple[int, int]) -> list[list]:
+    """``points`` (in cells) cut where the path leaves one side of a wrapping map and enters
+    the opposite one (a step longer than half the map), so that no line is drawn across the
+    level between them; each run is drawn on its own."""
+    width, height = size
+    runs: list[list] = []
+    for p in points:
+        if runs and (abs(p[0] - runs[-1][-1][0]) > width / 2 or abs(p[1] - runs[-1][-1][1]) > height / 2):
+            runs.append([p])
+        elif runs:
+            runs[-1].append(p)
+        else:
+            runs.append([p])
+    return runs
+
+
 def route_canvas(level: Level, report: RouteReport, scale: int | None = None) -> Canvas:
     """The level with the plain A* path, its impossible jumps and the PAA* path drawn on
     it, and a legend strip below (see the module docstring)."""
@@ -181,15 +197,19 @@ def route_canvas(level: Level, report: RouteReport, scale: int | None = None) ->
             polyline(odraw, [canvas.center(c) for c in segment], JUMP_BAND_RGBA, band_w)
         image.alpha_composite(overlay)
     draw = ImageDraw.Draw(image)
-    polyline(draw, [canvas.center(c) for c in plain_cells], ASTAR_RGB, astar_w)
+    size = (level.width, level.height)
+    for run in wrap_runs(plain_cells, size):
+        polyline(draw, [canvas.center(c) for c in run], ASTAR_RGB, astar_w)
     steps = report.paastar.steps if report.paastar.found else []
-    polyline(draw, [canvas.center((st.x, st.y)) for st in steps], PAASTAR_RGB, paastar_w)
+    for run in wrap_runs([(st.x, st.y) for st in steps], size):
+        polyline(draw, [canvas.center(c) for c in run], PAASTAR_RGB, paastar_w)
     # --verify with --image: the simulator's trajectory (the box's centre) over the grid path.
     simulated = (report.verify or {}).get("trajectory") or []
     if simulated:
         w, h = report.agent
-        centre = [canvas.point(x + w / 2, y - h / 2) for _, x, y in simulated]
-        polyline(draw, [(round(x), round(y)) for x, y in centre], SIMULATED_RGB, max(1, paastar_w // 2))
+        for run in wrap_runs([(x + w / 2, y - h / 2) for _, x, y in simulated], size):
+            centre = [canvas.point(x, y) for x, y in run]
+            polyline(draw, [(round(x), round(y)) for x, y in centre], SIMULATED_RGB, max(1, paastar_w // 2))
     if steps:
         take_offs, landings = air_transitions(steps)
         for cell in landings:

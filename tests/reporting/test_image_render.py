@@ -450,3 +450,38 @@ def test_ladders_and_springs_are_in_the_legend():
     plain_box = (0, plain.level_bottom, plain.image.width - 1, plain.image.height - 1)
     assert count_colour(plain.image, LADDER_RGB, plain_box) == 0
     assert count_colour(plain.image, SPRING_RGB, plain_box) == 0
+
+
+WRAP_LEVEL = (
+    "..........#.........\n"
+    "..........#.........\n"
+    "..........#.........\n"
+    "..........#.........\n"
+    "......S...#.......G.\n"
+    "####################\n"
+)
+
+
+def test_wrap_runs_cut_only_where_the_path_crosses_the_map_edge():
+    from paastar_cli.reporting.route_picture import wrap_runs
+
+    runs = wrap_runs([(2, 4), (1, 4), (0, 4), (19, 4), (18, 4)], (20, 6))
+    assert runs == [[(2, 4), (1, 4), (0, 4)], [(19, 4), (18, 4)]]
+    assert wrap_runs([(0.0, 0.0), (1.6, 1.2), (3.0, 2.5)], (20, 6)) == [[(0.0, 0.0), (1.6, 1.2), (3.0, 2.5)]]
+
+
+def test_route_across_a_wrapping_edge_is_not_drawn_across_the_level(cli, tmp_path):
+    # The PAA* route goes left from S over the wrap to G (the wall blocks the direct way):
+    # no green line may cross the empty floor between them (review finding: it did).
+    from paastar_cli.reporting.canvas import level_frame
+
+    src = tmp_path / "wrap.txt"
+    src.write_text(WRAP_LEVEL)
+    out = tmp_path / "wrap.png"
+    r = cli("path", src, "--wrap", "horizontal", "--image", out)
+    assert r.exit_code == 0, r.output
+    image = Image.open(out).convert("RGB")
+    frame = level_frame(parse_text(WRAP_LEVEL), None)
+    for x in (7, 8, 12, 13):
+        assert image.getpixel(frame.center((x, 4))) != PAASTAR_RGB, x
+    assert image.getpixel(frame.center((2, 4))) == PAASTAR_RGB  # the route itself is drawn
