@@ -606,7 +606,8 @@ def check_loaded(
         report = with_profile(report, profile)
     if options.suggest or options.suggest_unreachable:
         graph = getattr(engine, "graph", None)  # the fast engine's: re-checks start from it
-        report = replace(report, repairs=suggest_repairs(Path(level.source), loaded, report, options, graph))
+        repairs = suggest_repairs(Path(level.source), loaded, report, options, graph)
+        report = replace(report, repairs=repairs, repair_note=repair_note(report, loaded.settings, options, repairs))
     if image is not None:
         from .reporting.image import render_check
 
@@ -682,6 +683,28 @@ def suggest_repairs(path: Path, loaded: Loaded, report: CheckReport, options: Ch
     wanted = repairable(report, repair_categories(settings.fail_on, options.suggest_unreachable))
     repairs = tuple(repairer.suggest(f) if any(f is w for w in wanted) else None for f in report.findings)
     return tuple(_with_png_files(path, settings, r) for r in repairs) if loaded.png else repairs
+
+
+def repair_note(report: CheckReport, settings: Settings, options: CheckOptions, repairs: tuple) -> str:
+    """``--suggest``: why no finding was searched (one line for the reporters), or "" when
+    one was. Decided: every case where suggestions were asked and none could be searched for
+    says so, so an empty suggestion list is never silent."""
+    from .repair import REPAIRABLE
+
+    if any(r is not None for r in repairs):
+        return ""
+    cats = repair_categories(settings.fail_on, options.suggest_unreachable)
+    wanted = [f for f in report.findings if f.category in cats]
+    if not wanted:
+        return f"no finding fails the run (--fail-on {','.join(settings.fail_on)}), so there is nothing to repair"
+    rules = sorted({f.rule.id for f in wanted})
+    why = ""
+    if "PAA005" in rules:
+        why = ("; PAA005 is unknown, not proved unreachable"
+               + (" (a stepped profile proves nothing unreachable)" if settings.stepped is not None else "")
+               + ", so no edit can be shown to be needed")
+    return (f"the failing finding(s) are {', '.join(rules)}, and repair searches only "
+            f"{', '.join(REPAIRABLE)}{why}")
 
 
 # A PNG level's suggestions carry the repaired file (SARIF's byte-replacement fix) up to

@@ -74,6 +74,9 @@ class CheckReport:
     # --suggest: one :class:`~paastar_cli.repair.RepairResult` (or None: not searched) per
     # finding, in the order of ``findings``; empty without --suggest.
     repairs: tuple = ()
+    # --suggest when no finding was searched: why (one line: no finding fails the run, or the
+    # failing ones are of rules repair does not handle); "" otherwise or without --suggest.
+    repair_note: str = ""
     # The profile this check ran under when the run checks several (--profile repeated,
     # profile = [...]); None in a run under one profile (its output is then unchanged).
     profile: str | None = None

@@ -208,6 +208,8 @@ def check_file_dict(r, timings: bool = True, pairs: str = "groups") -> dict[str,
             if timings or not is_timing(k)
         },
     })
+    if getattr(r, "repair_note", ""):  # --suggest and no finding searched: why
+        out["suggestions_note"] = r.repair_note
     if r.verify is not None:
         out["verify"] = r.verify.to_json()
     if r.reachability is not None:

@@ -300,6 +300,9 @@ def _suggestions(con: Console, r) -> None:
     open and whether the simulator flew it; or how far the search went."""
     searched = [(f, r.repair_of(i)) for i, f in enumerate(r.findings) if r.repair_of(i) is not None]
     if not searched:
+        note = getattr(r, "repair_note", "")
+        if note:
+            con.print(f"[yellow]{r.source}{_under(r)}: no suggestions: {note}[/]", soft_wrap=True)
         return
     t = Table(title=f"suggested repairs in {r.source}", title_justify="left")
     for c in ("finding", "#", "edits (x,y from -> to)", "fixes", "route it opens", "verified"):

@@ -228,3 +228,21 @@ def test_suggest_under_a_stepped_profile_is_no_internal_error(cli) -> None:
     r = cli("check", EXAMPLES / "too_high.txt", "--suggest", "--profile", "mario-ai-small")
     assert r.exit_code in (0, 1), r.output
     assert "internal error" not in r.output
+
+
+def test_suggest_that_searches_nothing_says_why(cli) -> None:
+    # Review finding: under a stepped profile every finding is PAA005 (unknown), which repair
+    # does not search; --suggest printed nothing at all. Now one line (table) / a field (JSON).
+    r = cli.expect(1, "check", EXAMPLES / "too_high.txt", "--suggest", "--profile", "mario-ai-small")
+    [line] = [ln for ln in r.stdout.splitlines() if "no suggestions" in ln]
+    assert "PAA005" in line and "PAA001" in line and "unknown" in line
+    doc = json.loads(cli.expect(1, "check", EXAMPLES / "too_high.txt", "--suggest", "--profile", "mario-ai-small",
+                                "-f", "json").stdout)
+    assert "PAA005" in doc["files"][0]["suggestions_note"]
+    # Nothing fails the run: said too, naming the --fail-on categories.
+    clean = cli.expect(0, "check", EXAMPLES / "clean.txt", "--suggest")
+    assert "no suggestions: no finding fails the run (--fail-on goal,softlock,replay)" in clean.stdout
+    # When a finding was searched there is no note, and without --suggest none either.
+    searched = json.loads(cli.expect(1, "check", EXAMPLES / "softlock_pit.txt", "--suggest", "-f", "json").stdout)
+    assert "suggestions_note" not in searched["files"][0]
+    assert "no suggestions" not in cli.expect(0, "check", EXAMPLES / "clean.txt").stdout
