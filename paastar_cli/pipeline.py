@@ -314,8 +314,12 @@ def prepare_level(
     margin: float = 0.0,
     png: bool = False,
 ) -> Loaded:
-    """:func:`prepare` for a level already in memory (the Python API's way in)."""
+    """:func:`prepare` for a level already in memory (the Python API's way in). A physics
+    value that does nothing here (``Settings.inert_settings``) joins the level's warnings."""
     problem = problem_for(level, settings, trajectory, margin)
+    inert = settings.inert_settings()
+    if inert:
+        level = replace(level, warnings=(*level.warnings, *inert))
     spawn, goal = places(level, settings, problem.coarse_body.ground, png)
     return Loaded(settings, with_places(level, spawn, goal), problem, png, goal)
 

@@ -80,6 +80,26 @@ class CommandLine:
 _MECHANIC_KEYS = ("top", "jump_height_min", "air_control", "max_fall_speed", "coyote_time", "run_acceleration")
 
 
+def _air_jumps_on(settings: Settings) -> bool:
+    return int(settings.physics_value("air_jumps") or 0) >= 1
+
+
+def _wall_jump_on(settings: Settings) -> bool:
+    return bool(settings.physics_value("wall_jump"))
+
+
+_AIR = "air jumps (--air-jumps N, or air_jumps = N, N >= 1)"
+_WALL = "wall jumps (--wall-jump, or wall_jump = true)"
+# A physics key that tunes an optional mechanic -> (whether the mechanic is on, what enables
+# it): set while the mechanic is off, it is accepted and warned about (Settings.inert_settings).
+DEPENDENT_KEYS = {
+    "air_jump_height": (_air_jumps_on, _AIR),
+    "wall_jump_height": (_wall_jump_on, _WALL),
+    "wall_jump_speed": (_wall_jump_on, _WALL),
+    "wall_slide_speed": (_wall_jump_on, _WALL),
+}
+
+
 class _Physics:
     def __init__(self) -> None:
         self.values = {k: Sourced(v, "default") for k, v in PHYSICS_DEFAULTS.items()}
@@ -216,6 +236,22 @@ class Settings:
             wall_jump_speed=self.physics_value("wall_jump_speed"),
             wall_slide_speed=self.physics_value("wall_slide_speed"),
         )
+
+    def inert_settings(self) -> tuple[str, ...]:
+        """One warning line per physics value the user set (a flag or the configuration, not a
+        default or a preset) that does nothing because the mechanic it tunes is off: see
+        :data:`DEPENDENT_KEYS`. A value for a level-dependent mechanic (``spring_height``
+        without springs, ``climb_speed`` without ladders) is not warned about: the same
+        settings serve levels with and without those tiles."""
+        out = []
+        for key, (enabled, needs) in DEPENDENT_KEYS.items():
+            s = self.values.get(f"physics.{key}")
+            if s is None or s.value is None or s.source == "default" or s.source.startswith("preset:"):
+                continue
+            if enabled(self):
+                continue
+            out.append(f"{key} = {s.value!r} ({s.source}) does nothing: it needs {needs}")
+        return tuple(out)
 
     def png_legend(self) -> PngLegend:
         """The legend PNG levels are read with (colours -> tile classes and markers)."""

@@ -101,3 +101,24 @@ def test_verify_flies_air_and_wall_jumps(cli, tmp_path: Path) -> None:
     # ballistic air control: the controller's schedules press no launch: said, not failed
     f = as_json(cli, level, *JUMP, "--air-jumps", "1", "--air-control", "none", "--verify")
     assert f["verify"].get("unsimulated", {}).get("air-jump", 0) >= 1 or f["goal_status"] == "unreachable", f["verify"]
+
+
+def test_a_tuning_value_for_a_mechanic_that_is_off_warns_with_its_source(cli, tmp_path: Path) -> None:
+    # Review finding: --wall-slide-speed without --wall-jump (or --air-jump-height without
+    # --air-jumps) was accepted silently and did nothing. One warning line, exit unchanged.
+    level = write(tmp_path, LEDGE)
+    r = cli.expect(EXIT_OK, "check", level, "--wall-slide-speed", "3")
+    [w] = [ln for ln in r.stderr.splitlines() if ln.startswith("warning:")]
+    assert "wall_slide_speed" in w and "--wall-slide-speed" in w and "--wall-jump" in w
+    r = cli.expect(EXIT_FAIL, "check", level, *JUMP, "--air-jump-height", "2")
+    [w] = [ln for ln in r.stderr.splitlines() if ln.startswith("warning:")]
+    assert "air_jump_height" in w and "--air-jumps" in w
+    # Enabled: no warning.
+    r = cli.expect(EXIT_OK, "check", level, *JUMP, "--air-jumps", "1", "--air-jump-height", "2")
+    assert "warning:" not in r.stderr
+    assert "warning:" not in cli.expect(EXIT_OK, "check", level, "--wall-jump", "--wall-slide-speed", "3").stderr
+    # From the configuration: the warning names the file and key.
+    (tmp_path / "paastar.toml").write_text("[physics]\nwall_jump_speed = 5.0\n")
+    r = cli.expect(EXIT_OK, "check", level)
+    [w] = [ln for ln in r.stderr.splitlines() if ln.startswith("warning:")]
+    assert "wall_jump_speed" in w and "paastar.toml" in w and "wall_jump = true" in w
