@@ -176,7 +176,14 @@ def check(results, summary, out: TextIO) -> None:
     # The file name never folds or truncates: it is what a person searches for.
     for col, justify in columns:
         table.add_column(col, justify=justify, no_wrap=col == "file", overflow="fold")  # type: ignore[arg-type]
-    for r in reports:
+    # One row per check in the run's order (files, and each file's profiles as given): a
+    # check in error keeps its place rather than trailing the table.
+    for res in results:
+        r = res.report
+        if r is None:
+            table.add_row(res.path, *([escape(getattr(res, "profile", None) or "")] if several else []),
+                          "", "", "", "", "", "[red]error[/]", "")
+            continue
         assessed = [ps for ps in r.platforms if ps.assessed]
         reach = sum(1 for ps in assessed if ps.reachable)
         unreach = sum(1 for ps in assessed if ps.reachable is False)
@@ -192,11 +199,9 @@ def check(results, summary, out: TextIO) -> None:
             _goal_text(r),
             f"{r.stats.get('engine_ms', 0.0):.0f} ms" if getattr(summary, "timings", True) else "",
         )
-    for path, _message, profile in errors:
-        table.add_row(path, *([escape(profile or "")] if several else []), "", "", "", "", "", "[red]error[/]", "")
     con.print(table)  # load errors went to stderr as they happened, one line each
     if several:
-        _by_profile(con, reports)
+        _by_profile(con, reports, errors)
     for r in reports:
         if not r.findings:
             continue
@@ -248,10 +253,11 @@ def _under(r) -> str:
     return f" under profile {escape(r.profile)}" if getattr(r, "profile", None) is not None else ""
 
 
-def _by_profile(con: Console, reports) -> None:
+def _by_profile(con: Console, reports, errors=()) -> None:
     """Several profiles: per file, the goal and every platform (of every profile's body) whose
     verdict differs between the profiles, with the profiles that reach it and those that do
-    not."""
+    not. A check in error (``errors``: path, message, profile) is compared with nothing, so
+    the closing line never claims "every profile" when one of them could not be checked."""
     by_file: dict[str, list] = {}
     for r in reports:
         by_file.setdefault(r.source, []).append(r)
@@ -281,10 +287,19 @@ def _by_profile(con: Console, reports) -> None:
             no = [f"{p}" + ("" if v == "unreachable" else f" ({v})") for p, v in verdicts.items() if v != "reachable"]
             t.add_row(source, target, escape(", ".join(yes) or "none"), f"[red]{escape(', '.join(no))}[/]")
             rows += 1
+    failed = [(path, profile) for path, _message, profile in errors if profile is not None]
+    compared = any(len(rs) >= 2 for rs in by_file.values())
     if rows:
         con.print(t)
-    else:
+    elif not compared:
+        pass  # no file has two profiles' checks to compare
+    elif not failed:
         con.print("every profile reaches the same targets")
+    else:
+        con.print("the profiles that were checked reach the same targets", soft_wrap=True)
+    if failed:
+        con.print("[yellow]not compared (could not be checked): "
+                  + escape(", ".join(f"{profile} on {path}" for path, profile in failed)) + "[/]", soft_wrap=True)
 
 
 def _route_text(route) -> str:

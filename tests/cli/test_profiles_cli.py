@@ -235,3 +235,28 @@ def test_a_stepped_profile_composes_with_a_closed_form_one(cli) -> None:
         ("smb-small-mario", "fast"), ("mario-ai-small", "stepped"),
     ]
     assert all(f["goal_status"] == "reachable" for f in doc["files"])
+
+
+def test_a_profile_in_error_keeps_its_place_and_is_not_called_the_same(cli, tmp_path) -> None:
+    # Review finding: the errored profile trailed the table, and the run still said "every
+    # profile reaches the same targets" though one was never checked.
+    level = _level(tmp_path, HIGH)
+    r = cli("check", level, "--profile", "nosuch", "--profile", "high", "--profile", "default", "--no-timings")
+    assert r.exit_code == EXIT_ERROR, r.output
+    summary = r.stdout.split("└", 1)[0]  # the summary table (the first one)
+    rows = [ln for ln in summary.splitlines() if "level.txt" in ln and "│" in ln]
+    assert [next(p for p in ("nosuch", "high", "default") if f" {p} " in ln) for ln in rows] == ["nosuch", "high", "default"]
+    assert "every profile reaches the same targets" not in r.stdout
+    assert "not compared (could not be checked): nosuch on" in r.stdout
+    # All checked and alike: the old line.
+    same = cli.expect(EXIT_OK, "check", EXAMPLES / "clean.txt", "--profile", "smb-small-mario", "--profile", "default")
+    assert "every profile reaches the same targets" in same.stdout
+
+
+def test_the_html_index_counts_levels_not_checks_and_names_the_profiles(cli, tmp_path) -> None:
+    level = _level(tmp_path, GAP)
+    site = tmp_path / "site"
+    cli.expect(EXIT_FAIL, "check", level, "--profile", "default", "--profile", "big", "--html", site)
+    index = (site / "index.html").read_text()
+    assert "1 level under 2 profiles (default, big): 2 checks:" in index
+    assert "2 levels" not in index

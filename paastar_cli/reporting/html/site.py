@@ -130,6 +130,20 @@ def _size(png: bytes) -> tuple[int, int]:
 # Pages ----------------------------------------------------------------------------------
 
 
+def _run_size(pages: Sequence[LevelPage]) -> str:
+    """``3 levels``, or under several profiles ``1 level under 2 profiles (a, b): 2 checks``:
+    a page is one check (a level under a profile), so the levels are counted by source."""
+    def plural(n: int, word: str) -> str:
+        return f"{n} {word}{'s' if n != 1 else ''}"
+
+    profiles = list(dict.fromkeys(p.profile for p in pages if p.profile is not None))
+    if not profiles:
+        return plural(len(pages), "level")
+    levels = len(dict.fromkeys(p.source for p in pages))
+    return (f"{plural(levels, 'level')} under {plural(len(profiles), 'profile')} ({_e(', '.join(profiles))}): "
+            f"{plural(len(pages), 'check')}")
+
+
 def _index(pages: Sequence[LevelPage], slugs: list[str], thumbs: dict[int, tuple[int, int]], fail_on) -> str:
     n_fail = sum(1 for p in pages if p.report is not None and p.report.failing)
     n_err = sum(1 for p in pages if p.report is None)
@@ -164,7 +178,7 @@ def _index(pages: Sequence[LevelPage], slugs: list[str], thumbs: dict[int, tuple
     )
     body = (
         "<header><h1>paastar check</h1>"
-        f"<p class=\"summary\">{len(pages)} level{'s' if len(pages) != 1 else ''}: "
+        f"<p class=\"summary\">{_run_size(pages)}: "
         f"{n_fail} failing, {n_err} not checked (errors), {n_find} finding{'s' if n_find != 1 else ''}; "
         f"fail on: {_e(', '.join(fail_on) or 'none')}</p></header>\n<main>\n"
         "<table class=\"levels\"><thead><tr><th scope=\"col\">level</th><th scope=\"col\">verdict</th>"
