@@ -45,6 +45,10 @@ JUMP_X_RGB = (0x8B, 0x00, 0x00)  # the rejected move: dark red X
 SPAWN_RGB = (0x1F, 0x5F, 0xD0)
 GOAL_RGB = (0xF5, 0xB8, 0x00)
 GOAL_EDGE_RGB = (0x7A, 0x5A, 0x00)
+# A goal whose verdict is unknown: a white star, near-black outline and "?", unlike the gold
+# star of a reached goal (and unlike the unknown platform tint it often stands on).
+GOAL_UNKNOWN_RGB = (0xFF, 0xFF, 0xFF)
+GOAL_UNKNOWN_EDGE_RGB = (0x30, 0x30, 0x30)
 HALO_RGB = (0xFF, 0xFF, 0xFF)
 LEGEND_BG_RGB = (0xFF, 0xFF, 0xFF)
 LADDER_RGB = (0xC8, 0x96, 0x50)  # a ladder cell: its two rails and rungs
@@ -228,22 +232,30 @@ def mark_spawn(draw: ImageDraw.ImageDraw, c: tuple[int, int], s: int) -> None:
         draw.text((x, y), "S", fill=HALO_RGB, font=font, anchor="mm")
 
 
-def mark_goal(draw: ImageDraw.ImageDraw, c: tuple[int, int], s: int) -> None:
-    """A gold five-pointed star, never smaller than 12 px across so it shows at any scale."""
+def mark_goal(draw: ImageDraw.ImageDraw, c: tuple[int, int], s: int, unknown: bool = False) -> None:
+    """A gold five-pointed star, never smaller than 12 px across so it shows at any scale.
+    ``unknown`` (a goal neither proved reachable nor unreachable): a white star with a thick
+    near-black outline and a "?" on it, so it cannot be taken for a reached (gold) one and
+    shows on the unknown tint of its platform too."""
     x, y = c
     outer = max(6.0, s * 0.55)
     points = star_points(x, y + outer * 0.07, outer, outer * 0.45)
-    draw.polygon(points, fill=GOAL_RGB, outline=GOAL_EDGE_RGB, width=max(1, s // 16))
+    if not unknown:
+        draw.polygon(points, fill=GOAL_RGB, outline=GOAL_EDGE_RGB, width=max(1, s // 16))
+        return
+    draw.polygon(points, fill=GOAL_UNKNOWN_RGB, outline=GOAL_UNKNOWN_EDGE_RGB, width=max(2, s // 10))
+    font = load_font(max(8, round(outer * 1.1)))
+    draw.text((x, y + outer * 0.12), "?", fill=GOAL_UNKNOWN_EDGE_RGB, font=font, anchor="mm")
 
 
 def mark_endpoints(
-    draw: ImageDraw.ImageDraw, canvas: Canvas, start: Cell | None, goal: Cell | None
+    draw: ImageDraw.ImageDraw, canvas: Canvas, start: Cell | None, goal: Cell | None, goal_unknown: bool = False
 ) -> None:
     s = canvas.scale
     if start is not None:
         mark_spawn(draw, canvas.center(start), s)
     if goal is not None:
-        mark_goal(draw, canvas.center(goal), s)
+        mark_goal(draw, canvas.center(goal), s, unknown=goal_unknown)
 
 
 def draw_ladders(draw: ImageDraw.ImageDraw, canvas: Canvas, level: Level) -> None:

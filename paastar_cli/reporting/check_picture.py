@@ -143,7 +143,7 @@ def check_summary(report: CheckReport) -> str:
     return "; ".join(parts)
 
 
-_CHECK_SWATCHES = ("reachable", "unreachable", "softlock", "unknown", "ledge", "route", "goal_x", "edit")
+_CHECK_SWATCHES = ("reachable", "unreachable", "softlock", "unknown", "ledge", "route", "goal_x", "goal_unknown", "edit")
 
 
 def _draw_check_swatch(draw: ImageDraw.ImageDraw, kind: str, x: int, y: int) -> None:
@@ -160,6 +160,8 @@ def _draw_check_swatch(draw: ImageDraw.ImageDraw, kind: str, x: int, y: int) -> 
         dashed_polyline(draw, [(x + 2, cy), (x + 2 * s - 2, cy)], ROUTE_FAINT_RGB, 3, 6, 4)
     elif kind == "edit":
         draw.rectangle((x + s // 2, y + 1, x + s // 2 + s - 3, y + s - 2), outline=EDIT_RGB, width=max(2, s // 7))
+    elif kind == "goal_unknown":
+        mark_goal(draw, (x + s, cy), s, unknown=True)
     elif kind == "goal_x":
         mark_goal(draw, (x + s, cy), s)
         draw_cross(draw, (x + s, cy), s, GOAL_CROSS_RGB, s * 0.62, max(2, round(s / 14)))
@@ -203,7 +205,7 @@ def _check_legend_entries(level: Level, report: CheckReport, stats: OverlayStats
         elif report.goal_status == "unknown":
             # Neither proved reachable nor unreachable (a search limit, or a stepped profile's
             # programs): the legend says so rather than show a plain goal.
-            entries.append(("goal", label + " (unknown)"))
+            entries.append(("goal_unknown", label + " (unknown)"))
         else:
             entries.append(("goal", label))
     return entries
@@ -286,7 +288,7 @@ def check_canvas(
     # Suggested edits: each tile outlined (the level underneath still shows what it is now).
     for e in suggested_edits(report):
         draw.rectangle(canvas.box(e.cell), outline=EDIT_RGB, width=max(2, s // 7))
-    mark_endpoints(draw, canvas, report.spawn, report.goal)
+    mark_endpoints(draw, canvas, report.spawn, report.goal, goal_unknown=report.goal_status == "unknown")
     if report.goal is not None and report.goal_status == "unreachable":
         # Thinner than the jump X and reaching past the star's points, so the star shows.
         draw_cross(

@@ -472,6 +472,21 @@ def test_an_unknown_goal_says_so_in_the_legend(monkeypatch):
     check_canvas(level, report, SCALE)
     unknown = dataclasses.replace(report, goal_status="unknown", goal_reachable=None)
     check_canvas(level, unknown, SCALE)
-    known, undecided = (dict(entries)["goal"] for entries in seen)
+    known, undecided = dict(seen[0])["goal"], dict(seen[1])["goal_unknown"]
+    assert "goal_unknown" not in dict(seen[0]) and "goal" not in dict(seen[1])
     assert not known.endswith("(unknown)")
     assert undecided == known + " (unknown)"
+
+
+def test_an_unknown_goal_star_is_drawn_unlike_a_reached_one():
+    # Review finding: only the legend text differed; the star itself was the reached gold one.
+    from paastar_cli.reporting.canvas import GOAL_RGB, GOAL_UNKNOWN_EDGE_RGB, GOAL_UNKNOWN_RGB
+
+    level, report = checked("clean")
+    unknown = dataclasses.replace(report, goal_status="unknown", goal_reachable=None)
+    reached, undecided = check_canvas(level, report, SCALE), check_canvas(level, unknown, SCALE)
+    box = reached.box(report.goal)
+    assert colour_mask(reached.image, GOAL_RGB, box).sum() > 20
+    assert colour_mask(undecided.image, GOAL_RGB, box).sum() == 0  # no gold left
+    assert colour_mask(undecided.image, GOAL_UNKNOWN_RGB, box).sum() > 10
+    assert colour_mask(undecided.image, GOAL_UNKNOWN_EDGE_RGB, box).sum() > 10
