@@ -93,6 +93,9 @@ class Air:
     # mid-air launches (sim/launch.py): (waypoint index of the state launched from, kind:
     # air-jump | wall-jump | wall-slide), in path order
     launches: tuple[tuple[int, str], ...] = ()
+    # a spring throws the agent somewhere in this air time (a walk onto one starts it, or a
+    # landing on one bounces it on): its height is the spring's, not the jump's
+    spring: bool = False
 
 
 @dataclass
@@ -241,12 +244,14 @@ def _plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
         while j < len(states) and states[j].mode != GROUNDED:
             j += 1
         kind = "jump" if (n.v0y < 0 if n.mode != GROUNDED else n.y < s.y) else "fall"
+        walked_onto_spring = False
         if n.mode != GROUNDED and (n.gx, n.gy) == (n.x, n.y) != (s.x, s.y):
             # The air time starts at its first cell, not at the take-off: a drop through the
             # one-way top underfoot, or a walk onto a spring (the bounce is the take-off).
             drop = n.mode != JUMPING and n.x == s.x and n.y == s.y + 1
             # onto a spring by a step up is a jump (its speed is not on the path: a full one)
             kind = "drop-through" if drop else "jump" if n.y < s.y else "fall"
+            walked_onto_spring = not drop
         # a bounce's cell is reached coming down onto the spring
         bounces = [k > i + 1 and (st.gx, st.gy) == (st.x, st.y) for k, st in enumerate(states[i + 1 : j], start=i + 1)]
         wps = tuple(
@@ -256,7 +261,7 @@ def _plan(states: list[State], on_ladder=None) -> list[Walk | Climb | Air]:
         land = (states[j].x, states[j].y) if j < len(states) else (states[-1].x, states[-1].y)
         speed = -n.v0y if (kind == "jump" and n.mode != GROUNDED and n.v0y < 0 and (n.gx, n.gy) == (s.x, s.y)) else None
         coyote = kind == "jump" and n.mode == JUMPING and n.y == s.y
-        out.append(Air(kind, (s.x, s.y), land, wps, i, speed, coyote))
+        out.append(Air(kind, (s.x, s.y), land, wps, i, speed, coyote, spring=walked_onto_spring or any(bounces)))
         i = j
     return out
 

@@ -39,6 +39,9 @@ class JumpMargin:
     height_limit: float
     distance_used: float | None
     distance_limit: float
+    # a spring throws the agent in this air time: the closed-form sweep of a plain jump does
+    # not model the bounce, so no margin is measured (``feasible`` then says nothing)
+    spring: bool = False
 
     @property
     def height_slack(self) -> float | None:
@@ -52,6 +55,9 @@ class JumpMargin:
 
     def describe(self) -> str:
         """The margin in one line for reports."""
+        if self.spring:
+            # reporters print "jump " before it: "jump off a spring: ..."
+            return "off a spring: its height is the spring's (spring_height), so no jump margin is measured"
         if not self.feasible:
             return "not feasible with the exact arc at this profile"
         parts = []
@@ -71,6 +77,7 @@ class JumpMargin:
             "from": list(self.take_off),
             "to": list(self.landing),
             "feasible": self.feasible,
+            "spring": self.spring,
             "height": {"used": r(self.height_used), "limit": r(self.height_limit)},
             "distance": {"used": r(self.distance_used), "limit": r(self.distance_limit)},
             "message": self.describe(),
@@ -124,6 +131,10 @@ def jump_margins(problem, result) -> list[JumpMargin]:
         if not isinstance(item, Air):
             continue
         (gx, gy), (x, y) = item.take_off, item.landing
+        if getattr(item, "spring", False):
+            out.append(JumpMargin(item.kind, problem.to_coarse(item.take_off), problem.to_coarse(item.landing),
+                                  True, None, h_limit, None, d_limit, spring=True))
+            continue
         v0y = -vj if item.kind == "jump" else 0.0
         feasible = t.lands(gx, gy, x, y, v0y, v0x)
         h_used = d_used = None

@@ -117,3 +117,19 @@ def test_check_verify_table_says_how_many_paths_were_not_replayed(cli) -> None:
     table = cli(*args).stdout
     for move, count in left_out.items():
         assert f"{count} not replayed: they use {move}, which the simulator does not model yet" in table
+
+
+def test_a_verified_spring_bounce_is_not_called_infeasible(cli, tmp_path) -> None:
+    # Review finding: a path that walks onto a spring and rides its bounce 6 rows up (above the
+    # 4-cell jump) verified, yet its margin line said "jump not feasible with the exact arc":
+    # the margin swept a plain jump. A spring's air time now says no jump margin is measured.
+    (tmp_path / "paastar.toml").write_text('[legend]\nspring = ["*"]\n')
+    level = tmp_path / "l.txt"
+    level.write_text("........\n....G...\n....#...\n........\n........\n........\n........\n.S*.....\n########\n")
+    r = cli.expect(0, "path", level, "--verify")
+    assert "verified: the simulator executes the PAA* path" in r.stdout
+    assert "not feasible" not in r.stdout
+    assert "jump off a spring: its height is the spring's (spring_height)" in r.stdout
+    doc = json.loads(cli.expect(0, "path", level, "--verify", "-f", "json").stdout)
+    [j] = doc["verify"]["jumps"]
+    assert j["executed"] and j["margin"]["height"]["used"] is None
