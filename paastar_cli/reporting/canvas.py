@@ -33,6 +33,7 @@ TARGET_SIDE = 2400
 GRID_MIN_SCALE = 6  # below this a grid line would be a third of the cell or more
 
 EMPTY_RGB = (0xF4, 0xF4, 0xF0)
+SKY_RGB = (0xE4, 0xEE, 0xF8)  # rows above the map a drawn arc rises into (top = "open"): pale blue
 SOLID_RGB = (0x3A, 0x3A, 0x3A)
 EMPTY_GRID_RGB = (0xE0, 0xE0, 0xDA)
 SOLID_GRID_RGB = (0x4A, 0x4A, 0x4A)
@@ -333,12 +334,16 @@ def axis_margins(level: Level, scale: int) -> tuple[int, int]:
     return (widest + AXIS_TICK + 6, tall + AXIS_TICK + 6)
 
 
-def draw_axes(image: Image.Image, canvas: Canvas) -> None:
+def draw_axes(image: Image.Image, canvas: Canvas, sky: int = 0) -> None:
     """Column numbers above the level and row numbers to its left, at cell centres, every
-    :func:`axis_step` cells (``x,y`` in messages are these numbers)."""
+    :func:`axis_step` cells (``x,y`` in messages are these numbers). ``sky`` rows drawn
+    above the map are numbered -1, -2, ... upward and the column numbers sit above them."""
     font = load_font(AXIS_FONT_SIZE)
     draw = ImageDraw.Draw(image)
     s, (ox, oy) = canvas.scale, canvas.origin
+    for k in range(1, sky + 1):
+        draw.text((ox - AXIS_TICK - 2, oy - k * s + s / 2), str(-k), fill=AXIS_RGB, font=font, anchor="rm")
+    oy -= sky * s
     col_step = axis_step(s, text_size(font, str(max(canvas.columns - 1, 0)))[0])
     row_step = axis_step(s, text_size(font, "0")[1] + 2)
     for x in range(0, canvas.columns, col_step):
@@ -347,6 +352,7 @@ def draw_axes(image: Image.Image, canvas: Canvas) -> None:
         tw = text_size(font, label)[0]
         left = min(max(cx - tw / 2, 0), image.width - tw)
         draw.text((left, oy - AXIS_TICK - 2), label, fill=AXIS_RGB, font=font, anchor="ls")
+    oy += sky * s
     for y in range(0, canvas.rows, row_step):
         cy = oy + y * s + s / 2
         draw.text((ox - AXIS_TICK - 2, cy), str(y), fill=AXIS_RGB, font=font, anchor="rm")
@@ -370,18 +376,23 @@ def tile_legend_entries(level: Level) -> list[tuple[str, str]]:
     return out
 
 
-def level_frame(level: Level, scale: int | None) -> Canvas:
+def level_frame(level: Level, scale: int | None, sky: int = 0) -> Canvas:
     """An RGBA picture of the level's tiles under axis numbers, to draw on; finish it with
-    :func:`finish_picture`, which adds the legend."""
+    :func:`finish_picture`, which adds the legend. ``sky`` rows of open sky (:data:`SKY_RGB`,
+    numbered -1, -2, ...) go above the map, for an arc that rises above row 0 under
+    ``top = "open"``; the canvas's cells keep their coordinates (row -1 is above row 0)."""
     s = resolve_scale(level, scale)
     ox, oy = axis_margins(level, s)
+    oy += sky * s
     # At least MIN_PICTURE_WIDTH wide from the start: captions may use the room right of a
     # narrow level.
     width = max(ox + level.width * s, MIN_PICTURE_WIDTH)
     image = Image.new("RGBA", (width, oy + level.height * s), LEGEND_BG_RGB)
+    if sky:
+        ImageDraw.Draw(image).rectangle((ox, oy - sky * s, ox + level.width * s - 1, oy - 1), fill=SKY_RGB)
     image.paste(Image.fromarray(tile_pixels(level, s), "RGB"), (ox, oy))
     canvas = Canvas(image, s, level.width, level.height, origin=(ox, oy))
-    draw_axes(image, canvas)
+    draw_axes(image, canvas, sky)
     return canvas
 
 

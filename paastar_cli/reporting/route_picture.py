@@ -15,6 +15,7 @@ question drawn over :func:`~.canvas.level_canvas`'s level:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from PIL import Image, ImageDraw
@@ -23,6 +24,7 @@ from ..analysis.route import RouteReport
 from ..levels.model import Cell, Level
 from .canvas import (
     HALO_RGB,
+    SKY_RGB,
     SWATCH_CELL,
     Canvas,
     draw_common_swatch,
@@ -38,6 +40,7 @@ from .overlays import (
     draw_overlay_swatch,
     draw_replay_failures,
     failed_jump_label,
+    flown_points,
     reserve_cells,
     select_jumps,
 )
@@ -107,13 +110,17 @@ def _jump_segments(cells: list[Cell], report: RouteReport) -> list[list[Cell]]:
     return segments
 
 
-def _legend_entries(level: Level, report: RouteReport, stats: OverlayStats, simulated: bool) -> list[tuple[str, str]]:
+def _legend_entries(
+    level: Level, report: RouteReport, stats: OverlayStats, simulated: bool, sky: int = 0
+) -> list[tuple[str, str]]:
     def path_label(name: str, result) -> str:
         if result.found:
             return f"{name}: {len(result.steps)} cells, cost {result.cost:.1f}"
         return f"{name}: {result.status}"
 
     entries = tile_legend_entries(level)
+    if sky:
+        entries.append(("sky", f"open sky above the map (rows -1..-{sky}), where an arc rises"))
     entries.append(("astar", path_label("plain A* (geometry only)", report.astar)))
     if report.impossible_jumps:
         entries.append(("jump", f"impossible jump on plain A*'s route ({len(report.impossible_jumps)})"))
@@ -153,6 +160,8 @@ def _draw_swatch(image: Image.Image, kind: str, x: int, y: int) -> None:
         draw.line((left, cy, right, cy), fill=ASTAR_RGB, width=astar_w)
     elif kind == "paastar":
         draw.line((left, cy, right, cy), fill=PAASTAR_RGB, width=paastar_w)
+    elif kind == "sky":
+        draw.rectangle((x + 1, y + 1, x + 2 * s - 2, y + s - 2), fill=SKY_RGB, outline=(0x80, 0x80, 0x80))
     elif kind == "simulated":
         draw.line((left, cy, right, cy), fill=SIMULATED_RGB, width=max(1, paastar_w // 2))
     elif kind == "take_off":
@@ -181,10 +190,32 @@ def wrap_runs(points: Sequence[tuple[float, float]], size: tuple[int, int]) -> l
     return runs
 
 
+def sky_rows(level: Level, report: RouteReport, jumps, simulated) -> int:
+    """Rows of sky the picture needs above the map so every drawn arc is seen whole: the
+    simulated trajectory (``--verify``) and the impossible jumps as flown can rise above row
+    0 when the top is open. 0 when nothing leaves the top (a solid top keeps the arcs in)."""
+    w, h = report.agent
+    tops = [y - h / 2 for _, _x, y in simulated]
+    physics = report.physics or None
+    if physics:
+        for j in jumps:
+            if j.miss:
+                tops.extend(y for _x, y in flown_points(level, physics, report.agent, j))
+    if not tops or min(tops) >= 0.0:
+        return 0
+    return math.ceil(-min(tops) + 0.25)  # a quarter cell of headroom over the apex
+
+
 def route_canvas(level: Level, report: RouteReport, scale: int | None = None) -> Canvas:
     """The level with the plain A* path, its impossible jumps and the PAA* path drawn on
     it, and a legend strip below (see the module docstring)."""
-    canvas = level_frame(level, scale)
+    # Each impossible jump drawn as the profile flies it (selected here: their arcs, with the
+    # simulated trajectory, decide how much sky the picture needs above the map).
+    plain_found = report.astar.found
+    jumps, _, total = select_jumps([report.impossible_jumps] if plain_found and report.astar.steps else [])
+    simulated = (report.verify or {}).get("trajectory") or []
+    sky = sky_rows(level, report, jumps, simulated)
+    canvas = level_frame(level, scale, sky)
     image, s = canvas.image, canvas.scale
     astar_w, paastar_w, band_w = _line_widths(s)
 
@@ -204,7 +235,6 @@ def route_canvas(level: Level, report: RouteReport, scale: int | None = None) ->
     for run in wrap_runs([(st.x, st.y) for st in steps], size):
         polyline(draw, [canvas.center(c) for c in run], PAASTAR_RGB, paastar_w)
     # --verify with --image: the simulator's trajectory (the box's centre) over the grid path.
-    simulated = (report.verify or {}).get("trajectory") or []
     if simulated:
         w, h = report.agent
         for run in wrap_runs([(x + w / 2, y - h / 2) for _, x, y in simulated], size):
@@ -217,7 +247,6 @@ def route_canvas(level: Level, report: RouteReport, scale: int | None = None) ->
         for cell in take_offs:
             _draw_take_off(draw, canvas.center(cell), s)
     # Each impossible jump as the profile flies it, cut where it fails, the miss beside it.
-    jumps, _, total = select_jumps([report.impossible_jumps] if plain_cells else [])
     stats = OverlayStats(jumps_total=total)
     reserve_cells(stats, canvas, (report.start, report.goal))
     draw_failed_jumps(image, canvas, level, report.physics or None, report.agent, jumps, stats)
@@ -225,7 +254,7 @@ def route_canvas(level: Level, report: RouteReport, scale: int | None = None) ->
 
     mark_endpoints(ImageDraw.Draw(image), canvas, report.start, report.goal)
     return finish_picture(
-        canvas, [report.verdict], _legend_entries(level, report, stats, bool(simulated)), _draw_swatch,
+        canvas, [report.verdict], _legend_entries(level, report, stats, bool(simulated), sky), _draw_swatch,
         stats.captions,
     )
 

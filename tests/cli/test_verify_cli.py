@@ -133,3 +133,28 @@ def test_a_verified_spring_bounce_is_not_called_infeasible(cli, tmp_path) -> Non
     doc = json.loads(cli.expect(0, "path", level, "--verify", "-f", "json").stdout)
     [j] = doc["verify"]["jumps"]
     assert j["executed"] and j["margin"]["height"]["used"] is None
+
+
+def test_the_route_picture_adds_sky_rows_for_an_arc_that_rises_above_the_map(cli, tmp_path) -> None:
+    # Review finding: the simulated arc that rises above row 0 was cut off at the picture's top.
+    import numpy as np
+    from PIL import Image
+
+    from paastar_cli.reporting.canvas import SKY_RGB
+    from paastar_cli.reporting.route_picture import SIMULATED_RGB
+
+    level = Path(__file__).resolve().parents[2] / "docs" / "images" / "one_way_and_hazards.txt"
+    verified, plain = tmp_path / "v.png", tmp_path / "p.png"
+    cli.expect(EXIT_OK, "path", level, "--verify", "--image", verified)
+    cli.expect(EXIT_OK, "path", level, "--image", plain)
+    v = np.asarray(Image.open(verified).convert("RGB"))
+    sky = np.all(v == np.array(SKY_RGB, dtype=np.uint8), axis=-1)
+    rows = np.nonzero(sky.any(axis=1))[0]
+    assert len(rows) > 20  # a band of sky rows (at least one cell) above the map
+    band = v[rows.min() : rows.max() + 1]
+    # the simulated trajectory's apex is drawn inside that band, not cut off
+    assert np.all(band == np.array(SIMULATED_RGB, dtype=np.uint8), axis=-1).sum() > 10
+    # without --verify nothing leaves the top here: no sky, and the picture is shorter
+    p = np.asarray(Image.open(plain).convert("RGB"))
+    assert not np.all(p == np.array(SKY_RGB, dtype=np.uint8), axis=-1).any()
+    assert p.shape[0] < v.shape[0]
