@@ -9,6 +9,7 @@ import typer
 
 from ..errors import PaastarError, UsageError
 from ..exitcodes import EXIT_FAIL, EXIT_OK
+from ..levels import split_level_name
 from ..pipeline import CheckOptions, fix_file
 from .check import check, fail_on_categories
 from .common import MODEL_OPTIONS, echo_warnings, fail, options_of, shared_options
@@ -16,7 +17,7 @@ from .common import MODEL_OPTIONS, echo_warnings, fail, options_of, shared_optio
 
 @options_of(check, MODEL_OPTIONS)
 def fix(
-    level_file: Annotated[Path, typer.Argument(metavar="LEVEL", help="A text, PNG, Tiled or Ogmo level (written back in its own format).", show_default=False)],
+    level_file: Annotated[Path, typer.Argument(metavar="LEVEL", help="A text, PNG, Tiled, Ogmo or LDtk level (written back in its own format).", show_default=False)],
     write: Annotated[
         Path | None, typer.Option("--write", "-o", help="Write the repaired level here (never over LEVEL).")
     ] = None,
@@ -41,13 +42,16 @@ def fix(
     from ..atomic import write_bytes_atomic
 
     try:
-        if in_place and write is not None and write.resolve() != level_file.resolve():
+        if in_place and write is not None and write.resolve() not in (level_file.resolve(), split_level_name(level_file)[0].resolve()):
             raise UsageError("give --write OUT or --in-place, not both")
         if not in_place and write is None:
             raise UsageError("give --write OUT (or --in-place to overwrite LEVEL)")
-        out = level_file if in_place else write
+        # ``world.ldtk#Level_0`` names a level inside a file: that file is what is written
+        # over with --in-place, and what --write must not name.
+        source_file = split_level_name(level_file)[0]
+        out = source_file if in_place else write
         assert out is not None
-        if not in_place and level_file.exists() and out.resolve() == level_file.resolve():
+        if not in_place and source_file.exists() and out.resolve() == source_file.resolve():
             raise UsageError(f"{out}: refusing to overwrite the input level (give --in-place to do that)")
         if not out.parent.is_dir():  # before the search, not after it
             raise UsageError(f"{out}: cannot write the repaired level: directory {out.parent} does not exist")

@@ -23,7 +23,11 @@ single cell another layer decides) raises :class:`NotWritable`: one line saying 
   layer's hazard, ladder or one-way tile outranks the class asked for.
 * **Ogmo Editor 3**: the collision layer's values at the edited cells (:class:`OgmoWriter`);
   the level is written back as the same JSON, keys in the same order, indented as it was.
-* **LDtk, Godot 4**: not written back yet (:class:`NotWritable`).
+* **LDtk**: the collision IntGrid layer's ``intGridCsv`` numbers at the edited cells, every
+  other byte kept (:class:`LdtkWriter`); ``autoLayerTiles`` are left for LDtk to rebuild
+  from its rules (see the class). A level saved in a ``.ldtkl`` file is written by giving
+  that file.
+* **Godot 4**: not written back yet (:class:`NotWritable`).
 """
 
 from __future__ import annotations
@@ -357,6 +361,137 @@ def _json_like(text: str, doc: Any) -> str:
     return out + ("\n" if text.endswith("\n") else "")
 
 
+# LDtk -------------------------------------------------------------------------------------
+
+
+class LdtkWriter:
+    """Edits of one LDtk level's collision IntGrid layer (the loader's choice: the IntGrid
+    layer named by the configuration or ``collision``, else the first IntGrid layer).
+
+    ``empty`` writes 0; another class the IntGrid value the layer already uses most for it,
+    else the first value of the layer's definition (``defs.layers[].intGridValues``) that
+    reads as it (identifier or configuration ``values``). Only the edited numbers of that
+    layer's ``intGridCsv`` change: every other byte of the file is kept. A level saved in
+    its own ``.ldtkl`` file is written by giving that file (the project's file does not hold
+    its tiles).
+
+    Auto-layer tiles (``autoLayerTiles`` of the IntGrid layer and of AutoLayers built from
+    it) are LDtk's rendering of the IntGrid through the project's rules; paastar does not
+    run those rules, so they are left as they were. LDtk re-runs a layer's rules when its
+    IntGrid is edited in the editor; until the level is opened and re-saved in LDtk, a game
+    that draws ``autoLayerTiles`` shows the old tiles at the edited cells while its
+    collision (``intGridCsv``) is the repaired one."""
+
+    def __init__(self, path: Path, ident: str | None, options: Any) -> None:
+        from . import ldtk as L
+        from .editor import as_dict, as_list, read_json, resolve_class
+
+        label = f"{path}#{ident}" if ident else str(path)
+        self.path = path
+        if path.suffix.lower() == ".ldtkl":
+            project, own = L.project_of(path)
+            if ident not in (None, own):
+                raise NotWritable(f"{path}: this level file holds {own!r}, not {ident!r}")
+            pdata = L._project(project)
+            self.text = path.read_bytes().decode("utf-8")
+            doc = read_json(path, label)
+            level = doc
+        else:
+            pdata = L._project(path)
+            levels = L._levels(str(path), pdata)
+            if ident is None:
+                if len(levels) > 1:
+                    raise NotWritable(f"{path}: the project has {len(levels)} levels; name one as {path}#{levels[0]['identifier']}")
+                level = levels[0]
+            else:
+                found = [lv for lv in levels if lv["identifier"] == ident]
+                if not found:
+                    raise NotWritable(f"{path}: no level {ident!r} in the project")
+                level = found[0]
+            if level.get("layerInstances") is None:
+                rel = level.get("externalRelPath")
+                raise NotWritable(
+                    f"{label}: the level is saved in its own file {rel!r}; give that file to paastar fix "
+                    f"(paastar fix {path.parent / str(rel)} --write OUT)"
+                )
+            self.text = path.read_bytes().decode("utf-8")
+            doc = pdata
+        grids = [li for li in as_list(level.get("layerInstances")) if isinstance(li, dict) and li.get("__type") == "IntGrid"]
+        if not grids:
+            raise NotWritable(f"{label}: no IntGrid layer to write")
+        wanted = (options.layer or L.DEFAULT_LAYER).strip().lower()
+        named = [li for li in grids if str(li.get("__identifier", "")).strip().lower() == wanted]
+        layer = named[0] if named else grids[0]
+        self.layer, self.label = layer, label
+        self.w = int(layer["__cWid"])
+        # The layer's place among the file's ``intGridCsv`` arrays, in text order (a JSON
+        # object's keys load in the file's order, so a walk of the document meets them so).
+        holders: list[dict] = []
+
+        def walk(node: Any) -> None:
+            if isinstance(node, dict):
+                if "intGridCsv" in node:
+                    holders.append(node)
+                for v in node.values():
+                    walk(v)
+            elif isinstance(node, list):
+                for v in node:
+                    walk(v)
+
+        walk(doc)
+        self.index = next(i for i, h in enumerate(holders) if h is layer)
+        self.csv = list(layer["intGridCsv"])
+        defs = as_dict(pdata.get("defs"))
+        layer_defs = [d for d in as_list(defs.get("layers")) if isinstance(d, dict)]
+        layer_def = next((d for d in layer_defs if d.get("uid") == layer.get("layerDefUid")), None)
+        if layer_def is None:
+            layer_def = next((d for d in layer_defs if d.get("identifier") == layer.get("__identifier")), None)
+        classes = L._int_grid_classes(label, layer_def, options, {})
+
+        def class_of(value: int) -> int:
+            if value in classes:
+                return int(classes[value])
+            chosen = options.value_class(str(value))
+            return int(resolve_class(chosen, f"{label}: values")[0]) if chosen else int(Tile.SOLID)
+
+        self.value_for: dict[int, int] = {int(Tile.EMPTY): 0}
+        used = Counter(v for v in self.csv if v)
+        for value, _ in sorted(used.items(), key=lambda kv: (-kv[1], kv[0])):
+            self.value_for.setdefault(class_of(value), value)
+        for value in sorted(classes):  # values the definition names, in value order
+            if value > 0:
+                self.value_for.setdefault(class_of(value), value)
+
+    def can_write(self, tile: Tile) -> bool:
+        """Whether some IntGrid value of the layer reads as ``tile``."""
+        return int(tile) in self.value_for
+
+    def write(self, edits: Sequence[Edit]) -> bytes:
+        """The file's text with the layer's ``intGridCsv`` numbers at the edited cells set."""
+        flat: dict[int, int] = {}
+        for e in edits:
+            if not self.can_write(e.tile):
+                raise NotWritable(f"{self.label}: no IntGrid value of the layer reads as {CLASS_NAMES[Tile(e.tile)]}")
+            flat[e.y * self.w + e.x] = self.value_for[int(e.tile)]
+        arrays = list(_INT_GRID_CSV.finditer(self.text))
+        if len(arrays) <= self.index:
+            raise NotWritable(f"{self.label}: the layer's intGridCsv was not found in the file's text")
+        m = arrays[self.index]
+        body_start = m.end()
+        body_end = self.text.index("]", body_start)
+        body = self.text[body_start:body_end]
+        pieces, last = [], 0
+        for i, num in enumerate(_NUMBER.finditer(body)):
+            if i in flat:
+                pieces += [body[last:num.start()], str(flat[i])]
+                last = num.end()
+        new_body = "".join(pieces) + body[last:]
+        return (self.text[:body_start] + new_body + self.text[body_end:]).encode("utf-8")
+
+
+_INT_GRID_CSV = re.compile(r'"intGridCsv"\s*:\s*\[')
+
+
 # Choosing a writer --------------------------------------------------------------------------
 
 
@@ -381,7 +516,7 @@ def editor_writer(path: Path, editors: Any = None) -> Writer:
     (``editors``: format name -> :class:`~paastar_cli.levels.editor.EditorOptions`)."""
     from . import EDITOR_SUFFIXES, _json_kind, split_level_name
 
-    base, _ = split_level_name(path)
+    base, ident = split_level_name(path)
     suffix = base.suffix.lower()
     if suffix in (".tmx", ".tmj") or (suffix == ".json" and _json_kind(base) == "tiled"):
         return TiledWriter(base)
@@ -390,7 +525,11 @@ def editor_writer(path: Path, editors: Any = None) -> Writer:
         from .editor import DEFAULT_OPTIONS
 
         return OgmoWriter(base, (editors or {}).get("ogmo", DEFAULT_OPTIONS))
-    names = {"ldtk": "LDtk", "godot": "Godot 4"}
+    if fmt == "ldtk":
+        from .editor import DEFAULT_OPTIONS
+
+        return LdtkWriter(base, ident, (editors or {}).get("ldtk", DEFAULT_OPTIONS))
+    names = {"godot": "Godot 4"}
     if fmt is not None:
         raise NotWritable(f"{path}: paastar fix does not write {names[fmt]} levels yet; apply the suggested edits "
                           "(check --suggest) in the editor")
