@@ -1,4 +1,4 @@
-"""``paastar fix`` writes Tiled maps back in their own format (paastar_cli/levels/writeback.py):
+"""``paastar fix`` writes Tiled maps, Ogmo and LDtk levels back in their own format (paastar_cli/levels/writeback.py):
 the written map loads with exactly the suggested edits, and everything else is kept (TMX
 byte for byte outside the edited numbers; TMJ as the same JSON). Formats whose tile mapping
 is not inverted are one error line, exit 2, and nothing is written."""
@@ -145,13 +145,13 @@ def test_a_map_without_a_collision_layer_is_not_written(cli, tmp_path: Path) -> 
         TiledWriter(renamed)
 
 
-def test_editor_formats_are_refused_in_one_line(cli, tmp_path: Path) -> None:
-    for level, name in ((_first_level(ROOT / "examples" / "ldtk" / "world.ldtk"), "LDtk"),):
-        out = tmp_path / "out.json"
-        r = cli.expect(2, "fix", level, "--write", out)
-        lines = [ln for ln in r.output.splitlines() if ln.strip()]
-        assert len(lines) == 1 and f"does not write {name} levels yet" in lines[0], r.output
-        assert "Traceback" not in r.output and not out.exists()
+def test_godot_levels_are_refused_in_one_line(cli, tmp_path: Path) -> None:
+    level = ROOT / "examples" / "godot" / "levels" / "level.tscn"
+    out = tmp_path / "out.tscn"
+    r = cli.expect(2, "fix", level, "--write", out)
+    lines = [ln for ln in r.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "does not write Godot 4 levels yet" in lines[0], r.output
+    assert "Traceback" not in r.output and not out.exists()
 
 
 def _first_level(project: Path) -> str:
@@ -161,16 +161,132 @@ def _first_level(project: Path) -> str:
 
 
 @pytest.mark.skipif(not EDITORS.is_dir(), reason="no ../shared/corpus/editors")
-def test_editor_saved_files_are_refused_in_one_line(cli, tmp_path: Path) -> None:
-    levels = [
-        (_first_level(EDITORS / "ldtk" / "Typical_2D_platformer_example.ldtk"), "LDtk"),
-        (EDITORS / "godot-platformer" / "level" / "level.tscn", "Godot 4"),
-    ]
-    for level, name in levels:
-        out = tmp_path / "out.json"
-        r = cli("fix", level, "--write", out)
-        assert r.exit_code == 2 and f"does not write {name} levels yet" in r.output, r.output
-        assert not out.exists()
+def test_editor_saved_godot_level_is_refused_in_one_line(cli, tmp_path: Path) -> None:
+    level = EDITORS / "godot-platformer" / "level" / "level.tscn"
+    out = tmp_path / "out.tscn"
+    r = cli("fix", level, "--write", out)
+    assert r.exit_code == 2 and "does not write Godot 4 levels yet" in r.output, r.output
+    assert not out.exists()
+
+
+# LDtk ---------------------------------------------------------------------------------------
+
+LDTK = ROOT / "examples" / "ldtk" / "world.ldtk"
+
+
+def _csv_of(doc: dict, ident: str) -> list[int]:
+    [lv] = [lv for lv in doc["levels"] if lv["identifier"] == ident]
+    return next(li for li in lv["layerInstances"] if li["__type"] == "IntGrid")["intGridCsv"]
+
+
+def test_ldtk_fix_changes_only_the_edited_intgrid_numbers(cli, tmp_path: Path) -> None:
+    project = tmp_path / "world.ldtk"
+    shutil.copy(LDTK, project)
+    original = project.read_bytes()
+    level = f"{project}#Level_1"
+    cli.expect(1, "check", level)
+    out = tmp_path / "fixed.ldtk"
+    r = cli.expect(0, "fix", level, "--write", out)
+    assert "the repaired level passes" in r.stdout, r.stdout
+    edits = _edits_in(r.stdout)
+    assert 1 <= len(edits) <= 3
+    before, after = load_level(level), load_level(f"{out}#Level_1")
+    assert sorted((int(x), int(y)) for y, x in np.argwhere(before.tiles != after.tiles)) == edits
+    assert (after.spawn, after.goal) == (before.spawn, before.goal)
+    assert np.array_equal(load_level(f"{out}#Level_0").tiles, load_level(f"{project}#Level_0").tiles)
+    cli.expect(0, "check", f"{out}#Level_1")
+    # Every byte the same but for the edited cells' numbers (one digit each: 0 -> 1 here).
+    a, b = original.decode(), out.read_text()
+    assert len(a) == len(b)
+    diff = [i for i, (p, q) in enumerate(zip(a, b, strict=True)) if p != q]
+    assert len(diff) == len(edits)
+    old, new = json.loads(a), json.loads(b)
+    w = 20
+    changed = sorted((i % w, i // w) for i, (p, q) in enumerate(zip(_csv_of(old, "Level_1"), _csv_of(new, "Level_1"), strict=True)) if p != q)
+    assert changed == edits and all(_csv_of(new, "Level_1")[y * w + x] == 1 for x, y in edits)  # solid is value 1
+    assert project.read_bytes() == original  # the input is untouched
+
+
+def test_ldtk_in_place_writes_the_project_file_not_a_hash_path(cli, tmp_path: Path) -> None:
+    project = tmp_path / "world.ldtk"
+    shutil.copy(LDTK, project)
+    before = load_level(f"{project}#Level_1").tiles
+    cli.expect(2, "fix", f"{project}#Level_1", "--write", project)  # never over the input
+    assert project.read_bytes() == LDTK.read_bytes()
+    cli.expect(0, "fix", f"{project}#Level_1", "--in-place")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["world.ldtk"]
+    after = load_level(f"{project}#Level_1").tiles
+    assert 1 <= int((before != after).sum()) <= 3
+
+
+def test_ldtk_writer_maps_classes_to_the_layers_values(tmp_path: Path) -> None:
+    from paastar_cli.levels.writeback import LdtkWriter, editor_writer
+    from paastar_cli.repair import TileEdit
+
+    w = editor_writer(f"{LDTK}#Level_1")
+    assert isinstance(w, LdtkWriter)
+    # The definition: 1 solid, 2 one_way, 3 hazard; Level_1 uses no hazard, the definition gives it.
+    assert w.value_for == {int(Tile.EMPTY): 0, int(Tile.SOLID): 1, int(Tile.ONE_WAY): 2, int(Tile.HAZARD): 3}
+    assert not w.can_write(Tile.LADDER)
+    with pytest.raises(NotWritable, match="no IntGrid value of the layer reads as ladder"):
+        w.write([TileEdit(0, 0, "empty", "ladder", Tile.LADDER)])
+    out = tmp_path / "edited.ldtk"
+    out.write_bytes(w.write([TileEdit(0, 0, "empty", "hazard", Tile.HAZARD), TileEdit(3, 8, "solid", "empty", Tile.EMPTY)]))
+    before, after = load_level(f"{LDTK}#Level_1").tiles, load_level(f"{out}#Level_1").tiles
+    assert sorted((int(x), int(y)) for y, x in np.argwhere(before != after)) == [(0, 0), (3, 8)]
+    assert after[0, 0] == Tile.HAZARD and after[8, 3] == Tile.EMPTY
+
+
+@pytest.mark.skipif(not EDITORS.is_dir(), reason="no ../shared/corpus/editors")
+def test_ldtk_editor_saved_projects_round_trip(tmp_path: Path) -> None:
+    """LDtk's own sample projects: an edit written back changes that cell only, in every
+    level; autoLayerTiles and every other byte outside the intGridCsv numbers are kept."""
+    from paastar_cli.levels.writeback import editor_writer
+    from paastar_cli.repair import TileEdit
+
+    d = tmp_path / "ldtk"
+    shutil.copytree(EDITORS / "ldtk", d)
+    levels = [f"{d / 'Typical_2D_platformer_example.ldtk'}#{n}" for n in ("Your_typical_2D_platformer", "Top", "Bottom")]
+    levels += [str(p) for p in sorted((d / "SeparateLevelFiles").glob("*.ldtkl"))]
+    assert len(levels) >= 5
+    for name in levels:
+        base = Path(name.split("#")[0])
+        before = load_level(name)
+        ys, xs = np.nonzero(before.tiles == Tile.EMPTY)
+        x, y = int(xs[len(xs) // 2]), int(ys[len(ys) // 2])
+        w = editor_writer(name)
+        assert w.can_write(Tile.SOLID) and w.can_write(Tile.EMPTY)
+        original = base.read_bytes()
+        data = w.write([TileEdit(x, y, "empty", "solid", Tile.SOLID)])
+        base.write_bytes(data)  # over the copy: a .ldtkl is a level only where its project lists it
+        try:
+            after = load_level(name)
+            assert sorted((int(c), int(r)) for r, c in np.argwhere(after.tiles != before.tiles)) == [(x, y)], name
+            assert (after.spawn, after.goal) == (before.spawn, before.goal)
+            a, b = json.loads(original), json.loads(data)
+            assert _without_csv(a) == _without_csv(b), name  # autoLayerTiles included
+            assert re.sub(rb"\d+", b"", original) == re.sub(rb"\d+", b"", data)  # only numbers changed
+        finally:
+            base.write_bytes(original)
+
+
+def _without_csv(node):
+    if isinstance(node, dict):
+        return {k: (None if k == "intGridCsv" else _without_csv(v)) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_without_csv(v) for v in node]
+    return node
+
+
+@pytest.mark.skipif(not EDITORS.is_dir(), reason="no ../shared/corpus/editors")
+def test_ldtk_separate_level_named_through_its_project_is_refused(cli, tmp_path: Path) -> None:
+    d = tmp_path / "ldtk"
+    shutil.copytree(EDITORS / "ldtk", d)
+    out = tmp_path / "out.ldtk"
+    r = cli("fix", f"{d / 'SeparateLevelFiles.ldtk'}#World_Level_1", "--write", out, "--fail-on", "unreachable")
+    lines = [ln for ln in r.output.splitlines() if ln.strip()]
+    assert r.exit_code == 2 and len(lines) == 1 and "is saved in its own file" in lines[0], r.output
+    assert not out.exists()
 
 
 def _broken_ogmo(tmp_path: Path) -> Path:
