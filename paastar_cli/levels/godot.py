@@ -561,6 +561,17 @@ class _Layer:
     cells: np.ndarray
     tile_set: _TileSet
     offset: tuple[float, float]  # pixels
+    data_line: int | None = None  # the line of a TileMapLayer's tile_map_data (None: TileMap or none)
+
+
+@dataclass
+class _Layout:
+    """How a scene's cells were placed on the grid (for writing edits back)."""
+
+    placed: list[tuple[_Layer, int, int]]  # layer, its offset in whole tiles
+    lo: tuple[int, int]  # the Godot cell that is grid cell (0, 0)
+    marks: list[tuple[int, int]]  # the markers' Godot cells
+    overrides: dict[tuple[int, ...], Tile]
 
 
 # --- the loader -----------------------------------------------------------------------------
@@ -593,6 +604,10 @@ def _node_path(sec: Section) -> tuple[str, str | None]:
 
 def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Level:
     """Load a Godot 4 scene (see the module docstring for the rules)."""
+    return _load(path, options)[0]
+
+
+def _load(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> tuple[Level, _Layout]:
     path = Path(path)
     label = str(path)
     scene = _parse_file(path, label)
@@ -653,7 +668,7 @@ def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Le
                 continue
             entry = sec.props.get("tile_map_data")
             cells = _tile_map_data(label, *entry) if entry else np.zeros((0, 6), dtype=np.int64)
-            layers.append(_Layer(name, npath, cells, tile_set_of(sec), positions[npath]))
+            layers.append(_Layer(name, npath, cells, tile_set_of(sec), positions[npath], entry[1] if entry else None))
         elif node_type == "TileMap":
             tmfmt = sec.get("format", 1)
             has_layers = [k for k in sec.props if re.fullmatch(r"layer_\d+/tile_data", k)]
@@ -774,4 +789,5 @@ def load_godot(path: str | Path, options: EditorOptions = DEFAULT_OPTIONS) -> Le
         marks.add(role, (mx - lo_x, my - lo_y), desc)
     spawn, goal, mark_warnings = marks.finish(grid, width, height)
     warnings.extend(mark_warnings)
-    return Level(tiles=grid, source=label, spawn=spawn, goal=goal, warnings=tuple(dict.fromkeys(warnings)))
+    level = Level(tiles=grid, source=label, spawn=spawn, goal=goal, warnings=tuple(dict.fromkeys(warnings)))
+    return level, _Layout(placed, (lo_x, lo_y), [c for _, c, _ in mark_cells], overrides)

@@ -27,7 +27,8 @@ single cell another layer decides) raises :class:`NotWritable`: one line saying 
   other byte kept (:class:`LdtkWriter`); ``autoLayerTiles`` are left for LDtk to rebuild
   from its rules (see the class). A level saved in a ``.ldtkl`` file is written by giving
   that file.
-* **Godot 4**: not written back yet (:class:`NotWritable`).
+* **Godot 4**: the collision ``TileMapLayer``'s ``tile_map_data`` string re-encoded with the
+  edited cells (:class:`GodotWriter`); one layer only, the box kept.
 """
 
 from __future__ import annotations
@@ -492,6 +493,101 @@ class LdtkWriter:
 _INT_GRID_CSV = re.compile(r'"intGridCsv"\s*:\s*\[')
 
 
+# Godot 4 ----------------------------------------------------------------------------------
+
+
+class GodotWriter:
+    """Edits of a Godot 4 scene's one collision ``TileMapLayer`` (the loader's choice: the
+    layer named by the configuration or ``collision``, else every layer with physics — only
+    one may be chosen). ``empty`` removes the cell from ``tile_map_data``; another class sets
+    the cell to the tile (source, atlas coordinates, alternative) the layer already uses most
+    for it, else the first tile of the TileSet that reads as it (its polygons, the ``hazard``
+    custom data, ``[godot] values`` for a whole source or atlas tile). Only the
+    ``PackedByteArray`` string of that layer changes (the cells kept in their order, a new
+    cell appended); every other byte of the scene is kept. Not written: a scene whose
+    collision comes from several layers, the older ``TileMap`` node, scene format 3 (bytes
+    as a list), and an edit that would move the map's box (Godot's grid is the box around
+    its tiles: removing an edge's last tile would shift every cell)."""
+
+    def __init__(self, path: Path, options: Any) -> None:
+        from . import godot as G
+
+        self.path, self.label = path, str(path)
+        level, layout = G._load(path, options)
+        self.text = path.read_bytes().decode("utf-8")
+        if len(layout.placed) != 1:
+            names = ", ".join(repr(ly.name) for ly, _, _ in layout.placed)
+            raise NotWritable(f"{path}: paastar fix writes one collision TileMapLayer; collision here comes from {names} "
+                              "(name one 'collision', or set [godot] layer)")
+        layer, dx, dy = layout.placed[0]
+        if layer.data_line is None:
+            raise NotWritable(f"{path}: layer {layer.name!r} is an older TileMap layer or has no tile_map_data; "
+                              "paastar fix writes TileMapLayer nodes' tile_map_data")
+        line = self.text.splitlines(keepends=True)[layer.data_line - 1]
+        m = re.search(r'PackedByteArray\("([A-Za-z0-9+/=]*)"\)', line)
+        if m is None:
+            raise NotWritable(f"{path}:{layer.data_line}: tile_map_data is not a base64 PackedByteArray (scene format 4); not written")
+        start = sum(len(x) for x in self.text.splitlines(keepends=True)[: layer.data_line - 1])
+        self.span = (start + m.start(1), start + m.end(1))
+        self.layer, self.shift = layer, (layout.lo[0] - dx, layout.lo[1] - dy)
+        self.layout, self.size = layout, (level.width, level.height)
+        ts = layer.tile_set
+
+        def class_of(key: tuple[int, int, int, int]) -> int | None:
+            src, ax, ay, _ = key
+            if src in ts.scene_sources:
+                return None
+            forced = layout.overrides.get((src, ax, ay), layout.overrides.get((src,)))
+            if forced is not None:
+                return int(forced)
+            if src not in ts.sources:
+                return None
+            return int(ts.classify(*key))
+
+        self.key_for: dict[int, tuple[int, int, int, int] | None] = {int(Tile.EMPTY): None}
+        used = Counter(tuple(int(v) for v in row) for row in layer.cells[:, 2:].tolist())
+        for key, _ in sorted(used.items(), key=lambda kv: (-kv[1], kv[0])):
+            c = class_of(key)  # type: ignore[arg-type]
+            if c is not None and c != int(Tile.EMPTY):
+                self.key_for.setdefault(c, key)  # type: ignore[arg-type]
+        for key in sorted(set(ts.polygons) | set(ts.hazards)):
+            c = class_of(key)
+            if c is not None and c != int(Tile.EMPTY):
+                self.key_for.setdefault(c, key)
+
+    def can_write(self, tile: Tile) -> bool:
+        """Whether some tile of the layer's TileSet reads as ``tile``."""
+        return int(tile) in self.key_for
+
+    def write(self, edits: Sequence[Edit]) -> bytes:
+        """The scene's text with the layer's ``tile_map_data`` cells at the edits set."""
+        import struct
+
+        cells = {(int(r[0]), int(r[1])): tuple(int(v) for v in r[2:]) for r in self.layer.cells.tolist()}
+        for e in edits:
+            if not self.can_write(e.tile):
+                raise NotWritable(f"{self.label}: no tile of the layer's TileSet reads as {CLASS_NAMES[Tile(e.tile)]}")
+            at = (e.x + self.shift[0], e.y + self.shift[1])
+            key = self.key_for[int(e.tile)]
+            if key is None:
+                cells.pop(at, None)
+            else:
+                cells[at] = key
+        dx, dy = self.layout.lo[0] - self.shift[0], self.layout.lo[1] - self.shift[1]
+        xs = [x + dx for x, _ in cells] + [m[0] for m in self.layout.marks]
+        ys = [y + dy for _, y in cells] + [m[1] for m in self.layout.marks]
+        box = (min(xs, default=0), min(ys, default=0), max(xs, default=-1) - min(xs, default=0) + 1,
+               max(ys, default=-1) - min(ys, default=0) + 1)
+        if box != (*self.layout.lo, *self.size):
+            raise NotWritable(f"{self.label}: the edits would change the map's box (Godot's grid is the box around its "
+                              "tiles; removing an edge's last tile shifts every cell); apply them in the editor")
+        raw = bytearray(struct.pack("<H", 0))
+        for (x, y), (src, ax, ay, alt) in cells.items():  # dict order: old cells in place, new ones last
+            raw += struct.pack("<hhHHHH", x, y, src, ax, ay, alt)
+        a, b = self.span
+        return (self.text[:a] + base64.b64encode(bytes(raw)).decode("ascii") + self.text[b:]).encode("utf-8")
+
+
 # Choosing a writer --------------------------------------------------------------------------
 
 
@@ -529,8 +625,8 @@ def editor_writer(path: Path, editors: Any = None) -> Writer:
         from .editor import DEFAULT_OPTIONS
 
         return LdtkWriter(base, ident, (editors or {}).get("ldtk", DEFAULT_OPTIONS))
-    names = {"godot": "Godot 4"}
-    if fmt is not None:
-        raise NotWritable(f"{path}: paastar fix does not write {names[fmt]} levels yet; apply the suggested edits "
-                          "(check --suggest) in the editor")
+    if fmt == "godot":
+        from .editor import DEFAULT_OPTIONS
+
+        return GodotWriter(base, (editors or {}).get("godot", DEFAULT_OPTIONS))
     raise NotWritable(f"{path}: paastar fix cannot write this kind of level")

@@ -1,4 +1,4 @@
-"""``paastar fix`` writes Tiled maps, Ogmo and LDtk levels back in their own format (paastar_cli/levels/writeback.py):
+"""``paastar fix`` writes Tiled maps, Ogmo, LDtk and Godot 4 levels back in their own format (paastar_cli/levels/writeback.py):
 the written map loads with exactly the suggested edits, and everything else is kept (TMX
 byte for byte outside the edited numbers; TMJ as the same JSON). Formats whose tile mapping
 is not inverted are one error line, exit 2, and nothing is written."""
@@ -145,28 +145,103 @@ def test_a_map_without_a_collision_layer_is_not_written(cli, tmp_path: Path) -> 
         TiledWriter(renamed)
 
 
-def test_godot_levels_are_refused_in_one_line(cli, tmp_path: Path) -> None:
-    level = ROOT / "examples" / "godot" / "levels" / "level.tscn"
-    out = tmp_path / "out.tscn"
-    r = cli.expect(2, "fix", level, "--write", out)
-    lines = [ln for ln in r.output.splitlines() if ln.strip()]
-    assert len(lines) == 1 and "does not write Godot 4 levels yet" in lines[0], r.output
-    assert "Traceback" not in r.output and not out.exists()
+# Godot 4 ------------------------------------------------------------------------------------
+
+GODOT = ROOT / "examples" / "godot"
+
+
+def _cells_of(scene: Path) -> dict[tuple[int, int], tuple[int, ...]]:
+    m = re.search(r'tile_map_data = PackedByteArray\("([^"]*)"\)', scene.read_text())
+    assert m
+    raw = base64.b64decode(m.group(1))
+    assert raw[:2] == b"\0\0"
+    cells = np.frombuffer(raw, dtype="<i2", offset=2).reshape(-1, 6)
+    return {(int(c[0]), int(c[1])): tuple(int(v) & 0xFFFF for v in c[2:]) for c in cells}
+
+
+def _broken_godot(tmp_path: Path) -> Path:
+    """The example scene with its one-way platform (13..14, 6) taken out of tile_map_data
+    by hand (the goal's block is then 6 cells up, a jump reaches 4)."""
+    d = tmp_path / "godot"
+    shutil.copytree(GODOT, d)
+    scene = d / "levels" / "level.tscn"
+    text = scene.read_text()
+    m = re.search(r'tile_map_data = PackedByteArray\("([^"]*)"\)', text)
+    assert m
+    raw = base64.b64decode(m.group(1))
+    rows = [raw[2 + i : 14 + i] for i in range(0, len(raw) - 2, 12)]
+    # Grid (13, 6) and (14, 6) are Godot cells (11, 2) and (12, 2): the box starts at (-2, -4).
+    keep = [r for r in rows if np.frombuffer(r[:4], dtype="<i2").tolist() not in ([11, 2], [12, 2])]
+    assert len(keep) == len(rows) - 2
+    broken = scene.with_name("broken.tscn")
+    broken.write_text(text[: m.start(1)] + base64.b64encode(raw[:2] + b"".join(keep)).decode() + text[m.end(1):])
+    return broken
+
+
+def test_godot_fix_changes_only_the_layers_tile_map_data(cli, tmp_path: Path) -> None:
+    broken = _broken_godot(tmp_path)
+    original = broken.read_bytes()
+    cli.expect(1, "check", broken)
+    out = broken.with_name("fixed.tscn")
+    r = cli("fix", broken, "--write", out)
+    changed = _fixed(cli, broken, out)
+    assert changed == _edits_in(r.stdout)
+    data = re.compile(r'PackedByteArray\("[^"]*"\)')
+    assert data.split(broken.read_text()) == data.split(out.read_text())  # every other byte kept
+    old, new = _cells_of(broken), _cells_of(out)
+    assert list(new)[: len(old)] == list(old)  # the old cells in their order, new ones appended
+    diff = {k for k in set(old) | set(new) if old.get(k) != new.get(k)}
+    assert sorted((x + 2, y + 4) for x, y in diff) == changed
+    assert all(new[(x - 2, y - 4)] == (0, 0, 0, 0) for x, y in changed)  # the layer's solid tile
+    assert broken.read_bytes() == original
+
+
+def test_godot_writer_keeps_the_box_and_refuses_what_it_cannot_write(tmp_path: Path) -> None:
+    from paastar_cli.levels.writeback import GodotWriter, editor_writer
+    from paastar_cli.repair import TileEdit
+
+    scene = _broken_godot(tmp_path)
+    w = editor_writer(scene)
+    assert isinstance(w, GodotWriter)
+    assert w.write([]) == scene.read_bytes()  # nothing edited: the same bytes
+    # tileset.tres: atlas (0, 0) solid, (1, 0) one-way; no hazard or ladder tile.
+    assert w.key_for == {int(Tile.EMPTY): None, int(Tile.SOLID): (0, 0, 0, 0), int(Tile.ONE_WAY): (0, 1, 0, 0)}
+    assert not w.can_write(Tile.HAZARD)
+    out = scene.with_name("edited.tscn")
+    out.write_bytes(w.write([TileEdit(13, 6, "empty", "one-way", Tile.ONE_WAY), TileEdit(9, 8, "solid", "empty", Tile.EMPTY)]))
+    before, after = load_level(scene), load_level(out)
+    assert sorted((int(x), int(y)) for y, x in np.argwhere(before.tiles != after.tiles)) == [(9, 8), (13, 6)]
+    assert after.tiles[6, 13] == Tile.ONE_WAY and after.tiles[8, 9] == Tile.EMPTY
+    # Clearing the whole left wall would shift every cell one column: refused.
+    with pytest.raises(NotWritable, match="change the map's box"):
+        w.write([TileEdit(0, y, "solid", "empty", Tile.EMPTY) for y in range(11)])
+
+
+@pytest.mark.skipif(not EDITORS.is_dir(), reason="no ../shared/corpus/editors")
+def test_godot_editor_saved_scene_round_trips(tmp_path: Path) -> None:
+    """Godot's own saved platformer scene: an edit written back changes that cell only."""
+    from paastar_cli.levels.writeback import editor_writer
+    from paastar_cli.repair import TileEdit
+
+    d = tmp_path / "godot"
+    shutil.copytree(EDITORS / "godot-platformer", d)
+    scene = d / "level" / "level.tscn"
+    before = load_level(scene)
+    w = editor_writer(scene)
+    assert w.write([]) == scene.read_bytes()
+    ys, xs = np.nonzero(before.tiles == Tile.EMPTY)
+    spots = [(int(xs[i]), int(ys[i])) for i in (len(xs) // 3, len(xs) // 2)]
+    out = scene.with_name("edited.tscn")
+    out.write_bytes(w.write([TileEdit(x, y, "empty", "solid", Tile.SOLID) for x, y in spots]))
+    after = load_level(out)
+    assert sorted((int(c), int(r)) for r, c in np.argwhere(after.tiles != before.tiles)) == sorted(spots)
+    assert (after.spawn, after.goal) == (before.spawn, before.goal)
 
 
 def _first_level(project: Path) -> str:
     from paastar_cli.levels import world_members
 
     return world_members(project)[0]
-
-
-@pytest.mark.skipif(not EDITORS.is_dir(), reason="no ../shared/corpus/editors")
-def test_editor_saved_godot_level_is_refused_in_one_line(cli, tmp_path: Path) -> None:
-    level = EDITORS / "godot-platformer" / "level" / "level.tscn"
-    out = tmp_path / "out.tscn"
-    r = cli("fix", level, "--write", out)
-    assert r.exit_code == 2 and "does not write Godot 4 levels yet" in r.output, r.output
-    assert not out.exists()
 
 
 # LDtk ---------------------------------------------------------------------------------------
