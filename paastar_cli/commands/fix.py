@@ -17,7 +17,7 @@ from .common import MODEL_OPTIONS, echo_warnings, fail, options_of, shared_optio
 
 @options_of(check, MODEL_OPTIONS)
 def fix(
-    level_file: Annotated[Path, typer.Argument(metavar="LEVEL", help="A text, PNG, Tiled, Ogmo or LDtk level (written back in its own format).", show_default=False)],
+    level_file: Annotated[Path, typer.Argument(metavar="LEVEL", help="A text, PNG, Tiled, Ogmo, LDtk or Godot 4 level (written back in its own format).", show_default=False)],
     write: Annotated[
         Path | None, typer.Option("--write", "-o", help="Write the repaired level here (never over LEVEL).")
     ] = None,

@@ -217,6 +217,23 @@ def test_godot_writer_keeps_the_box_and_refuses_what_it_cannot_write(tmp_path: P
         w.write([TileEdit(0, y, "solid", "empty", Tile.EMPTY) for y in range(11)])
 
 
+def test_godot_scene_with_two_collision_layers_is_refused_in_one_line(cli, tmp_path: Path) -> None:
+    """Collision from two unnamed layers: which one an edit belongs to is ambiguous."""
+    scene = _broken_godot(tmp_path)
+    text = scene.read_text()
+    m = re.search(r'\[node name="Collision" type="TileMapLayer"[^\n]*\n(?:[^\[\n][^\n]*\n)*', text)
+    assert m
+    layer = m.group(0)
+    two = text.replace(layer, layer.replace('"Collision"', '"Ground"') + "\n" + layer.replace('"Collision"', '"Walls"'), 1)
+    scene.write_text(two)
+    cli.expect(1, "check", scene)  # it loads: collision from both layers
+    out = scene.with_name("out.tscn")
+    r = cli.expect(2, "fix", scene, "--write", out)
+    lines = [ln for ln in r.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "paastar fix writes one collision TileMapLayer" in lines[0], r.output
+    assert "Traceback" not in r.output and not out.exists()
+
+
 @pytest.mark.skipif(not EDITORS.is_dir(), reason="no ../shared/corpus/editors")
 def test_godot_editor_saved_scene_round_trips(tmp_path: Path) -> None:
     """Godot's own saved platformer scene: an edit written back changes that cell only."""
