@@ -23,7 +23,12 @@ single cell another layer decides) raises :class:`NotWritable`: one line saying 
   layer's hazard, ladder or one-way tile outranks the class asked for.
 * **Ogmo Editor 3**: the collision layer's values at the edited cells (:class:`OgmoWriter`);
   the level is written back as the same JSON, keys in the same order, indented as it was.
-* **LDtk, Godot 4**: not written back yet (:class:`NotWritable`).
+* **LDtk**: the collision IntGrid layer's ``intGridCsv`` numbers at the edited cells, every
+  other byte kept (:class:`LdtkWriter`); ``autoLayerTiles`` are left for LDtk to rebuild
+  from its rules (see the class). A level saved in a ``.ldtkl`` file is written by giving
+  that file.
+* **Godot 4**: the collision ``TileMapLayer``'s ``tile_map_data`` string re-encoded with the
+  edited cells (:class:`GodotWriter`); one layer only, the box kept.
 """
 
 from __future__ import annotations
@@ -357,6 +362,232 @@ def _json_like(text: str, doc: Any) -> str:
     return out + ("\n" if text.endswith("\n") else "")
 
 
+# LDtk -------------------------------------------------------------------------------------
+
+
+class LdtkWriter:
+    """Edits of one LDtk level's collision IntGrid layer (the loader's choice: the IntGrid
+    layer named by the configuration or ``collision``, else the first IntGrid layer).
+
+    ``empty`` writes 0; another class the IntGrid value the layer already uses most for it,
+    else the first value of the layer's definition (``defs.layers[].intGridValues``) that
+    reads as it (identifier or configuration ``values``). Only the edited numbers of that
+    layer's ``intGridCsv`` change: every other byte of the file is kept. A level saved in
+    its own ``.ldtkl`` file is written by giving that file (the project's file does not hold
+    its tiles).
+
+    Auto-layer tiles (``autoLayerTiles`` of the IntGrid layer and of AutoLayers built from
+    it) are LDtk's rendering of the IntGrid through the project's rules; paastar does not
+    run those rules, so they are left as they were. LDtk re-runs a layer's rules when its
+    IntGrid is edited in the editor; until the level is opened and re-saved in LDtk, a game
+    that draws ``autoLayerTiles`` shows the old tiles at the edited cells while its
+    collision (``intGridCsv``) is the repaired one."""
+
+    def __init__(self, path: Path, ident: str | None, options: Any) -> None:
+        from . import ldtk as L
+        from .editor import as_dict, as_list, read_json, resolve_class
+
+        label = f"{path}#{ident}" if ident else str(path)
+        self.path = path
+        if path.suffix.lower() == ".ldtkl":
+            project, own = L.project_of(path)
+            if ident not in (None, own):
+                raise NotWritable(f"{path}: this level file holds {own!r}, not {ident!r}")
+            pdata = L._project(project)
+            self.text = path.read_bytes().decode("utf-8")
+            doc = read_json(path, label)
+            level = doc
+        else:
+            pdata = L._project(path)
+            levels = L._levels(str(path), pdata)
+            if ident is None:
+                if len(levels) > 1:
+                    raise NotWritable(f"{path}: the project has {len(levels)} levels; name one as {path}#{levels[0]['identifier']}")
+                level = levels[0]
+            else:
+                found = [lv for lv in levels if lv["identifier"] == ident]
+                if not found:
+                    raise NotWritable(f"{path}: no level {ident!r} in the project")
+                level = found[0]
+            if level.get("layerInstances") is None:
+                rel = level.get("externalRelPath")
+                raise NotWritable(
+                    f"{label}: the level is saved in its own file {rel!r}; give that file to paastar fix "
+                    f"(paastar fix {path.parent / str(rel)} --write OUT)"
+                )
+            self.text = path.read_bytes().decode("utf-8")
+            doc = pdata
+        grids = [li for li in as_list(level.get("layerInstances")) if isinstance(li, dict) and li.get("__type") == "IntGrid"]
+        if not grids:
+            raise NotWritable(f"{label}: no IntGrid layer to write")
+        wanted = (options.layer or L.DEFAULT_LAYER).strip().lower()
+        named = [li for li in grids if str(li.get("__identifier", "")).strip().lower() == wanted]
+        layer = named[0] if named else grids[0]
+        self.layer, self.label = layer, label
+        self.w = int(layer["__cWid"])
+        # The layer's place among the file's ``intGridCsv`` arrays, in text order (a JSON
+        # object's keys load in the file's order, so a walk of the document meets them so).
+        holders: list[dict] = []
+
+        def walk(node: Any) -> None:
+            if isinstance(node, dict):
+                if "intGridCsv" in node:
+                    holders.append(node)
+                for v in node.values():
+                    walk(v)
+            elif isinstance(node, list):
+                for v in node:
+                    walk(v)
+
+        walk(doc)
+        self.index = next(i for i, h in enumerate(holders) if h is layer)
+        self.csv = list(layer["intGridCsv"])
+        defs = as_dict(pdata.get("defs"))
+        layer_defs = [d for d in as_list(defs.get("layers")) if isinstance(d, dict)]
+        layer_def = next((d for d in layer_defs if d.get("uid") == layer.get("layerDefUid")), None)
+        if layer_def is None:
+            layer_def = next((d for d in layer_defs if d.get("identifier") == layer.get("__identifier")), None)
+        classes = L._int_grid_classes(label, layer_def, options, {})
+
+        def class_of(value: int) -> int:
+            if value in classes:
+                return int(classes[value])
+            chosen = options.value_class(str(value))
+            return int(resolve_class(chosen, f"{label}: values")[0]) if chosen else int(Tile.SOLID)
+
+        self.value_for: dict[int, int] = {int(Tile.EMPTY): 0}
+        used = Counter(v for v in self.csv if v)
+        for value, _ in sorted(used.items(), key=lambda kv: (-kv[1], kv[0])):
+            self.value_for.setdefault(class_of(value), value)
+        for value in sorted(classes):  # values the definition names, in value order
+            if value > 0:
+                self.value_for.setdefault(class_of(value), value)
+
+    def can_write(self, tile: Tile) -> bool:
+        """Whether some IntGrid value of the layer reads as ``tile``."""
+        return int(tile) in self.value_for
+
+    def write(self, edits: Sequence[Edit]) -> bytes:
+        """The file's text with the layer's ``intGridCsv`` numbers at the edited cells set."""
+        flat: dict[int, int] = {}
+        for e in edits:
+            if not self.can_write(e.tile):
+                raise NotWritable(f"{self.label}: no IntGrid value of the layer reads as {CLASS_NAMES[Tile(e.tile)]}")
+            flat[e.y * self.w + e.x] = self.value_for[int(e.tile)]
+        arrays = list(_INT_GRID_CSV.finditer(self.text))
+        if len(arrays) <= self.index:
+            raise NotWritable(f"{self.label}: the layer's intGridCsv was not found in the file's text")
+        m = arrays[self.index]
+        body_start = m.end()
+        body_end = self.text.index("]", body_start)
+        body = self.text[body_start:body_end]
+        pieces, last = [], 0
+        for i, num in enumerate(_NUMBER.finditer(body)):
+            if i in flat:
+                pieces += [body[last:num.start()], str(flat[i])]
+                last = num.end()
+        new_body = "".join(pieces) + body[last:]
+        return (self.text[:body_start] + new_body + self.text[body_end:]).encode("utf-8")
+
+
+_INT_GRID_CSV = re.compile(r'"intGridCsv"\s*:\s*\[')
+
+
+# Godot 4 ----------------------------------------------------------------------------------
+
+
+class GodotWriter:
+    """Edits of a Godot 4 scene's one collision ``TileMapLayer`` (the loader's choice: the
+    layer named by the configuration or ``collision``, else every layer with physics — only
+    one may be chosen). ``empty`` removes the cell from ``tile_map_data``; another class sets
+    the cell to the tile (source, atlas coordinates, alternative) the layer already uses most
+    for it, else the first tile of the TileSet that reads as it (its polygons, the ``hazard``
+    custom data, ``[godot] values`` for a whole source or atlas tile). Only the
+    ``PackedByteArray`` string of that layer changes (the cells kept in their order, a new
+    cell appended); every other byte of the scene is kept. Not written: a scene whose
+    collision comes from several layers, the older ``TileMap`` node, scene format 3 (bytes
+    as a list), and an edit that would move the map's box (Godot's grid is the box around
+    its tiles: removing an edge's last tile would shift every cell)."""
+
+    def __init__(self, path: Path, options: Any) -> None:
+        from . import godot as G
+
+        self.path, self.label = path, str(path)
+        level, layout = G._load(path, options)
+        self.text = path.read_bytes().decode("utf-8")
+        if len(layout.placed) != 1:
+            names = ", ".join(repr(ly.name) for ly, _, _ in layout.placed)
+            raise NotWritable(f"{path}: paastar fix writes one collision TileMapLayer; collision here comes from {names} "
+                              "(name one 'collision', or set [godot] layer)")
+        layer, dx, dy = layout.placed[0]
+        if layer.data_line is None:
+            raise NotWritable(f"{path}: layer {layer.name!r} is an older TileMap layer or has no tile_map_data; "
+                              "paastar fix writes TileMapLayer nodes' tile_map_data")
+        line = self.text.splitlines(keepends=True)[layer.data_line - 1]
+        m = re.search(r'PackedByteArray\("([A-Za-z0-9+/=]*)"\)', line)
+        if m is None:
+            raise NotWritable(f"{path}:{layer.data_line}: tile_map_data is not a base64 PackedByteArray (scene format 4); not written")
+        start = sum(len(x) for x in self.text.splitlines(keepends=True)[: layer.data_line - 1])
+        self.span = (start + m.start(1), start + m.end(1))
+        self.layer, self.shift = layer, (layout.lo[0] - dx, layout.lo[1] - dy)
+        self.layout, self.size = layout, (level.width, level.height)
+        ts = layer.tile_set
+
+        def class_of(key: tuple[int, int, int, int]) -> int | None:
+            src, ax, ay, _ = key
+            if src in ts.scene_sources:
+                return None
+            forced = layout.overrides.get((src, ax, ay), layout.overrides.get((src,)))
+            if forced is not None:
+                return int(forced)
+            if src not in ts.sources:
+                return None
+            return int(ts.classify(*key))
+
+        self.key_for: dict[int, tuple[int, int, int, int] | None] = {int(Tile.EMPTY): None}
+        used = Counter(tuple(int(v) for v in row) for row in layer.cells[:, 2:].tolist())
+        for key, _ in sorted(used.items(), key=lambda kv: (-kv[1], kv[0])):
+            c = class_of(key)  # type: ignore[arg-type]
+            if c is not None and c != int(Tile.EMPTY):
+                self.key_for.setdefault(c, key)  # type: ignore[arg-type]
+        for key in sorted(set(ts.polygons) | set(ts.hazards)):
+            c = class_of(key)
+            if c is not None and c != int(Tile.EMPTY):
+                self.key_for.setdefault(c, key)
+
+    def can_write(self, tile: Tile) -> bool:
+        """Whether some tile of the layer's TileSet reads as ``tile``."""
+        return int(tile) in self.key_for
+
+    def write(self, edits: Sequence[Edit]) -> bytes:
+        """The scene's text with the layer's ``tile_map_data`` cells at the edits set."""
+        import struct
+
+        cells = {(int(r[0]), int(r[1])): tuple(int(v) for v in r[2:]) for r in self.layer.cells.tolist()}
+        for e in edits:
+            if not self.can_write(e.tile):
+                raise NotWritable(f"{self.label}: no tile of the layer's TileSet reads as {CLASS_NAMES[Tile(e.tile)]}")
+            at = (e.x + self.shift[0], e.y + self.shift[1])
+            key = self.key_for[int(e.tile)]
+            if key is None:
+                cells.pop(at, None)
+            else:
+                cells[at] = key
+        dx, dy = self.layout.lo[0] - self.shift[0], self.layout.lo[1] - self.shift[1]
+        xs = [x + dx for x, _ in cells] + [m[0] for m in self.layout.marks]
+        ys = [y + dy for _, y in cells] + [m[1] for m in self.layout.marks]
+        box = (min(xs, default=0), min(ys, default=0), max(xs, default=-1) - min(xs, default=0) + 1,
+               max(ys, default=-1) - min(ys, default=0) + 1)
+        if box != (*self.layout.lo, *self.size):
+            raise NotWritable(f"{self.label}: the edits would change the map's box (Godot's grid is the box around its "
+                              "tiles; removing an edge's last tile shifts every cell); apply them in the editor")
+        raw = bytearray(struct.pack("<H", 0))
+        for (x, y), (src, ax, ay, alt) in cells.items():  # dict order: old cells in place, new ones last
+            raw += struct.pack("<hhHHHH", x, y, src, ax, ay, alt)
+        a, b = self.span
+        return (self.text[:a] + base64.b64encode(bytes(raw)).decode("ascii") + self.text[b:]).encode("utf-8")
+
+
 # Choosing a writer --------------------------------------------------------------------------
 
 
@@ -381,7 +612,7 @@ def editor_writer(path: Path, editors: Any = None) -> Writer:
     (``editors``: format name -> :class:`~paastar_cli.levels.editor.EditorOptions`)."""
     from . import EDITOR_SUFFIXES, _json_kind, split_level_name
 
-    base, _ = split_level_name(path)
+    base, ident = split_level_name(path)
     suffix = base.suffix.lower()
     if suffix in (".tmx", ".tmj") or (suffix == ".json" and _json_kind(base) == "tiled"):
         return TiledWriter(base)
@@ -390,8 +621,12 @@ def editor_writer(path: Path, editors: Any = None) -> Writer:
         from .editor import DEFAULT_OPTIONS
 
         return OgmoWriter(base, (editors or {}).get("ogmo", DEFAULT_OPTIONS))
-    names = {"ldtk": "LDtk", "godot": "Godot 4"}
-    if fmt is not None:
-        raise NotWritable(f"{path}: paastar fix does not write {names[fmt]} levels yet; apply the suggested edits "
-                          "(check --suggest) in the editor")
+    if fmt == "ldtk":
+        from .editor import DEFAULT_OPTIONS
+
+        return LdtkWriter(base, ident, (editors or {}).get("ldtk", DEFAULT_OPTIONS))
+    if fmt == "godot":
+        from .editor import DEFAULT_OPTIONS
+
+        return GodotWriter(base, (editors or {}).get("godot", DEFAULT_OPTIONS))
     raise NotWritable(f"{path}: paastar fix cannot write this kind of level")
