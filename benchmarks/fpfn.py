@@ -36,7 +36,7 @@ floor. Factor 1.
 
 ``--moves``: one suite run per move of issue 11, each on the generated levels changed to
 use it (``MOVES``: ladders planted on floors, springs in floors, one-way platforms to drop
-through, the map wrapped sideways), with the move on in PAA* (``make_problem``), in the
+through, the map wrapped sideways; air jumps and wall kicks on the plain levels), with the move on in PAA* (``make_problem``), in the
 simulator and in the ground truth; the base physics is ``--mechanic``'s.
 """
 
@@ -72,6 +72,7 @@ from paastar_cli.search.problem import Problem
 from paastar_cli.search.state import FALLING, GROUNDED, JUMPING
 from paastar_cli.sim.controller import Air, plan, verify_path
 from paastar_cli.sim.groundtruth import GroundTruth, GTLadder, ledge_cells
+from paastar_cli.sim.launch import launches_of
 from paastar_cli.sim.simulator import DEFAULT_DT, sim_moves_of
 from paastar_cli.sim.world import subdivide
 
@@ -146,6 +147,8 @@ MOVES = {
     "drop-through": (one_ways, {"drop_through": True}, "none"),
     "springs": (plant_springs, {"spring_height": 2.0}, "none"),
     "wrap": (None, {}, "horizontal"),
+    "air-jumps": (None, {"air_jumps": 1}, "none"),  # a double jump at the jump's height
+    "wall-jump": (None, {"wall_jump": True}, "none"),  # kicks off the levels' own walls
 }
 
 
@@ -320,6 +323,7 @@ def run_level(args):
             for mode, ch in (("paper", PAPER), ("exact", exact_chains()))
         }
     sim_moves = sim_moves_of(problems["exact"])
+    sim_launches = launches_of(problems["exact"])
     gt_wrap = "none" if move is None else moves_of(move, H)[1]
     said = {}
     timing = {}
@@ -353,6 +357,7 @@ def run_level(args):
                     bottom=bottom,
                     dt=dt,
                     moves=sim_moves,
+                    launches=sim_launches,
                     wrap=gt_wrap,
                 )
             # the truth's cells: the level's own (with the sky rows of an open top), also on

@@ -63,6 +63,20 @@ Both readings are reported; they differ materially (see docs/verification.md).
   column, overlaps one (``up`` may be held at any step). Releases are tried at whole-cell
   heights only — every release the model can claim — so on ladders the truth is exhaustive
   for false positives, and its false negatives are a lower bound.
+* air jumps (``launches.air_jumps``, :mod:`paastar_cli.sim.launch`) — at every airborne step
+  after the coyote window (from the second step after a jump press, the press released in
+  between) while jumps are left, a new branch from the whole x set at ``air_jump_speed``,
+  picking its side again under ``no-reverse``; the count travels through bonks and comes back
+  on landing (a new node) and on a spring's bounce. It is tried at a wall too, where the
+  simulator would kick instead: a superset there;
+* wall kicks (``launches.wall_jump``) — at every airborne step, from each end of the x set
+  whose box is flush with a solid column beside it (``launch.wall_side``): a branch away from
+  the wall at ``kick_speed``, its first x-move exactly the kick's speed, then up to the kick's
+  horizontal speed (ballistic: kept). Kicks off one wall whose heights are within
+  :data:`KICK_QUANTUM` of one already tried are not tried again (else kicks up a shaft
+  chain without end), so here the truth is a lower bound (a false positive it reports may be
+  a kick it skipped: replay it). The wall *slide* (``slide_speed``) is not in the truth
+  yet: its FP/FN rows are measured without it.
 """
 
 from __future__ import annotations
@@ -74,6 +88,7 @@ from typing import Any
 
 from ..levels.model import Level
 from ..physics import PhysicsProfile
+from .launch import SimLaunches, wall_side
 from .moves import SimMoves, spring_speed
 from .simulator import DEFAULT_DT, SimState, Simulator, fall_step
 from .world import EPS, ONE_WAY, SUPPORTED, World
@@ -83,7 +98,8 @@ READINGS = ("strict", "lenient")
 RUN_UP_PART = 0.25  # run_acceleration: take-off intervals are cut in parts this long (cells)
 AIR_CONTROL = ("no-reverse", "free", "ballistic")
 _FROM_PROFILE = {"steer": "no-reverse", "full": "free", "none": "ballistic"}
-BALLISTIC_TRUTH = 16  # air_control "none": take-off speed fractions k / 16 tried
+BALLISTIC_TRUTH = 16
+KICK_QUANTUM = 1 / 32  # cells: wall kicks from the same wall closer in height count as one  # air_control "none": take-off speed fractions k / 16 tried
 
 
 @dataclass(frozen=True)
@@ -123,6 +139,7 @@ class GroundTruth:
     air_control: str | None = None  # None: from the profile's air_control
     moves: SimMoves = field(default_factory=SimMoves)  # climb speed, spring height, drop-through
     wrap: str = "none"  # none | horizontal | vertical | both
+    launches: SimLaunches = field(default_factory=SimLaunches)  # air jumps, wall kicks
     platforms: list[GTPlatform] = field(init=False)
     edges: dict[str, dict[int, set[int]]] = field(init=False, default_factory=dict)
     stats: dict = field(init=False, default_factory=dict)
@@ -138,7 +155,7 @@ class GroundTruth:
             wrap_x=self.wrap in ("horizontal", "both"),
             wrap_y=self.wrap in ("vertical", "both"),
         )
-        self.sim = Simulator(self.world, self.physics, self.agent, self.dt, self.moves)
+        self.sim = Simulator(self.world, self.physics, self.agent, self.dt, self.moves, launches=self.launches)
         self.platforms = self._find_platforms()
         self._by_row: dict[int, list[GTPlatform]] = {}
         for p in self.platforms:
@@ -465,7 +482,6 @@ class GroundTruth:
         _sim, g, dt = self.sim, self.physics.gravity, self.dt
         vmax = self.physics.max_fall_speed
         step = min(self.physics.run_speed, cap) * dt  # run_acceleration: the take-off speed
-        shift = 0.0 if frac is None else step * frac
         pit = self.world.bottom == "pit" and not self.world.wrap_y
         height = self.world.height
         deepest = base + 3 * height if self.world.wrap_y else math.inf
@@ -473,30 +489,42 @@ class GroundTruth:
         # coyote time: a walk-off may still jump at the start of any step within the window
         # (the simulator's rule), each take-off speed a branch of its own
         window = self.physics.coyote_time if walked else 0.0
-        todo = [(base, v, d, _normalise(list(intervals)), drop_row, window)]
-        launched: dict[tuple[float, int, str], list[tuple[float, float]]] = {}
+        ln = self.launches
+        # a branch: (start height, start speed, air direction, x set, drop row, coyote
+        # window, air jumps used, x step per step, ballistic fraction, forced first x-move,
+        # first step a fresh jump press may come at)
+        first_press = 2 if v < 0 else 1  # a take-off's press must be released for a step
+        todo = [(base, v, d, _normalise(list(intervals)), drop_row, window, 0, step, frac, 0.0, first_press)]
+        launched: dict[tuple, list[tuple[float, float]]] = {}
         while todo:
-            b, v0, dd, ivs, through, coyote = todo.pop()
+            b, v0, dd, ivs, through, coyote, used, bstep, bfrac, forced, press_at = todo.pop()
+            bshift = 0.0 if bfrac is None else bstep * bfrac
             self.stats["branches"] += 1
             k = 0
             y = b
             vy = v0
             while ivs:
-                if coyote > 0 and k * dt <= coyote + 1e-9:
+                in_coyote = coyote > 0 and k * dt <= coyote + 1e-9
+                if in_coyote:
                     for vj in self.jump_speeds():
-                        todo.append((y, -vj, dd, list(ivs), None, 0.0))
+                        todo.append((y, -vj, dd, list(ivs), None, 0.0, used, bstep, bfrac, 0.0, 2))
+                elif ln.any and k >= press_at:
+                    self._launches(y, dd, ivs, used, bstep, bfrac, step, launched, todo)
                 # x-move at the current height: each interval widens toward dd, cut by walls
                 nxt = []
                 for lo, hi in ivs:
-                    if frac is not None:  # ballistic: the whole set moves (walls stop ends)
-                        if shift:
-                            lo = self._probe_x(lo, y, shift * dd)
-                            hi = self._probe_x(hi, y, shift * dd)
+                    if k == 0 and forced:  # a kick's own step: away from the wall at its speed
+                        lo = self._probe_x(lo, y, forced)
+                        hi = self._probe_x(hi, y, forced)
+                    elif bfrac is not None:  # ballistic: the whole set moves (walls stop ends)
+                        if bshift:
+                            lo = self._probe_x(lo, y, bshift * dd)
+                            hi = self._probe_x(hi, y, bshift * dd)
                     else:
                         if dd >= 0:
-                            hi = self._probe_x(hi, y, step)
+                            hi = self._probe_x(hi, y, bstep)
                         if dd <= 0:
-                            lo = self._probe_x(lo, y, -step)
+                            lo = self._probe_x(lo, y, -bstep)
                     nxt.append((lo, hi))
                 ivs = _normalise(nxt)
                 if grabs:
@@ -535,8 +563,10 @@ class GroundTruth:
                                     prev = launched.setdefault(key, [])
                                     if not _covered(prev, plo, phi):
                                         prev.append((plo, phi))
-                                        v_new = 0.0 if kind == "bonk" else -spring_speed(self.sim)
-                                        todo.append((outcome[1], v_new, side, [(plo, phi)], None, 0.0))
+                                        if kind == "bonk":  # the air time goes on: its jumps, its kick speed
+                                            todo.append((outcome[1], 0.0, side, [(plo, phi)], None, 0.0, used, bstep, bfrac, 0.0, 1))
+                                        else:  # a bounce gives the air jumps back and ends a kick
+                                            todo.append((outcome[1], -spring_speed(self.sim), side, [(plo, phi)], None, 0.0, 0, step, frac, 0.0, 1))
                     ivs = _normalise(cont)
                 y, vy = y_new, vy_new
                 self.stats["steps"] += 1
@@ -544,6 +574,51 @@ class GroundTruth:
                     break
                 if k > 100_000:  # cannot happen with a floor or a pit; a guard all the same
                     break
+
+    def _launches(self, y, dd, ivs, used, bstep, bfrac, step, launched, todo) -> None:
+        """The fresh jump presses of one airborne step (``sim/launch.py``): a kick from every
+        point of the set whose box touches a wall (an end of an interval, flush with it), an
+        air jump from the whole set while jumps are left. Each is a new air time, started
+        once per height, count and side (``launched`` remembers the x already started)."""
+        ln, dt = self.launches, self.dt
+        phys = self.physics
+
+        def start(key, pieces, item) -> None:
+            prev = launched.setdefault(key, [])
+            fresh = [(lo, hi) for lo, hi in pieces if not _covered(prev, lo, hi)]
+            if fresh:
+                prev.extend(fresh)
+                todo.append(item(fresh))
+
+        if ln.wall_jump:
+            kick_vy = ln.kick_speed or phys.jump_speed
+            kick_step = (ln.kick_run_speed if ln.kick_run_speed is not None else phys.run_speed) * dt
+            ends = sorted({e for iv in ivs for e in iv if _is_int(e)})
+            for x in ends:
+                side = wall_side(self.sim, SimState(float(round(x)), y))
+                if not side:
+                    continue
+                x = float(round(x))
+                d = 0 if self.air_control == "free" else -side
+                f = None if bfrac is None else 1.0  # ballistic: the kick's speed is kept
+                start(  # heights within KICK_QUANTUM of a kick already tried are not tried again
+                    ("kick", round(y / KICK_QUANTUM), side, used),
+                    [(x, x)],
+                    lambda p, d=d, f=f, sh=side: (y, -kick_vy, d, p, None, 0.0, used, kick_step, f, -sh * kick_step, 2),
+                )
+        if used < ln.air_jumps:
+            vj = ln.air_jump_speed or phys.jump_speed
+            # a new air time picks its side again under no-reverse (the simulator's steering
+            # allows it); a ballistic one keeps its speed and direction
+            # (and ends a kick's speed: the air time's own cap again)
+            sides = (1, -1) if self.air_control == "no-reverse" else (dd,)
+            astep = step if bfrac is None else bstep
+            for side in sides:
+                start(
+                    ("air", round(y, 9), side, used + 1, astep),
+                    list(ivs),
+                    lambda p, side=side: (y, -vj, side, p, None, 0.0, used + 1, astep, bfrac, 0.0, 2),
+                )
 
     def _outcome(self, x: float, y: float, vy: float, dy: float, drop_row: int | None = None) -> tuple:
         s = SimState(x, y, vy=vy, drop_row=drop_row)
