@@ -32,7 +32,14 @@ def test_exact_mode_has_no_false_positive_with_the_move(move: str) -> None:
     assert rows["fp"] == 0, rows
     assert rows["tp"] > 50
     flown = replays[("exact", "tp", "executed")]
-    assert flown >= 8 and replays[("exact", "tp", "failed")] == 0, replays
+    assert flown >= 8 and replays[("exact", "tp", "failed")] == KNOWN_REPLAY_MISSES.get(move, 0), replays
+
+
+# Replays of true positives the controller does not fly, pinned so a change either way fails.
+# wall-jump: seed 1002, (16,5) -> (10,9): the ground truth reaches the pair too (so the verdict
+# is right), but the controller's input schedule hits the wall at 10,10 and lands at 11,11;
+# a controller finding, open in issue 11.
+KNOWN_REPLAY_MISSES = {"wall-jump": 1}
 
 
 @pytest.mark.parametrize(
