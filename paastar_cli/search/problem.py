@@ -370,6 +370,10 @@ class Problem:
         outcome = core.astar(
             self.start_state(self.to_fine(start)), is_goal, self.successors, heuristic, max_expansions
         )
+        return self.path_result(outcome)
+
+    def path_result(self, outcome) -> PathResult:
+        """One A* ``outcome`` of this problem as a :class:`PathResult` (cells, cost in cells)."""
         return PathResult(
             status=_status(outcome),
             steps=self._steps(outcome.path),

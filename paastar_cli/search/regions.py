@@ -18,7 +18,7 @@ import numpy as np
 from ..goals import Rect, Region
 from ..levels.model import Cell
 from . import astar as core
-from .problem import DEFAULT_MAX_EXPANSIONS, PathResult, Problem, _status
+from .problem import DEFAULT_MAX_EXPANSIONS, PathResult, Problem
 
 
 def fine_rects(problem: Problem, region: Region) -> tuple[Rect, ...]:
@@ -97,14 +97,7 @@ def paastar_region(
     outcome = core.astar(
         problem.start_state(problem.to_fine(start)), is_goal, problem.successors, heuristic, max_expansions
     )
-    return PathResult(
-        status=_status(outcome),
-        steps=problem._steps(outcome.path),
-        cost=outcome.cost / problem.factor,
-        expanded=outcome.expanded,
-        time_ms=outcome.time_ms,
-        fine_path=outcome.path,
-    )
+    return problem.path_result(outcome)
 
 
 __all__ = ["fine_flats", "fine_rects", "paastar_region"]
